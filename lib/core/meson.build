@@ -1,0 +1,8 @@
+hf_lib_incdirs += include_directories('include')
+hf_lib_sources += files(
+  'src/error.cpp',
+  'src/landmark_file.cpp',
+  'src/landmark_scheme.cpp',
+  'src/progress.cpp',
+  'src/paths.cpp',
+)

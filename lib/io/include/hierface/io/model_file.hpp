@@ -1,0 +1,99 @@
+// The speaker model container: one versioned HDF5 file (*.hface) holding
+// a group per stage (/speech, /tracker, /nodes/<name>, /synth/...).
+// docs/file-formats.md describes the layout.
+//
+// Arrays are stored row-major as doubles (float32 where a writer asks for
+// it), with the shape a reader of the file expects: an Eigen matrix with r
+// rows and c columns appears in h5py as an array of shape (r, c).
+//
+// Writing is atomic: ModelWriter works on a temporary file beside the
+// target and renames it over the target in commit(); a writer destroyed
+// without commit() leaves the target untouched.
+//
+// Thread safety: HDF5 (Debian's serial build) is not thread-safe; use one
+// reader or writer at a time per process.
+#pragma once
+
+#include <Eigen/Core>
+#include <cstdint>
+#include <memory>
+#include <string>
+#include <vector>
+
+namespace hf::io {
+
+constexpr const char* kModelMagic = "hierface-model";
+constexpr int kModelFormatVersion = 1;
+
+class ModelWriter {
+public:
+    // Creates a new model (replacing `path` on commit). A fresh model id is
+    // generated unless `modelId` is given.
+    static ModelWriter create(const std::string& path, const std::string& modelId = {});
+    // Opens an existing model to add or replace groups; everything not
+    // touched is kept. The model id is kept.
+    static ModelWriter update(const std::string& path);
+
+    ModelWriter(ModelWriter&&) noexcept;
+    ModelWriter& operator=(ModelWriter&&) noexcept;
+    ~ModelWriter();
+
+    // Removes the group (and everything below) if present, then creates it
+    // with its parents. Paths are absolute, e.g. "/nodes/mouth".
+    void resetGroup(const std::string& group);
+
+    void writeMatrix(const std::string& path, const Eigen::MatrixXd& m, bool asFloat32 = false);
+    void writeVector(const std::string& path, const Eigen::VectorXd& v, bool asFloat32 = false);
+    void writeIntVector(const std::string& path, const std::vector<int>& v);
+
+    // Attributes on a group (created if missing) or dataset.
+    void setAttribute(const std::string& object, const std::string& name, const std::string& value);
+    void setAttribute(const std::string& object, const std::string& name, double value);
+    void setAttribute(const std::string& object, const std::string& name, std::int64_t value);
+
+    const std::string& modelId() const;
+
+    // Closes the temporary file and renames it over the target.
+    void commit();
+
+private:
+    struct Impl;
+    explicit ModelWriter(std::unique_ptr<Impl> impl);
+    std::unique_ptr<Impl> impl_;
+};
+
+class ModelReader {
+public:
+    // Opens and checks magic and format version. Throws hf::IoError when
+    // the file cannot be opened and hf::FormatError when it is not a
+    // hierface model, is truncated, or has an unknown version.
+    explicit ModelReader(const std::string& path);
+    ModelReader(ModelReader&&) noexcept;
+    ~ModelReader();
+
+    const std::string& path() const;
+    const std::string& modelId() const;
+    int formatVersion() const;
+
+    bool has(const std::string& path) const;  // group or dataset exists
+    // Throws hf::FormatError naming the file and the group when absent.
+    void require(const std::string& group) const;
+    std::vector<std::string> children(const std::string& group) const;
+
+    // Expected sizes of -1 accept any; otherwise a mismatch throws
+    // hf::FormatError naming the dataset and both shapes.
+    Eigen::MatrixXd readMatrix(const std::string& path, int rows = -1, int cols = -1) const;
+    Eigen::VectorXd readVector(const std::string& path, int size = -1) const;
+    std::vector<int> readIntVector(const std::string& path) const;
+
+    std::string stringAttribute(const std::string& object, const std::string& name) const;
+    double doubleAttribute(const std::string& object, const std::string& name) const;
+    std::int64_t intAttribute(const std::string& object, const std::string& name) const;
+    bool hasAttribute(const std::string& object, const std::string& name) const;
+
+private:
+    struct Impl;
+    std::unique_ptr<Impl> impl_;
+};
+
+}  // namespace hf::io

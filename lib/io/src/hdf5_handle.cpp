@@ -1,0 +1,88 @@
+#include "hdf5_handle.hpp"
+
+#include "hierface/core/error.hpp"
+
+#include <mutex>
+#include <vector>
+
+namespace hf::io::detail {
+
+void silenceHdf5Errors()
+{
+    static std::once_flag once;
+    std::call_once(once, [] { H5Eset_auto2(H5E_DEFAULT, nullptr, nullptr); });
+}
+
+hid_t check(hid_t id, const std::string& file, const std::string& what)
+{
+    if (id < 0) throw FormatError(withPath(file, what));
+    return id;
+}
+
+bool objectExists(hid_t file, const std::string& path)
+{
+    if (path.empty() || path == "/") return true;
+    // H5Lexists fails (rather than returning false) when an intermediate
+    // group is missing, so walk the path one link at a time.
+    std::string prefix;
+    size_t pos = 1;
+    while (pos <= path.size()) {
+        size_t next = path.find('/', pos);
+        if (next == std::string::npos) next = path.size();
+        prefix = path.substr(0, next);
+        if (H5Lexists(file, prefix.c_str(), H5P_DEFAULT) <= 0) return false;
+        pos = next + 1;
+    }
+    return H5Oexists_by_name(file, path.c_str(), H5P_DEFAULT) > 0;
+}
+
+void writeStringAttribute(hid_t file, const std::string& object, const std::string& name,
+                          const std::string& value, const std::string& fileName)
+{
+    Handle obj(check(H5Oopen(file, object.c_str(), H5P_DEFAULT), fileName, "cannot open " + object),
+               H5Oclose);
+    if (H5Aexists(obj, name.c_str()) > 0) H5Adelete(obj, name.c_str());
+    // Variable-length UTF-8 so that h5py returns a str, not bytes.
+    Handle type(H5Tcopy(H5T_C_S1), H5Tclose);
+    H5Tset_size(type, H5T_VARIABLE);
+    H5Tset_cset(type, H5T_CSET_UTF8);
+    Handle space(H5Screate(H5S_SCALAR), H5Sclose);
+    Handle attr(check(H5Acreate2(obj, name.c_str(), type, space, H5P_DEFAULT, H5P_DEFAULT), fileName,
+                      "cannot create attribute " + object + "@" + name),
+                H5Aclose);
+    const char* ptr = value.c_str();
+    check(H5Awrite(attr, type, &ptr), fileName, "cannot write attribute " + object + "@" + name);
+}
+
+std::string readStringAttribute(hid_t file, const std::string& object, const std::string& name,
+                                const std::string& fileName)
+{
+    const std::string where = object + "@" + name;
+    if (!objectExists(file, object) || H5Aexists_by_name(file, object.c_str(), name.c_str(), H5P_DEFAULT) <= 0)
+        throw FormatError(withPath(fileName, "attribute " + where + " is missing"));
+    Handle attr(check(H5Aopen_by_name(file, object.c_str(), name.c_str(), H5P_DEFAULT, H5P_DEFAULT),
+                      fileName, "cannot open attribute " + where),
+                H5Aclose);
+    Handle ftype(H5Aget_type(attr), H5Tclose);
+    if (H5Tget_class(ftype) != H5T_STRING)
+        throw FormatError(withPath(fileName, "attribute " + where + " is not a string"));
+    if (H5Tis_variable_str(ftype) > 0) {
+        Handle mtype(H5Tcopy(H5T_C_S1), H5Tclose);
+        H5Tset_size(mtype, H5T_VARIABLE);
+        H5Tset_cset(mtype, H5Tget_cset(ftype));
+        char* ptr = nullptr;
+        check(H5Aread(attr, mtype, &ptr), fileName, "cannot read attribute " + where);
+        std::string out = ptr ? ptr : "";
+        Handle space(H5Aget_space(attr), H5Sclose);
+        H5Dvlen_reclaim(mtype, space, H5P_DEFAULT, &ptr);
+        return out;
+    }
+    const size_t n = H5Tget_size(ftype);
+    std::vector<char> buf(n + 1, '\0');
+    Handle mtype(H5Tcopy(H5T_C_S1), H5Tclose);
+    H5Tset_size(mtype, n + 1);
+    check(H5Aread(attr, mtype, buf.data()), fileName, "cannot read attribute " + where);
+    return std::string(buf.data());
+}
+
+}  // namespace hf::io::detail

@@ -1,0 +1,206 @@
+#include "hierface/io/model_file.hpp"
+
+#include "hdf5_handle.hpp"
+#include "hierface/core/error.hpp"
+
+#include <filesystem>
+#include <vector>
+
+namespace hf::io {
+
+using detail::check;
+using detail::Handle;
+
+struct ModelReader::Impl {
+    std::string path;
+    std::string modelId;
+    int version = 0;
+    Handle file;
+
+    Handle openDataset(const std::string& name, std::vector<hsize_t>& dims) const
+    {
+        if (!detail::objectExists(file, name))
+            throw FormatError(withPath(path, "dataset " + name + " is missing"));
+        Handle ds(check(H5Dopen2(file, name.c_str(), H5P_DEFAULT), path, "cannot open dataset " + name),
+                  H5Dclose);
+        Handle space(H5Dget_space(ds), H5Sclose);
+        const int rank = H5Sget_simple_extent_ndims(space);
+        if (rank < 0) throw FormatError(withPath(path, "dataset " + name + " is damaged"));
+        dims.assign(static_cast<size_t>(rank), 0);
+        H5Sget_simple_extent_dims(space, dims.data(), nullptr);
+        return ds;
+    }
+
+    template <typename T>
+    T readScalarAttribute(const std::string& object, const std::string& name, hid_t memType,
+                          H5T_class_t wantClass) const
+    {
+        const std::string where = object + "@" + name;
+        if (!detail::objectExists(file, object) ||
+            H5Aexists_by_name(file, object.c_str(), name.c_str(), H5P_DEFAULT) <= 0)
+            throw FormatError(withPath(path, "attribute " + where + " is missing"));
+        Handle attr(check(H5Aopen_by_name(file, object.c_str(), name.c_str(), H5P_DEFAULT, H5P_DEFAULT), path,
+                          "cannot open attribute " + where),
+                    H5Aclose);
+        Handle type(H5Aget_type(attr), H5Tclose);
+        const H5T_class_t cls = H5Tget_class(type);
+        if (cls != H5T_INTEGER && cls != H5T_FLOAT)
+            throw FormatError(withPath(path, "attribute " + where + " is not a number"));
+        if (wantClass == H5T_INTEGER && cls != H5T_INTEGER)
+            throw FormatError(withPath(path, "attribute " + where + " is not an integer"));
+        Handle space(H5Aget_space(attr), H5Sclose);
+        if (H5Sget_simple_extent_npoints(space) != 1)
+            throw FormatError(withPath(path, "attribute " + where + " is not a single value"));
+        T value{};
+        check(H5Aread(attr, memType, &value), path, "cannot read attribute " + where);
+        return value;
+    }
+};
+
+ModelReader::ModelReader(const std::string& path) : impl_(std::make_unique<Impl>())
+{
+    detail::silenceHdf5Errors();
+    impl_->path = path;
+    std::error_code ec;
+    if (!std::filesystem::exists(path, ec)) throw IoError(withPath(path, "model file not found"));
+    if (!std::filesystem::is_regular_file(path, ec)) throw IoError(withPath(path, "is not a file"));
+    const htri_t isHdf5 = H5Fis_hdf5(path.c_str());
+    if (isHdf5 < 0) throw IoError(withPath(path, "cannot read model file"));
+    if (isHdf5 == 0) throw FormatError(withPath(path, "not a hierface model (not an HDF5 file)"));
+    const hid_t f = H5Fopen(path.c_str(), H5F_ACC_RDONLY, H5P_DEFAULT);
+    if (f < 0) throw FormatError(withPath(path, "model file is damaged or truncated"));
+    impl_->file = Handle(f, H5Fclose);
+
+    if (H5Aexists(f, "magic") <= 0 ||
+        detail::readStringAttribute(f, "/", "magic", path) != kModelMagic)
+        throw FormatError(withPath(path, "not a hierface model (HDF5 file without the hierface-model magic)"));
+    const auto version = impl_->readScalarAttribute<std::int64_t>("/", "format_version", H5T_NATIVE_INT64,
+                                                                  H5T_INTEGER);
+    // One explicit branch per format version we know how to read.
+    switch (version) {
+    case 1:
+        break;
+    default:
+        throw FormatError(withPath(path, "model format version " + std::to_string(version) +
+                                             " is not supported by this build (it reads version " +
+                                             std::to_string(kModelFormatVersion) +
+                                             "); rebuild the model or upgrade hierface"));
+    }
+    impl_->version = static_cast<int>(version);
+    impl_->modelId = detail::readStringAttribute(f, "/", "model_id", path);
+}
+
+ModelReader::ModelReader(ModelReader&&) noexcept = default;
+ModelReader::~ModelReader() = default;
+
+const std::string& ModelReader::path() const { return impl_->path; }
+const std::string& ModelReader::modelId() const { return impl_->modelId; }
+int ModelReader::formatVersion() const { return impl_->version; }
+
+bool ModelReader::has(const std::string& path) const
+{
+    return detail::objectExists(impl_->file, path);
+}
+
+void ModelReader::require(const std::string& group) const
+{
+    if (!has(group))
+        throw FormatError(withPath(impl_->path, "the model has no " + group +
+                                                    " group (was this stage built into it?)"));
+}
+
+std::vector<std::string> ModelReader::children(const std::string& group) const
+{
+    require(group);
+    Handle g(check(H5Gopen2(impl_->file, group.c_str(), H5P_DEFAULT), impl_->path, "cannot open group " + group),
+             H5Gclose);
+    H5G_info_t info;
+    check(H5Gget_info(g, &info), impl_->path, "cannot list group " + group);
+    std::vector<std::string> names;
+    for (hsize_t i = 0; i < info.nlinks; ++i) {
+        const ssize_t n = H5Lget_name_by_idx(g, ".", H5_INDEX_NAME, H5_ITER_INC, i, nullptr, 0, H5P_DEFAULT);
+        if (n < 0) continue;
+        std::string name(static_cast<size_t>(n), '\0');
+        H5Lget_name_by_idx(g, ".", H5_INDEX_NAME, H5_ITER_INC, i, name.data(), name.size() + 1, H5P_DEFAULT);
+        names.push_back(name);
+    }
+    return names;
+}
+
+Eigen::MatrixXd ModelReader::readMatrix(const std::string& path, int rows, int cols) const
+{
+    std::vector<hsize_t> dims;
+    Handle ds = impl_->openDataset(path, dims);
+    if (dims.size() != 2)
+        throw FormatError(withPath(impl_->path, "dataset " + path + " should be a matrix but has " +
+                                                    std::to_string(dims.size()) + " dimensions"));
+    const auto r = static_cast<Eigen::Index>(dims[0]), c = static_cast<Eigen::Index>(dims[1]);
+    if ((rows >= 0 && r != rows) || (cols >= 0 && c != cols))
+        throw FormatError(withPath(impl_->path, "dataset " + path + " is " + std::to_string(r) + "x" +
+                                                    std::to_string(c) + " but " +
+                                                    (rows >= 0 ? std::to_string(rows) : std::string("any")) + "x" +
+                                                    (cols >= 0 ? std::to_string(cols) : std::string("any")) +
+                                                    " was expected"));
+    Eigen::Matrix<double, Eigen::Dynamic, Eigen::Dynamic, Eigen::RowMajor> rm(r, c);
+    if (r * c > 0)
+        check(H5Dread(ds, H5T_NATIVE_DOUBLE, H5S_ALL, H5S_ALL, H5P_DEFAULT, rm.data()), impl_->path,
+              "cannot read dataset " + path + " (damaged or truncated file)");
+    return rm;
+}
+
+Eigen::VectorXd ModelReader::readVector(const std::string& path, int size) const
+{
+    std::vector<hsize_t> dims;
+    Handle ds = impl_->openDataset(path, dims);
+    if (dims.size() != 1)
+        throw FormatError(withPath(impl_->path, "dataset " + path + " should be a vector but has " +
+                                                    std::to_string(dims.size()) + " dimensions"));
+    const auto n = static_cast<Eigen::Index>(dims[0]);
+    if (size >= 0 && n != size)
+        throw FormatError(withPath(impl_->path, "dataset " + path + " has " + std::to_string(n) +
+                                                    " values but " + std::to_string(size) + " were expected"));
+    Eigen::VectorXd v(n);
+    if (n > 0)
+        check(H5Dread(ds, H5T_NATIVE_DOUBLE, H5S_ALL, H5S_ALL, H5P_DEFAULT, v.data()), impl_->path,
+              "cannot read dataset " + path + " (damaged or truncated file)");
+    return v;
+}
+
+std::vector<int> ModelReader::readIntVector(const std::string& path) const
+{
+    std::vector<hsize_t> dims;
+    Handle ds = impl_->openDataset(path, dims);
+    if (dims.size() != 1)
+        throw FormatError(withPath(impl_->path, "dataset " + path + " should be a list of integers"));
+    Handle type(H5Dget_type(ds), H5Tclose);
+    if (H5Tget_class(type) != H5T_INTEGER)
+        throw FormatError(withPath(impl_->path, "dataset " + path + " should hold integers"));
+    std::vector<int> v(dims[0]);
+    if (!v.empty())
+        check(H5Dread(ds, H5T_NATIVE_INT, H5S_ALL, H5S_ALL, H5P_DEFAULT, v.data()), impl_->path,
+              "cannot read dataset " + path + " (damaged or truncated file)");
+    return v;
+}
+
+std::string ModelReader::stringAttribute(const std::string& object, const std::string& name) const
+{
+    return detail::readStringAttribute(impl_->file, object, name, impl_->path);
+}
+
+double ModelReader::doubleAttribute(const std::string& object, const std::string& name) const
+{
+    return impl_->readScalarAttribute<double>(object, name, H5T_NATIVE_DOUBLE, H5T_FLOAT);
+}
+
+std::int64_t ModelReader::intAttribute(const std::string& object, const std::string& name) const
+{
+    return impl_->readScalarAttribute<std::int64_t>(object, name, H5T_NATIVE_INT64, H5T_INTEGER);
+}
+
+bool ModelReader::hasAttribute(const std::string& object, const std::string& name) const
+{
+    return detail::objectExists(impl_->file, object) &&
+           H5Aexists_by_name(impl_->file, object.c_str(), name.c_str(), H5P_DEFAULT) > 0;
+}
+
+}  // namespace hf::io

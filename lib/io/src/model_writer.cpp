@@ -1,0 +1,252 @@
+#include "hierface/io/model_file.hpp"
+
+#include "hdf5_handle.hpp"
+#include "hierface/core/error.hpp"
+
+#include <unistd.h>
+
+#include <cerrno>
+#include <cstdio>
+#include <cstring>
+#include <ctime>
+#include <filesystem>
+#include <random>
+#include <sstream>
+
+namespace fsys = std::filesystem;
+
+namespace hf::io {
+
+using detail::check;
+using detail::Handle;
+
+namespace {
+
+std::string newModelId()
+{
+    // 64 random bits as 16 hex digits: enough to tell two builds apart in
+    // the caps of a pipeline (model-id) without any central registry.
+    std::random_device rd;
+    std::mt19937_64 gen((static_cast<std::uint64_t>(rd()) << 32) ^ rd());
+    char buf[17];
+    std::snprintf(buf, sizeof buf, "%016llx", static_cast<unsigned long long>(gen()));
+    return buf;
+}
+
+std::string timestampUtc()
+{
+    std::time_t t = std::time(nullptr);
+    char buf[32];
+    std::strftime(buf, sizeof buf, "%Y-%m-%dT%H:%M:%SZ", std::gmtime(&t));
+    return buf;
+}
+
+std::string parentOf(const std::string& path)
+{
+    const auto slash = path.rfind('/');
+    return slash == 0 || slash == std::string::npos ? "/" : path.substr(0, slash);
+}
+
+}  // namespace
+
+struct ModelWriter::Impl {
+    std::string target;
+    std::string tmp;
+    std::string modelId;
+    Handle file;
+    bool committed = false;
+
+    ~Impl()
+    {
+        file.reset();
+        if (!committed && !tmp.empty()) {
+            std::error_code ec;
+            fsys::remove(tmp, ec);
+        }
+    }
+
+    const std::string& name() const { return target; }
+
+    void ensureGroup(const std::string& group)
+    {
+        if (detail::objectExists(file, group)) return;
+        Handle lcpl(H5Pcreate(H5P_LINK_CREATE), H5Pclose);
+        H5Pset_create_intermediate_group(lcpl, 1);
+        Handle g(check(H5Gcreate2(file, group.c_str(), lcpl, H5P_DEFAULT, H5P_DEFAULT), target,
+                       "cannot create group " + group),
+                 H5Gclose);
+    }
+
+    void removeIfPresent(const std::string& path)
+    {
+        if (detail::objectExists(file, path))
+            check(H5Ldelete(file, path.c_str(), H5P_DEFAULT), target, "cannot replace " + path);
+    }
+
+    // Writes a row-major array of doubles with the given shape.
+    void writeArray(const std::string& path, const std::vector<hsize_t>& dims, const double* rowMajor,
+                    bool asFloat32)
+    {
+        ensureGroup(parentOf(path));
+        removeIfPresent(path);
+        Handle space(H5Screate_simple(static_cast<int>(dims.size()), dims.data(), nullptr), H5Sclose);
+        const hid_t fileType = asFloat32 ? H5T_IEEE_F32LE : H5T_IEEE_F64LE;
+        Handle dcpl(H5Pcreate(H5P_DATASET_CREATE), H5Pclose);
+        hsize_t total = 1;
+        for (auto d : dims) total *= d;
+        // Large arrays (texture bases) are chunked and compressed; small ones stay contiguous.
+        if (total >= 65536 && H5Zfilter_avail(H5Z_FILTER_DEFLATE) > 0) {
+            std::vector<hsize_t> chunk(dims);
+            if (chunk.size() == 2) chunk[0] = std::max<hsize_t>(1, std::min<hsize_t>(dims[0], 262144 / std::max<hsize_t>(1, dims[1])));
+            else chunk[0] = std::min<hsize_t>(dims[0], 262144);
+            H5Pset_chunk(dcpl, static_cast<int>(chunk.size()), chunk.data());
+            H5Pset_deflate(dcpl, 4);
+        }
+        Handle ds(check(H5Dcreate2(file, path.c_str(), fileType, space, H5P_DEFAULT, dcpl, H5P_DEFAULT),
+                        target, "cannot create dataset " + path),
+                  H5Dclose);
+        if (total > 0)
+            check(H5Dwrite(ds, H5T_NATIVE_DOUBLE, H5S_ALL, H5S_ALL, H5P_DEFAULT, rowMajor), target,
+                  "cannot write dataset " + path);
+    }
+
+    Handle openObject(const std::string& object)
+    {
+        if (!detail::objectExists(file, object)) ensureGroup(object);
+        return Handle(check(H5Oopen(file, object.c_str(), H5P_DEFAULT), target, "cannot open " + object),
+                      H5Oclose);
+    }
+
+    void writeScalarAttribute(const std::string& object, const std::string& name, hid_t type,
+                              const void* value)
+    {
+        Handle obj = openObject(object);
+        if (H5Aexists(obj, name.c_str()) > 0) H5Adelete(obj, name.c_str());
+        Handle space(H5Screate(H5S_SCALAR), H5Sclose);
+        Handle attr(check(H5Acreate2(obj, name.c_str(), type, space, H5P_DEFAULT, H5P_DEFAULT), target,
+                          "cannot create attribute " + object + "@" + name),
+                    H5Aclose);
+        check(H5Awrite(attr, type, value), target, "cannot write attribute " + object + "@" + name);
+    }
+};
+
+ModelWriter::ModelWriter(std::unique_ptr<Impl> impl) : impl_(std::move(impl)) {}
+ModelWriter::ModelWriter(ModelWriter&&) noexcept = default;
+ModelWriter& ModelWriter::operator=(ModelWriter&&) noexcept = default;
+ModelWriter::~ModelWriter() = default;
+
+namespace {
+std::string tempPathFor(const std::string& target)
+{
+    std::random_device rd;
+    std::ostringstream s;
+    s << target << ".tmp-" << ::getpid() << '-' << std::hex << rd();
+    return s.str();
+}
+}  // namespace
+
+ModelWriter ModelWriter::create(const std::string& path, const std::string& modelId)
+{
+    detail::silenceHdf5Errors();
+    auto impl = std::make_unique<Impl>();
+    impl->target = path;
+    impl->tmp = tempPathFor(path);
+    impl->modelId = modelId.empty() ? newModelId() : modelId;
+    const hid_t f = H5Fcreate(impl->tmp.c_str(), H5F_ACC_TRUNC, H5P_DEFAULT, H5P_DEFAULT);
+    if (f < 0) throw IoError(withPath(path, "cannot create model file (is the folder writable?)"));
+    impl->file = Handle(f, H5Fclose);
+    detail::writeStringAttribute(f, "/", "magic", kModelMagic, path);
+    const std::int64_t version = kModelFormatVersion;
+    impl->writeScalarAttribute("/", "format_version", H5T_NATIVE_INT64, &version);
+    detail::writeStringAttribute(f, "/", "model_id", impl->modelId, path);
+    detail::writeStringAttribute(f, "/", "created", timestampUtc(), path);
+    return ModelWriter(std::move(impl));
+}
+
+ModelWriter ModelWriter::update(const std::string& path)
+{
+    // Validate first: we refuse to modify a file that is not ours.
+    const std::string id = ModelReader(path).modelId();
+    auto impl = std::make_unique<Impl>();
+    impl->target = path;
+    impl->tmp = tempPathFor(path);
+    impl->modelId = id;
+    std::error_code ec;
+    fsys::copy_file(path, impl->tmp, fsys::copy_options::overwrite_existing, ec);
+    if (ec) throw IoError(withPath(path, "cannot copy model for update: " + ec.message()));
+    const hid_t f = H5Fopen(impl->tmp.c_str(), H5F_ACC_RDWR, H5P_DEFAULT);
+    if (f < 0) throw IoError(withPath(path, "cannot open model file for update"));
+    impl->file = Handle(f, H5Fclose);
+    detail::writeStringAttribute(f, "/", "modified", timestampUtc(), path);
+    return ModelWriter(std::move(impl));
+}
+
+void ModelWriter::resetGroup(const std::string& group)
+{
+    if (group.empty() || group[0] != '/' || group == "/")
+        throw InvalidArgument("model group paths are absolute and not the root: '" + group + "'");
+    impl_->removeIfPresent(group);
+    impl_->ensureGroup(group);
+}
+
+void ModelWriter::writeMatrix(const std::string& path, const Eigen::MatrixXd& m, bool asFloat32)
+{
+    // HDF5 is row-major: store the rows of m as rows so h5py sees shape (rows, cols).
+    const Eigen::Matrix<double, Eigen::Dynamic, Eigen::Dynamic, Eigen::RowMajor> rm = m;
+    impl_->writeArray(path, {static_cast<hsize_t>(m.rows()), static_cast<hsize_t>(m.cols())}, rm.data(),
+                      asFloat32);
+}
+
+void ModelWriter::writeVector(const std::string& path, const Eigen::VectorXd& v, bool asFloat32)
+{
+    impl_->writeArray(path, {static_cast<hsize_t>(v.size())}, v.data(), asFloat32);
+}
+
+void ModelWriter::writeIntVector(const std::string& path, const std::vector<int>& v)
+{
+    impl_->ensureGroup(parentOf(path));
+    impl_->removeIfPresent(path);
+    const hsize_t n = v.size();
+    Handle space(H5Screate_simple(1, &n, nullptr), H5Sclose);
+    Handle ds(check(H5Dcreate2(impl_->file, path.c_str(), H5T_STD_I32LE, space, H5P_DEFAULT, H5P_DEFAULT,
+                               H5P_DEFAULT),
+                    impl_->target, "cannot create dataset " + path),
+              H5Dclose);
+    if (n > 0)
+        check(H5Dwrite(ds, H5T_NATIVE_INT, H5S_ALL, H5S_ALL, H5P_DEFAULT, v.data()), impl_->target,
+              "cannot write dataset " + path);
+}
+
+void ModelWriter::setAttribute(const std::string& object, const std::string& name, const std::string& value)
+{
+    impl_->openObject(object);
+    detail::writeStringAttribute(impl_->file, object, name, value, impl_->target);
+}
+
+void ModelWriter::setAttribute(const std::string& object, const std::string& name, double value)
+{
+    impl_->writeScalarAttribute(object, name, H5T_NATIVE_DOUBLE, &value);
+}
+
+void ModelWriter::setAttribute(const std::string& object, const std::string& name, std::int64_t value)
+{
+    impl_->writeScalarAttribute(object, name, H5T_NATIVE_INT64, &value);
+}
+
+const std::string& ModelWriter::modelId() const
+{
+    return impl_->modelId;
+}
+
+void ModelWriter::commit()
+{
+    if (impl_->committed) throw InvalidArgument("model writer for " + impl_->target + " already committed");
+    if (H5Fflush(impl_->file, H5F_SCOPE_GLOBAL) < 0)
+        throw IoError(withPath(impl_->target, "cannot flush model file (disk full?)"));
+    impl_->file.reset();
+    if (std::rename(impl_->tmp.c_str(), impl_->target.c_str()) != 0)
+        throw IoError(withPath(impl_->target, std::string("cannot replace model file: ") + std::strerror(errno)));
+    impl_->committed = true;
+}
+
+}  // namespace hf::io

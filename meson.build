@@ -1,0 +1,73 @@
+project('hierface', 'c', 'cpp',
+  version: '0.1.0',
+  license: 'LGPL-2.1-or-later',
+  meson_version: '>= 1.0.0',
+  default_options: [
+    'cpp_std=c++17',
+    'warning_level=2',
+    'buildtype=debugoptimized',
+    'b_ndebug=if-release',
+  ])
+
+cpp = meson.get_compiler('cpp')
+fs = import('fs')
+
+# Third-party headers are "system" so their own warnings (Eigen + g++ 12
+# -Wmaybe-uninitialized, see PLATFORM.md) do not drown ours.
+eigen_dep = dependency('eigen3', version: '>= 3.4', include_type: 'system')
+opencv_dep = dependency('opencv4', version: '>= 4.5', include_type: 'system')
+sndfile_dep = dependency('sndfile')
+hdf5_dep = dependency('hdf5', language: 'c', include_type: 'system')
+dlib_dep = dependency('dlib-1', required: false, include_type: 'system')
+if not dlib_dep.found()
+  dlib_dep = cpp.find_library('dlib', required: true)
+endif
+threads_dep = dependency('threads')
+
+hierface_data_dir = get_option('prefix') / get_option('datadir') / 'hierface'
+
+# The core library. Each lib/<module>/meson.build appends its sources and
+# include directory; the library itself is assembled below, with no
+# GStreamer or GLib dependency (ARCHITECTURE.md principle 1).
+hf_lib_sources = []
+hf_lib_incdirs = []
+foreach m : ['core', 'stats', 'io', 'audio', 'synthetic']
+  if fs.exists('lib' / m / 'meson.build')
+    subdir('lib' / m)
+  endif
+endforeach
+
+hf_lib_deps = [eigen_dep, opencv_dep, sndfile_dep, hdf5_dep, threads_dep]
+libhierface = library('hierface', hf_lib_sources,
+  include_directories: hf_lib_incdirs,
+  dependencies: hf_lib_deps,
+  gnu_symbol_visibility: 'default',
+  install: true)
+hierface_dep = declare_dependency(link_with: libhierface,
+  include_directories: hf_lib_incdirs,
+  dependencies: [eigen_dep, opencv_dep])
+
+# Enforce principle 1: no lib/ source may include a GStreamer or GLib header.
+foreach dep : hf_lib_deps
+  if dep.name().startswith('gstreamer') or dep.name().startswith('glib')
+    error('lib/ must not depend on GStreamer or GLib')
+  endif
+endforeach
+
+# GStreamer side: shared glue (media reader, caps, frame wrapping) and the plugin.
+gst_req = '>= 1.22'
+gst_dep = dependency('gstreamer-1.0', version: gst_req)
+gstbase_dep = dependency('gstreamer-base-1.0', version: gst_req)
+gstvideo_dep = dependency('gstreamer-video-1.0', version: gst_req)
+gstaudio_dep = dependency('gstreamer-audio-1.0', version: gst_req)
+gstapp_dep = dependency('gstreamer-app-1.0', version: gst_req)
+gstcheck_dep = dependency('gstreamer-check-1.0', version: gst_req, required: get_option('tests'))
+subdir('plugins')
+subdir('tools')
+
+if get_option('tests').allowed()
+  gtest_dep = dependency('gtest', main: true, required: get_option('tests'))
+  gmock_dep = dependency('gmock', required: false)
+  subdir('tests')
+endif
+subdir('bench')

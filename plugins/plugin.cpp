@@ -1,0 +1,29 @@
+// The hierface GStreamer plugin: registers every element and nothing else.
+#ifdef HAVE_CONFIG_H
+#include "config.h"
+#endif
+
+#include <gst/gst.h>
+
+#ifdef HF_HAVE_CLIPSRC
+GST_ELEMENT_REGISTER_DECLARE(clipsrc);
+#endif
+#ifdef HF_HAVE_MFCC
+GST_ELEMENT_REGISTER_DECLARE(mfcc);
+#endif
+
+static gboolean plugin_init(GstPlugin* plugin)
+{
+    gboolean ok = FALSE;
+#ifdef HF_HAVE_CLIPSRC
+    ok |= GST_ELEMENT_REGISTER(clipsrc, plugin);
+#endif
+#ifdef HF_HAVE_MFCC
+    ok |= GST_ELEMENT_REGISTER(mfcc, plugin);
+#endif
+    return ok;
+}
+
+GST_PLUGIN_DEFINE(GST_VERSION_MAJOR, GST_VERSION_MINOR, hierface,
+                  "Hierarchical image-based talking heads: tracking, features, synthesis, rendering",
+                  plugin_init, VERSION, "LGPL", "hierface", "hierface project")

@@ -1,0 +1,66 @@
+#include "test_support.hpp"
+
+#include <cstdlib>
+#include <filesystem>
+
+namespace fsys = std::filesystem;
+
+namespace hf::test {
+
+namespace {
+std::string env(const char* name)
+{
+    const char* v = std::getenv(name);
+    return v ? std::string(v) : std::string();
+}
+}  // namespace
+
+std::string sharedDataDir()
+{
+    std::string dir = env("HIERFACE_DATA");
+    if (dir.empty()) {
+        const std::string root = env("HIERFACE_SOURCE_ROOT");
+        if (root.empty()) return {};
+        dir = root + "/../shared/data";
+    }
+    std::error_code ec;
+    return fsys::is_directory(dir, ec) ? fsys::weakly_canonical(dir).string() : std::string();
+}
+
+std::string gridDir()
+{
+    const std::string data = sharedDataDir();
+    if (data.empty()) return {};
+    const std::string dir = data + "/grid/s1";
+    std::error_code ec;
+    return fsys::is_directory(dir + "/video", ec) ? dir : std::string();
+}
+
+std::string testDataDir()
+{
+    const std::string d = env("HIERFACE_TEST_DATA");
+    return d.empty() ? std::string("tests/data") : d;
+}
+
+std::string scratchDir(const std::string& name)
+{
+    std::string base = env("HIERFACE_BUILD_ROOT");
+    if (base.empty()) base = fsys::temp_directory_path().string();
+    const fsys::path dir = fsys::path(base) / "tests" / "scratch" / name;
+    fsys::remove_all(dir);
+    fsys::create_directories(dir);
+    return dir.string();
+}
+
+std::string toolPath()
+{
+    const std::string t = env("HIERFACE_TOOL");
+    return t.empty() ? std::string("hierface") : t;
+}
+
+bool underCi()
+{
+    return env("CI") == "true";
+}
+
+}  // namespace hf::test

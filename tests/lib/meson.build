@@ -1,0 +1,8 @@
+# One GoogleTest executable per lib module: tests/lib/test_<module>.cpp.
+foreach m : ['core', 'stats', 'io', 'audio', 'synthetic', 'headers']
+  src = 'test_' + m + '.cpp'
+  if fs.exists(src)
+    exe = executable('test_' + m, src, dependencies: [test_common_dep])
+    test('lib/' + m, exe, env: test_env, timeout: 600, suite: 'lib')
+  endif
+endforeach

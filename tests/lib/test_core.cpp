@@ -1,0 +1,168 @@
+// Tests of lib/core: landmark scheme, landmark files, atomic writes.
+#include "hierface/core/error.hpp"
+#include "hierface/core/landmark_file.hpp"
+#include "hierface/core/landmark_scheme.hpp"
+#include "hierface/core/paths.hpp"
+#include "test_support.hpp"
+
+#include <gtest/gtest.h>
+
+#include <filesystem>
+#include <fstream>
+#include <random>
+
+namespace {
+
+hf::LandmarkTrack sampleTrack(int frames, unsigned seed = 7)
+{
+    std::mt19937 rng(seed);
+    std::uniform_real_distribution<double> u(0.0, 360.0);
+    hf::LandmarkTrack t;
+    t.clip = "bbaf2n.mpg";
+    t.width = 360;
+    t.height = 288;
+    for (int i = 0; i < frames; ++i) {
+        hf::LandmarkFrame f;
+        f.index = i;
+        f.time = i * 0.04;
+        if (i % 5 == 3) {  // a frame without a face
+            f.method = "none";
+            f.confidence = 0;
+        } else {
+            f.method = i % 2 ? "dlib" : "dsm";
+            f.confidence = 0.5 + 0.01 * i;
+            for (int p = 0; p < hf::kNumLandmarks; ++p) f.points.row(p) << u(rng), u(rng);
+        }
+        t.frames.push_back(f);
+    }
+    return t;
+}
+
+std::string sampleText()
+{
+    return hf::formatLandmarkText(sampleTrack(4));
+}
+
+void expectFormatError(const std::string& text, const std::string& fragment)
+{
+    try {
+        hf::parseLandmarkText(text, "x.landmarks");
+        FAIL() << "no error for text expected to contain '" << fragment << "'";
+    } catch (const hf::FormatError& e) {
+        EXPECT_NE(std::string(e.what()).find(fragment), std::string::npos) << e.what();
+        EXPECT_NE(std::string(e.what()).find("x.landmarks"), std::string::npos) << e.what();
+    }
+}
+
+}  // namespace
+
+TEST(LandmarkScheme, RegionsCoverAll68PointsOnce)
+{
+    std::vector<int> seen(hf::kNumLandmarks, 0);
+    for (const auto& r : hf::ibug68Regions())
+        for (int i = r.first; i <= r.last; ++i) seen[i]++;
+    for (int i = 0; i < hf::kNumLandmarks; ++i) EXPECT_EQ(seen[i], 1) << "point " << i;
+    EXPECT_STREQ(hf::regionOf(48), "mouth");
+    EXPECT_STREQ(hf::regionOf(36), "eye_l");
+    EXPECT_EQ(hf::regionIndices("mouth").size(), 20u);
+    EXPECT_THROW(hf::regionIndices("forehead"), hf::InvalidArgument);
+    EXPECT_THROW(hf::regionOf(68), hf::InvalidArgument);
+}
+
+TEST(LandmarkFile, RoundTripKeepsEverything)
+{
+    const auto dir = hf::test::scratchDir("landmark_roundtrip");
+    const auto path = dir + "/a.landmarks";
+    const auto track = sampleTrack(30);
+    hf::writeLandmarkFile(path, track);
+    const auto back = hf::readLandmarkFile(path);
+    EXPECT_EQ(back.clip, track.clip);
+    EXPECT_EQ(back.width, 360);
+    EXPECT_EQ(back.height, 288);
+    EXPECT_EQ(back.fpsNum, 25);
+    ASSERT_EQ(back.frames.size(), track.frames.size());
+    EXPECT_EQ(back.facesFound(), track.facesFound());
+    for (size_t i = 0; i < track.frames.size(); ++i) {
+        const auto& a = track.frames[i];
+        const auto& b = back.frames[i];
+        EXPECT_EQ(a.index, b.index);
+        EXPECT_NEAR(a.time, b.time, 1e-6);
+        EXPECT_NEAR(a.confidence, b.confidence, 1e-4);
+        EXPECT_EQ(a.method, b.method);
+        if (a.hasFace())
+            EXPECT_LT((a.points - b.points).cwiseAbs().maxCoeff(), 6e-4);  // 3 decimals
+        else
+            EXPECT_TRUE(b.points.array().isNaN().all());
+    }
+    // Writing what was read gives the same bytes (a stable, diffable format).
+    EXPECT_EQ(hf::formatLandmarkText(back), hf::readTextFile(path));
+}
+
+TEST(LandmarkFile, HumanEditsAreAccepted)
+{
+    // A person moves one point, marks the frame manual and adds a comment.
+    auto text = sampleText();
+    text += "# corrected by hand\n";
+    auto track = hf::parseLandmarkText(text, "edit");
+    track.frames[1].method = "manual";
+    track.frames[1].points(48, 0) = 12.5;
+    const auto again = hf::parseLandmarkText(hf::formatLandmarkText(track), "edit2");
+    EXPECT_EQ(again.frames[1].method, "manual");
+    EXPECT_DOUBLE_EQ(again.frames[1].points(48, 0), 12.5);
+}
+
+TEST(LandmarkFile, CorruptFilesGiveLineNumbers)
+{
+    expectFormatError("", "empty file");
+    expectFormatError("P6 360 288\n", "not a hierface landmark file");
+    expectFormatError("hierface-landmarks 9\n", "version 9 is not supported");
+    // Truncated: header announces more frames than present.
+    auto text = sampleText();
+    const auto cut = text.rfind('\n', text.size() - 2);
+    expectFormatError(text.substr(0, cut + 1), "truncated");
+    // A frame line cut in the middle.
+    expectFormatError(text.substr(0, text.size() - 40) + "\n", "fields");
+    // Bad number.
+    auto bad = text;
+    bad.replace(bad.find(" dlib ") + 6, 3, "1x2");
+    expectFormatError(bad, "bad coordinate");
+    expectFormatError("hierface-landmarks 1\ncolour red\n", ":2: unknown header key");
+    expectFormatError("hierface-landmarks 1\nscheme helen194\n", "ibug68");
+}
+
+TEST(LandmarkFile, FrameOrderAndConfidenceAreChecked)
+{
+    auto track = sampleTrack(3);
+    track.frames[2].index = 1;
+    expectFormatError(hf::formatLandmarkText(track), "must increase");
+    track = sampleTrack(3);
+    track.frames[1].confidence = 1.5;
+    expectFormatError(hf::formatLandmarkText(track), "0..1");
+    track = sampleTrack(3);
+    track.frames[0].points(10, 1) = std::numeric_limits<double>::quiet_NaN();
+    expectFormatError(hf::formatLandmarkText(track), "all 68 points");
+}
+
+TEST(LandmarkFile, MissingFileIsAnIoError)
+{
+    EXPECT_THROW(hf::readLandmarkFile("/nonexistent/dir/x.landmarks"), hf::IoError);
+}
+
+TEST(Paths, AtomicWriteLeavesOldFileOnFailure)
+{
+    const auto dir = hf::test::scratchDir("atomic");
+    const auto path = dir + "/f.txt";
+    hf::writeTextAtomically(path, "old");
+    EXPECT_THROW(hf::writeAtomically(path,
+                                     [](const std::string& tmp) {
+                                         std::ofstream(tmp) << "half-written";
+                                         throw hf::IoError("simulated failure");
+                                     }),
+                 hf::IoError);
+    EXPECT_EQ(hf::readTextFile(path), "old");
+    // No temporary left behind.
+    int n = 0;
+    for (const auto& e : std::filesystem::directory_iterator(dir)) n += e.is_regular_file();
+    EXPECT_EQ(n, 1);
+    EXPECT_THROW(hf::writeTextAtomically("/nonexistent/dir/f.txt", "x"), hf::IoError);
+}

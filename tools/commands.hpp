@@ -1,0 +1,11 @@
+// The subcommands of `hierface`, one cmd_<name>.cpp each. Each takes the
+// arguments after its name and returns the exit status; errors are thrown
+// (hf::Error → exit 1, cli::UsageError → exit 2) and printed by main.
+#pragma once
+
+namespace hf::cli {
+
+int runFeatures(int argc, char** argv);
+int runSynthetic(int argc, char** argv);
+
+}  // namespace hf::cli

@@ -1,0 +1,62 @@
+// `hierface`: the command line. Dispatches to a subcommand and turns every
+// error into one sentence on stderr and a non-zero exit status.
+#include "cli.hpp"
+#include "commands.hpp"
+
+#include <cstdio>
+#include <cstring>
+#include <exception>
+#include <string>
+
+namespace {
+
+struct Command {
+    const char* name;
+    const char* summary;
+    int (*run)(int, char**);
+};
+
+const Command kCommands[] = {
+#ifdef HF_HAVE_CMD_FEATURES
+    {"features", "compute MFCC / speech-PCA features of an audio file or clip", hf::cli::runFeatures},
+#endif
+#ifdef HF_HAVE_CMD_SYNTHETIC
+    {"synthetic", "generate a synthetic speaker corpus with exact landmarks", hf::cli::runSynthetic},
+#endif
+};
+
+void printOverview()
+{
+    std::puts("usage: hierface COMMAND [ARGS...]   (hierface COMMAND --help for details)\n");
+    std::puts("Hierarchical image-based talking heads: analyse a speaker's video, build a model,\n"
+              "drive it from speech.\n\ncommands:");
+    for (const auto& c : kCommands) std::printf("  %-12s %s\n", c.name, c.summary);
+}
+
+}  // namespace
+
+int main(int argc, char** argv)
+{
+    if (argc < 2 || !std::strcmp(argv[1], "--help") || !std::strcmp(argv[1], "-h")) {
+        printOverview();
+        return argc < 2 ? 2 : 0;
+    }
+    const std::string name = argv[1];
+    for (const auto& c : kCommands) {
+        if (name != c.name) continue;
+        try {
+            return c.run(argc - 2, argv + 2);
+        } catch (const hf::cli::UsageError& e) {
+            std::fprintf(stderr, "hierface %s: %s (see hierface %s --help)\n", c.name, e.what(), c.name);
+            return 2;
+        } catch (const std::exception& e) {
+            std::fprintf(stderr, "hierface %s: %s\n", c.name, e.what());
+            return 1;
+        } catch (...) {
+            std::fprintf(stderr, "hierface %s: unexpected internal error\n", c.name);
+            return 1;
+        }
+    }
+    std::fprintf(stderr, "hierface: unknown command '%s' (see hierface --help)\n", name.c_str());
+    return 2;
+}
