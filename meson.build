@@ -31,13 +31,13 @@ hierface_data_dir = get_option('prefix') / get_option('datadir') / 'hierface'
 # GStreamer or GLib dependency (ARCHITECTURE.md principle 1).
 hf_lib_sources = []
 hf_lib_incdirs = []
-foreach m : ['core', 'stats', 'io', 'audio', 'synthetic']
+foreach m : ['core', 'stats', 'io', 'audio', 'synthetic', 'shape', 'track']
   if fs.exists('lib' / m / 'meson.build')
     subdir('lib' / m)
   endif
 endforeach
 
-hf_lib_deps = [eigen_dep, opencv_dep, sndfile_dep, hdf5_dep, threads_dep]
+hf_lib_deps = [eigen_dep, opencv_dep, sndfile_dep, hdf5_dep, dlib_dep, threads_dep]
 libhierface = library('hierface', hf_lib_sources,
   include_directories: hf_lib_incdirs,
   dependencies: hf_lib_deps,

@@ -11,6 +11,9 @@ GST_ELEMENT_REGISTER_DECLARE(clipsrc);
 #ifdef HF_HAVE_MFCC
 GST_ELEMENT_REGISTER_DECLARE(mfcc);
 #endif
+#ifdef HF_HAVE_LANDMARKTRACK
+GST_ELEMENT_REGISTER_DECLARE(landmarktrack);
+#endif
 
 static gboolean plugin_init(GstPlugin* plugin)
 {
@@ -20,6 +23,9 @@ static gboolean plugin_init(GstPlugin* plugin)
 #endif
 #ifdef HF_HAVE_MFCC
     ok |= GST_ELEMENT_REGISTER(mfcc, plugin);
+#endif
+#ifdef HF_HAVE_LANDMARKTRACK
+    ok |= GST_ELEMENT_REGISTER(landmarktrack, plugin);
 #endif
     return ok;
 }

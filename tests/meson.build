@@ -1,9 +1,12 @@
-# Test environment: isolated GStreamer registry and plugin path (as in
-# gst-plugins-good/tests/check/meson.build), caches inside the build dir so
+# Test environment: isolated GStreamer registry, our plugin first on the
+# plugin path (as in gst-plugins-good/tests/check/meson.build, but keeping
+# the system plugins: we need filesrc, decodebin, videoconvert...), caches inside the build dir so
 # that a read-only ../shared works (CI), and where the corpora live.
 test_env = environment()
-test_env.set('GST_PLUGIN_SYSTEM_PATH_1_0', '')
 test_env.set('GST_PLUGIN_PATH_1_0', meson.project_build_root() / 'plugins')
+test_env.append('GST_PLUGIN_PATH_1_0', gst_dep.get_variable('pluginsdir'), separator: ':')
+# GLib slices would hide leaks from the valgrind tests; harmless elsewhere.
+test_env.set('G_SLICE', 'always-malloc')
 test_env.set('GST_REGISTRY_1_0', meson.current_build_dir() / 'test-registry.bin')
 test_env.set('GST_PLUGIN_SCANNER_1_0', gst_dep.get_variable('pluginscannerdir', default_value: '/usr/lib/x86_64-linux-gnu/gstreamer1.0/gstreamer-1.0') / 'gst-plugin-scanner')
 test_env.set('XDG_CACHE_HOME', meson.current_build_dir() / 'cache')

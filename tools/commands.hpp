@@ -6,6 +6,8 @@
 namespace hf::cli {
 
 int runFeatures(int argc, char** argv);
+int runSpeech(int argc, char** argv);
 int runSynthetic(int argc, char** argv);
+int runTrack(int argc, char** argv);
 
 }  // namespace hf::cli

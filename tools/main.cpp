@@ -20,6 +20,12 @@ const Command kCommands[] = {
 #ifdef HF_HAVE_CMD_FEATURES
     {"features", "compute MFCC / speech-PCA features of an audio file or clip", hf::cli::runFeatures},
 #endif
+#ifdef HF_HAVE_CMD_SPEECH
+    {"speech", "fit the speech model (MFCC + speech PCA) of a corpus into a model file", hf::cli::runSpeech},
+#endif
+#ifdef HF_HAVE_CMD_TRACK
+    {"track", "find the 68 landmarks in every frame of clips (cached landmark files)", hf::cli::runTrack},
+#endif
 #ifdef HF_HAVE_CMD_SYNTHETIC
     {"synthetic", "generate a synthetic speaker corpus with exact landmarks", hf::cli::runSynthetic},
 #endif

@@ -1,8 +1,8 @@
 # The `hierface` command line: main.cpp dispatches to one cmd_<name>.cpp
 # per subcommand; every command is a thin layer over lib/ and plugins/common.
-tool_sources = files('main.cpp', 'cli.cpp')
+tool_sources = files('main.cpp', 'cli.cpp', 'audio_input.cpp', 'feature_output.cpp')
 tool_cpp_args = []
-foreach c : ['features', 'synthetic']
+foreach c : ['features', 'speech', 'synthetic', 'track']
   if fs.exists('cmd_' + c + '.cpp')
     tool_sources += files('cmd_' + c + '.cpp')
     tool_cpp_args += '-DHF_HAVE_CMD_' + c.to_upper()

@@ -1,5 +1,6 @@
 hf_lib_incdirs += include_directories('include')
 hf_lib_sources += files(
+  'src/corpus.cpp',
   'src/error.cpp',
   'src/landmark_file.cpp',
   'src/landmark_scheme.cpp',

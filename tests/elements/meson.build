@@ -1,9 +1,35 @@
 # One GstHarness + GoogleTest executable per element: tests/elements/<element>.cpp.
-foreach e : ['mfcc', 'clipsrc', 'states']
+element_test_exes = {}
+foreach e : ['mfcc', 'clipsrc', 'states', 'landmarktrack']
   src = e + '.cpp'
   if fs.exists(src)
     exe = executable('test_element_' + e, src,
       dependencies: [test_common_dep, gst_dep, gstcheck_dep, gstaudio_dep, gstvideo_dep, gstapp_dep, hierface_gst_dep])
     test('elements/' + e, exe, env: test_env, timeout: 600, suite: 'elements', depends: [hierface_plugin])
+    element_test_exes += {e: exe}
   endif
 endforeach
+
+# landmarktrack under valgrind, on the tests that read landmark files (dlib
+# takes ≈16 s just to load its predictor under valgrind, PLATFORM.md).
+valgrind = find_program('valgrind', required: false)
+if valgrind.found() and 'landmarktrack' in element_test_exes
+  test('valgrind/landmarktrack', valgrind,
+    args: ['--error-exitcode=1', '--leak-check=full', '--errors-for-leak-kinds=definite',
+           '--suppressions=/usr/share/glib-2.0/valgrind/glib.supp',
+           '--suppressions=' + meson.current_source_dir() / 'valgrind.supp',
+           element_test_exes['landmarktrack'], '--gtest_filter=*LandmarkFile*'],
+    env: test_env, timeout: 1200, suite: 'valgrind', depends: [hierface_plugin])
+endif
+
+# mfcc under valgrind: the whole element test (≈10 s), GLib's suppressions
+# plus ours (Debian ships none for GStreamer), G_SLICE=always-malloc so that
+# GLib's slices do not hide leaks.
+if valgrind.found() and 'mfcc' in element_test_exes
+  test('valgrind/mfcc', valgrind,
+    args: ['--error-exitcode=1', '--leak-check=full', '--errors-for-leak-kinds=definite',
+           '--suppressions=/usr/share/glib-2.0/valgrind/glib.supp',
+           '--suppressions=' + meson.current_source_dir() / 'valgrind.supp',
+           element_test_exes['mfcc']],
+    env: test_env, timeout: 600, suite: 'valgrind', depends: [hierface_plugin])
+endif

@@ -203,12 +203,25 @@ TEST(ModelFile, H5pyReadsArraysTheRightWayRound)
     const auto script = dir + "/check.py";
     std::ofstream(script) << "import h5py, sys\n"
                              "f = h5py.File(sys.argv[1], 'r')\n"
-                             "assert f.attrs['magic'] == 'hierface-model', f.attrs['magic']\n"
+                             "assert f.attrs['magic'].decode() == 'hierface-model', f.attrs['magic']\n"
                              "b = f['/speech/basis'][()]\n"
                              "assert b.shape == (3, 5), b.shape\n"
                              "assert b[2, 4] == 24 and b[1, 0] == 10, b\n"
-                             "assert f['/speech'].attrs['cmn'] == 'utterance'\n"
+                             "assert f['/speech'].attrs['cmn'].decode() == 'utterance'\n"
                              "assert list(f['/nodes/mouth/indices'][()]) == [48, 49, 50]\n"
                              "print('ok')\n";
     EXPECT_EQ(std::system(("/usr/bin/python3 " + script + " " + path).c_str()), 0);
+
+    // A file in HDF5's old format (h5py's default, no metadata checksums) is
+    // refused before libhdf5 parses it, even with our magic in place.
+    const auto old = dir + "/old.hface";
+    const auto make = dir + "/make.py";
+    std::ofstream(make) << "import h5py, sys\n"
+                           "f = h5py.File(sys.argv[1], 'w', libver='earliest')\n"
+                           "f.attrs['magic'] = 'hierface-model'\n"
+                           "f.attrs['format_version'] = 1\n"
+                           "f.attrs['model_id'] = '0123456789abcdef'\n"
+                           "f.close()\n";
+    ASSERT_EQ(std::system(("/usr/bin/python3 " + make + " " + old).c_str()), 0);
+    EXPECT_NE(errorOf([&] { ModelReader r(old); }).find("pre-1.8 format"), std::string::npos);
 }

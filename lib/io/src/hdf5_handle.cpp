@@ -2,6 +2,7 @@
 
 #include "hierface/core/error.hpp"
 
+#include <algorithm>
 #include <mutex>
 #include <vector>
 
@@ -42,16 +43,19 @@ void writeStringAttribute(hid_t file, const std::string& object, const std::stri
     Handle obj(check(H5Oopen(file, object.c_str(), H5P_DEFAULT), fileName, "cannot open " + object),
                H5Oclose);
     if (H5Aexists(obj, name.c_str()) > 0) H5Adelete(obj, name.c_str());
-    // Variable-length UTF-8 so that h5py returns a str, not bytes.
+    // Fixed-length UTF-8, not variable-length: variable-length data lives in
+    // HDF5's global heap, which has no checksum, and libhdf5 1.10 can hang
+    // on a damaged one (found by fuzzing). h5py returns these as bytes.
     Handle type(H5Tcopy(H5T_C_S1), H5Tclose);
-    H5Tset_size(type, H5T_VARIABLE);
+    H5Tset_size(type, std::max<size_t>(1, value.size()));
+    H5Tset_strpad(type, H5T_STR_NULLPAD);
     H5Tset_cset(type, H5T_CSET_UTF8);
     Handle space(H5Screate(H5S_SCALAR), H5Sclose);
     Handle attr(check(H5Acreate2(obj, name.c_str(), type, space, H5P_DEFAULT, H5P_DEFAULT), fileName,
                       "cannot create attribute " + object + "@" + name),
                 H5Aclose);
-    const char* ptr = value.c_str();
-    check(H5Awrite(attr, type, &ptr), fileName, "cannot write attribute " + object + "@" + name);
+    const std::string padded = value.empty() ? std::string(1, '\0') : value;
+    check(H5Awrite(attr, type, padded.data()), fileName, "cannot write attribute " + object + "@" + name);
 }
 
 std::string readStringAttribute(hid_t file, const std::string& object, const std::string& name,
@@ -66,22 +70,16 @@ std::string readStringAttribute(hid_t file, const std::string& object, const std
     Handle ftype(H5Aget_type(attr), H5Tclose);
     if (H5Tget_class(ftype) != H5T_STRING)
         throw FormatError(withPath(fileName, "attribute " + where + " is not a string"));
-    if (H5Tis_variable_str(ftype) > 0) {
-        Handle mtype(H5Tcopy(H5T_C_S1), H5Tclose);
-        H5Tset_size(mtype, H5T_VARIABLE);
-        H5Tset_cset(mtype, H5Tget_cset(ftype));
-        char* ptr = nullptr;
-        check(H5Aread(attr, mtype, &ptr), fileName, "cannot read attribute " + where);
-        std::string out = ptr ? ptr : "";
-        Handle space(H5Aget_space(attr), H5Sclose);
-        H5Dvlen_reclaim(mtype, space, H5P_DEFAULT, &ptr);
-        return out;
-    }
+    if (H5Tis_variable_str(ftype) > 0)
+        throw FormatError(withPath(fileName, "attribute " + where +
+                                                 " is a variable-length string, which hierface never writes"));
     const size_t n = H5Tget_size(ftype);
+    if (n == 0 || n > (size_t{1} << 20))
+        throw FormatError(withPath(fileName, "attribute " + where + " has an implausible length (damaged file?)"));
+    // Read the bytes as stored (same size, padding and character set, so
+    // no conversion) and cut at the first NUL of the padding.
     std::vector<char> buf(n + 1, '\0');
-    Handle mtype(H5Tcopy(H5T_C_S1), H5Tclose);
-    H5Tset_size(mtype, n + 1);
-    check(H5Aread(attr, mtype, buf.data()), fileName, "cannot read attribute " + where);
+    check(H5Aread(attr, ftype, buf.data()), fileName, "cannot read attribute " + where);
     return std::string(buf.data());
 }
 

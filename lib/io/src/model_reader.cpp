@@ -3,7 +3,10 @@
 #include "hdf5_handle.hpp"
 #include "hierface/core/error.hpp"
 
+#include <algorithm>
+#include <cstring>
 #include <filesystem>
+#include <fstream>
 #include <vector>
 
 namespace hf::io {
@@ -28,7 +31,32 @@ struct ModelReader::Impl {
         if (rank < 0) throw FormatError(withPath(path, "dataset " + name + " is damaged"));
         dims.assign(static_cast<size_t>(rank), 0);
         H5Sget_simple_extent_dims(space, dims.data(), nullptr);
+        checkPlausibleSize(ds, dims, name);
         return ds;
+    }
+
+    // A damaged header can announce any shape; refuse shapes the stored bytes
+    // cannot hold before allocating memory for them (found by fuzzing).
+    void checkPlausibleSize(hid_t ds, const std::vector<hsize_t>& dims, const std::string& name) const
+    {
+        constexpr hsize_t kMaxValues = hsize_t{1} << 31;
+        hsize_t total = 1;
+        for (hsize_t d : dims) {
+            if (d != 0 && total > kMaxValues / d)
+                throw FormatError(withPath(path, "dataset " + name + " has an implausible size (damaged file?)"));
+            total *= d;
+        }
+        if (total == 0) return;
+        Handle type(H5Dget_type(ds), H5Tclose);
+        const hsize_t valueBytes = std::max<size_t>(1, H5Tget_size(type));
+        const hsize_t stored = H5Dget_storage_size(ds);
+        Handle dcpl(H5Dget_create_plist(ds), H5Pclose);
+        const bool filtered = dcpl.valid() && H5Pget_nfilters(dcpl) > 0;
+        // deflate cannot shrink data by more than about 1032:1.
+        const hsize_t maxBytes = filtered ? stored * 1100 : stored;
+        if (total * valueBytes > maxBytes)
+            throw FormatError(withPath(path, "dataset " + name + " announces more data than the file holds "
+                                              "(damaged or truncated file)"));
     }
 
     template <typename T>
@@ -57,6 +85,35 @@ struct ModelReader::Impl {
     }
 };
 
+namespace {
+
+// Reads the HDF5 superblock ourselves before libhdf5 parses anything.
+// hierface writes superblock version >= 2, whose metadata is checksummed;
+// older versions have no checksums and libhdf5 1.10 can overrun buffers on
+// damaged ones, so they are refused here (no model of ours uses them).
+void checkSuperblock(const std::string& path)
+{
+    std::ifstream in(path, std::ios::binary);
+    if (!in) throw IoError(withPath(path, "cannot read model file"));
+    static const char kSignature[8] = {'\x89', 'H', 'D', 'F', '\r', '\n', '\x1a', '\n'};
+    // The superblock sits at offset 0, 512, 1024, 2048, ... (user block).
+    char buf[9];
+    for (std::streamoff offset = 0; offset <= (std::streamoff{1} << 20); offset = offset ? offset * 2 : 512) {
+        in.clear();
+        in.seekg(offset);
+        if (!in.read(buf, 9)) break;
+        if (std::memcmp(buf, kSignature, 8) != 0) continue;
+        const int version = static_cast<unsigned char>(buf[8]);
+        if (version < 2)
+            throw FormatError(withPath(path, "not a hierface model (HDF5 file in the pre-1.8 format, version " +
+                                                 std::to_string(version) + ")"));
+        return;
+    }
+    throw FormatError(withPath(path, "not a hierface model (not an HDF5 file)"));
+}
+
+}  // namespace
+
 ModelReader::ModelReader(const std::string& path) : impl_(std::make_unique<Impl>())
 {
     detail::silenceHdf5Errors();
@@ -64,9 +121,7 @@ ModelReader::ModelReader(const std::string& path) : impl_(std::make_unique<Impl>
     std::error_code ec;
     if (!std::filesystem::exists(path, ec)) throw IoError(withPath(path, "model file not found"));
     if (!std::filesystem::is_regular_file(path, ec)) throw IoError(withPath(path, "is not a file"));
-    const htri_t isHdf5 = H5Fis_hdf5(path.c_str());
-    if (isHdf5 < 0) throw IoError(withPath(path, "cannot read model file"));
-    if (isHdf5 == 0) throw FormatError(withPath(path, "not a hierface model (not an HDF5 file)"));
+    checkSuperblock(path);
     const hid_t f = H5Fopen(path.c_str(), H5F_ACC_RDONLY, H5P_DEFAULT);
     if (f < 0) throw FormatError(withPath(path, "model file is damaged or truncated"));
     impl_->file = Handle(f, H5Fclose);

@@ -152,7 +152,13 @@ ModelWriter ModelWriter::create(const std::string& path, const std::string& mode
     impl->target = path;
     impl->tmp = tempPathFor(path);
     impl->modelId = modelId.empty() ? newModelId() : modelId;
-    const hid_t f = H5Fcreate(impl->tmp.c_str(), H5F_ACC_TRUNC, H5P_DEFAULT, H5P_DEFAULT);
+    // The 1.8+ file format: superblock v2 and v2 object headers carry
+    // checksums, so a damaged file is refused by the checksum check instead
+    // of being parsed (libhdf5 1.10 can crash on corrupt v0/v1 metadata —
+    // found by fuzzing; see ModelReader).
+    Handle fapl(H5Pcreate(H5P_FILE_ACCESS), H5Pclose);
+    H5Pset_libver_bounds(fapl, H5F_LIBVER_V18, H5F_LIBVER_LATEST);
+    const hid_t f = H5Fcreate(impl->tmp.c_str(), H5F_ACC_TRUNC, H5P_DEFAULT, fapl);
     if (f < 0) throw IoError(withPath(path, "cannot create model file (is the folder writable?)"));
     impl->file = Handle(f, H5Fclose);
     detail::writeStringAttribute(f, "/", "magic", kModelMagic, path);

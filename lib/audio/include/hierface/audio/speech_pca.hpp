@@ -1,0 +1,81 @@
+// The speech model of METHOD.md §7: how speech features are computed (MFCC
+// options and cepstral mean normalisation) together with the one PCA of
+// those features shared by the whole hierarchy, m = m̄ + M b_m.
+//
+// It is stored in the model container (hf::io) as group "/speech":
+//   datasets  mean (D), basis (D × k), eigenvalues (k)
+//   attributes version (1), totalVariance, count, cmn ("none" | "utterance"
+//              | "running"), cmnWindowFrames, and one per MfccOptions field
+//              (sampleRate, frameLengthMs, frameShiftMs, numFilters,
+//              numCeps, lowFreq, highFreq, preEmphasis, deltas,
+//              deltaDeltas, energyFloor), booleans as 0/1 integers.
+// D = MfccOptions::outputDims().
+//
+// Thread safety: a SpeechModel is a value type; const methods may be called
+// from several threads at once.
+#pragma once
+
+#include "hierface/audio/mfcc.hpp"
+#include "hierface/stats/pca.hpp"
+
+#include <Eigen/Core>
+#include <vector>
+
+namespace hf::io {
+class ModelWriter;
+class ModelReader;
+}  // namespace hf::io
+
+namespace hf::audio {
+
+constexpr const char* kSpeechGroup = "/speech";
+constexpr int kSpeechModelVersion = 1;
+
+class SpeechModel {
+public:
+    SpeechModel() = default;
+    // Requires valid options, pca.dims() == mfcc.outputDims() and
+    // cmnWindowFrames >= 1 (hf::InvalidArgument otherwise).
+    SpeechModel(const MfccOptions& mfcc, CmnMode cmn, int cmnWindowFrames, stats::PcaModel pca);
+
+    // PCA of the finite rows of all `features` (each frames × D, computed
+    // with `mfcc` and `cmn`, e.g. by features()), keeping `energy` of the
+    // variance. Throws hf::InvalidArgument on a column-count mismatch and
+    // hf::DataError when fewer than two finite frames are given.
+    static SpeechModel fit(const std::vector<Eigen::MatrixXf>& features, const MfccOptions& mfcc,
+                           CmnMode cmn, double energy = 0.98,
+                           int cmnWindowFrames = RunningCmn::kDefaultWindowFrames);
+
+    const MfccOptions& mfccOptions() const { return mfcc_; }
+    CmnMode cmnMode() const { return cmn_; }
+    int cmnWindowFrames() const { return cmnWindowFrames_; }
+    const stats::PcaModel& pca() const { return pca_; }
+    int featureDims() const { return pca_.dims(); }  // D
+    int modes() const { return pca_.modes(); }       // k
+
+    // Features of a whole signal at mfccOptions().sampleRate: MFCC (+Δ) then
+    // the model's CMN (utterance mean, or a RunningCmn fed frame by frame).
+    Eigen::MatrixXf features(const std::vector<float>& samples) const;
+
+    // b_m = Mᵀ (c - m̄) per row: frames × D → frames × k. Rows with
+    // non-finite values come out NaN. Throws hf::InvalidArgument when the
+    // column count is not D.
+    Eigen::MatrixXd apply(const Eigen::MatrixXf& features) const;
+    // One frame (D values) → k values; allocates nothing.
+    void applyFrame(const float* feature, double* out) const;
+
+    // Replaces group /speech of the writer's model.
+    void save(io::ModelWriter& writer) const;
+    // Reads /speech. Throws hf::FormatError naming the file when the group
+    // or a field is missing, the version is unknown, an option is invalid
+    // or the array shapes disagree with the options.
+    static SpeechModel load(const io::ModelReader& reader);
+
+private:
+    MfccOptions mfcc_;
+    CmnMode cmn_ = CmnMode::Utterance;
+    int cmnWindowFrames_ = RunningCmn::kDefaultWindowFrames;
+    stats::PcaModel pca_;
+};
+
+}  // namespace hf::audio

@@ -1,0 +1,12 @@
+hf_lib_incdirs += include_directories('include')
+hf_lib_sources += files(
+  'src/audio_file.cpp',
+  'src/cmn.cpp',
+  'src/deltas.cpp',
+  'src/mel_filterbank.cpp',
+  'src/mfcc.cpp',
+  'src/mfcc_options.cpp',
+  'src/real_fft.cpp',
+  'src/resample.cpp',
+  'src/speech_pca.cpp',
+)

@@ -1,0 +1,103 @@
+#include "hierface/audio/mfcc.hpp"
+#include "hierface/core/error.hpp"
+
+#include <cmath>
+#include <string>
+
+namespace hf::audio {
+
+namespace {
+
+bool allFinite(const float* v, int n)
+{
+    for (int i = 0; i < n; ++i)
+        if (!std::isfinite(v[i]))
+            return false;
+    return true;
+}
+
+}  // namespace
+
+void applyUtteranceCmn(Eigen::MatrixXf& features)
+{
+    Eigen::VectorXd sum = Eigen::VectorXd::Zero(features.cols());
+    long count = 0;
+    for (Eigen::Index r = 0; r < features.rows(); ++r) {
+        if (!features.row(r).allFinite())
+            continue;
+        sum += features.row(r).transpose().cast<double>();
+        ++count;
+    }
+    if (count == 0)
+        return;
+    const Eigen::RowVectorXf mean = (sum / double(count)).transpose().cast<float>();
+    features.rowwise() -= mean;
+}
+
+RunningCmn::RunningCmn(int dims, int windowFrames) : dims_(dims), window_(windowFrames)
+{
+    if (dims < 1)
+        throw InvalidArgument("RunningCmn dims = " + std::to_string(dims) + " must be >= 1.");
+    if (windowFrames < 1)
+        throw InvalidArgument("RunningCmn windowFrames = " + std::to_string(windowFrames) +
+                              " must be >= 1.");
+    sum_ = Eigen::VectorXd::Zero(dims);
+}
+
+void RunningCmn::reset()
+{
+    history_.clear();
+    sum_.setZero();
+    pushesSinceResum_ = 0;
+}
+
+void RunningCmn::apply(float* frame)
+{
+    Eigen::Map<Eigen::VectorXf> x(frame, dims_);
+    if (allFinite(frame, dims_)) {
+        Eigen::VectorXd slot;
+        if (static_cast<int>(history_.size()) == window_) {
+            slot = std::move(history_.front());  // reuse the oldest vector's storage
+            history_.pop_front();
+            sum_ -= slot;
+        } else {
+            slot.resize(dims_);
+        }
+        slot = x.cast<double>();
+        sum_ += slot;
+        history_.push_back(std::move(slot));
+        // Adding and removing frames for hours would let rounding drift in.
+        if (++pushesSinceResum_ >= window_) {
+            sum_.setZero();
+            for (const auto& h : history_)
+                sum_ += h;
+            pushesSinceResum_ = 0;
+        }
+    }
+    if (history_.empty())
+        return;
+    x -= (sum_ / double(history_.size())).cast<float>();
+}
+
+CmnMode parseCmnMode(const std::string& name)
+{
+    if (name == "none")
+        return CmnMode::None;
+    if (name == "utterance")
+        return CmnMode::Utterance;
+    if (name == "running")
+        return CmnMode::Running;
+    throw InvalidArgument("Unknown CMN mode '" + name + "'; expected none, utterance or running.");
+}
+
+const char* cmnModeName(CmnMode mode)
+{
+    switch (mode) {
+    case CmnMode::None: return "none";
+    case CmnMode::Utterance: return "utterance";
+    case CmnMode::Running: return "running";
+    }
+    return "none";
+}
+
+}  // namespace hf::audio

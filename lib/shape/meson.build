@@ -1,0 +1,7 @@
+hf_lib_incdirs += include_directories('include')
+hf_lib_sources += files(
+  'src/generalised_procrustes.cpp',
+  'src/pdm.cpp',
+  'src/procrustes.cpp',
+  'src/shape2d.cpp',
+)

@@ -1,0 +1,251 @@
+// Method dispatch over the dlib bootstrap and the thesis tracker.
+#include "hierface/track/landmark_tracker.hpp"
+
+#include "hierface/core/error.hpp"
+#include "hierface_track_config.h"
+
+#if HF_HAVE_DSM
+#include "hierface/io/model_file.hpp"
+#include "hierface/track/dsm_tracker.hpp"
+#endif
+
+#include <opencv2/imgproc.hpp>
+
+#include <cmath>
+#include <limits>
+#include <optional>
+
+namespace hf::track {
+
+const char* methodName(TrackMethod method)
+{
+    switch (method) {
+    case TrackMethod::Dlib: return "dlib";
+    case TrackMethod::Dsm: return "dsm";
+    case TrackMethod::Hybrid: return "hybrid";
+    }
+    return "dlib";
+}
+
+TrackMethod parseTrackMethod(const std::string& name)
+{
+    if (name == "dlib") return TrackMethod::Dlib;
+    if (name == "dsm") return TrackMethod::Dsm;
+    if (name == "hybrid") return TrackMethod::Hybrid;
+    throw InvalidArgument("Unknown tracking method '" + name + "' (use dlib, dsm or hybrid).");
+}
+
+bool dsmAvailable() { return HF_HAVE_DSM != 0; }
+
+void TrackerOptions::validate() const
+{
+    dlib.validate();
+    if (!(minDsmConfidence >= 0.0 && minDsmConfidence <= 1.0))
+        throw InvalidArgument("The minimum DSM confidence must be in [0, 1], got " + std::to_string(minDsmConfidence) + ".");
+}
+
+namespace {
+
+FrameResult noFace()
+{
+    FrameResult r;
+    r.points.setConstant(std::numeric_limits<double>::quiet_NaN());
+    return r;
+}
+
+FrameResult fromDlib(const DlibResult& d)
+{
+    if (!d.found) return noFace();
+    FrameResult r;
+    r.found = true;
+    r.points = d.points;
+    r.confidence = d.confidence;
+    r.method = "dlib";
+    r.box = d.box;
+    return r;
+}
+
+[[noreturn]] void needModel(const std::string& path)
+{
+    if (path.empty())
+        throw InvalidArgument("The dsm and hybrid methods need a speaker model with a /tracker group (set the model).");
+    throw FormatError(withPath(path, "the dsm method needs a model with a /tracker group."));
+}
+
+}  // namespace
+
+struct LandmarkTracker::Impl {
+    TrackerOptions opt;
+    DlibLandmarker dlib;
+#if HF_HAVE_DSM
+    std::optional<DsmTracker> dsm;
+#endif
+    bool dsmFollowing = false;
+    Landmarks previous;
+
+    explicit Impl(const TrackerOptions& o) : opt(o), dlib(o.dlib) {}
+
+#if HF_HAVE_DSM
+    FrameResult refine(const cv::Mat& gray, const Landmarks& start, const char* method)
+    {
+        const TrackResult t = dsm->track(gray, start);
+        FrameResult r;
+        r.found = true;
+        r.points = t.points;
+        r.confidence = std::clamp(t.confidence, 0.0, 1.0);
+        r.method = method;
+        r.box = cv::Rect2d(t.points.col(0).minCoeff(), t.points.col(1).minCoeff(),
+                           t.points.col(0).maxCoeff() - t.points.col(0).minCoeff(),
+                           t.points.col(1).maxCoeff() - t.points.col(1).minCoeff());
+        return r;
+    }
+
+    FrameResult trackDsm(const cv::Mat& gray)
+    {
+        if (dsmFollowing) {
+            FrameResult r = refine(gray, previous, "dsm");
+            if (r.confidence >= opt.minDsmConfidence) {
+                previous = r.points;
+                return r;
+            }
+        }
+        // Start or re-start from a fresh dlib detection.
+        dlib.reset();
+        dsm->reset();
+        const DlibResult d = dlib.process(gray);
+        if (!d.found) {
+            dsmFollowing = false;
+            return noFace();
+        }
+        FrameResult r = refine(gray, d.points, "dsm");
+        dsmFollowing = true;
+        previous = r.points;
+        return r;
+    }
+
+    FrameResult trackHybrid(const cv::Mat& gray)
+    {
+        const DlibResult d = dlib.process(gray);
+        if (!d.found) {
+            dsm->reset();
+            return noFace();
+        }
+        return refine(gray, d.points, "hybrid");
+    }
+#endif
+};
+
+LandmarkTracker::LandmarkTracker(const TrackerOptions& options)
+{
+    options.validate();
+    if (options.method == TrackMethod::Dlib) {
+        impl_ = std::make_unique<Impl>(options);
+        return;
+    }
+    if (options.modelPath.empty()) needModel(options.modelPath);
+#if HF_HAVE_DSM
+    const io::ModelReader reader(options.modelPath);
+    if (!reader.has("/tracker")) needModel(options.modelPath);
+    DsmModel model = DsmModel::load(reader);
+    impl_ = std::make_unique<Impl>(options);
+    impl_->dsm.emplace(std::move(model));
+#else
+    needModel(options.modelPath);
+#endif
+}
+
+LandmarkTracker::LandmarkTracker(const TrackerOptions& options, const DsmModel& model)
+{
+    options.validate();
+    impl_ = std::make_unique<Impl>(options);
+#if HF_HAVE_DSM
+    if (options.method != TrackMethod::Dlib) impl_->dsm.emplace(model);
+#else
+    (void)model;
+    if (options.method != TrackMethod::Dlib) needModel(options.modelPath);
+#endif
+}
+
+LandmarkTracker::~LandmarkTracker() = default;
+LandmarkTracker::LandmarkTracker(LandmarkTracker&&) noexcept = default;
+LandmarkTracker& LandmarkTracker::operator=(LandmarkTracker&&) noexcept = default;
+
+const TrackerOptions& LandmarkTracker::options() const { return impl_->opt; }
+
+void LandmarkTracker::reset()
+{
+    impl_->dlib.reset();
+    impl_->dsmFollowing = false;
+#if HF_HAVE_DSM
+    if (impl_->dsm) impl_->dsm->reset();
+#endif
+}
+
+FrameResult LandmarkTracker::process(const cv::Mat& gray)
+{
+    if (gray.type() != CV_8UC1) throw InvalidArgument("The landmark tracker needs an 8-bit grey frame.");
+    switch (impl_->opt.method) {
+    case TrackMethod::Dlib: return fromDlib(impl_->dlib.process(gray));
+#if HF_HAVE_DSM
+    case TrackMethod::Dsm: return impl_->trackDsm(gray);
+    case TrackMethod::Hybrid: return impl_->trackHybrid(gray);
+#else
+    default: break;
+#endif
+    }
+    needModel(impl_->opt.modelPath);
+}
+
+LandmarkFrame toLandmarkFrame(const FrameResult& result, int index, double time)
+{
+    LandmarkFrame f;
+    f.index = index;
+    f.time = time;
+    if (!result.found) return f;
+    f.confidence = result.confidence;
+    f.method = result.method;
+    f.points = result.points;
+    return f;
+}
+
+void toGray(const cv::Mat& frame, bool rgbOrder, cv::Mat& gray)
+{
+    // `gray` may view a caller's earlier grey frame: never convert into it.
+    if (frame.type() != CV_8UC1 && !gray.empty() && (!gray.u || gray.u->refcount > 1)) gray.release();
+    switch (frame.type()) {
+    case CV_8UC1: gray = frame; return;
+    case CV_8UC3: cv::cvtColor(frame, gray, rgbOrder ? cv::COLOR_RGB2GRAY : cv::COLOR_BGR2GRAY); return;
+    case CV_8UC4: cv::cvtColor(frame, gray, rgbOrder ? cv::COLOR_RGBA2GRAY : cv::COLOR_BGRA2GRAY); return;
+    default: throw InvalidArgument("Frames must be 8-bit with 1, 3 or 4 channels.");
+    }
+}
+
+void drawLandmarks(cv::Mat& image, const Landmarks& points, const cv::Scalar& colour)
+{
+    if (image.depth() != CV_8U || image.channels() == 2 || image.channels() > 4)
+        throw InvalidArgument("Landmarks can only be drawn into 8-bit images with 1, 3 or 4 channels.");
+    if (!points.allFinite()) return;
+    // Outline per region, closed for the eyes and lips; drawn thin so the
+    // points stay visible when checking by eye.
+    struct Stroke {
+        int first, last;
+        bool closed;
+    };
+    static const Stroke strokes[] = {{0, 16, false},  {17, 21, false}, {22, 26, false}, {27, 30, false},
+                                     {31, 35, false}, {36, 41, true},  {42, 47, true},  {48, 59, true},
+                                     {60, 67, true}};
+    const int shift = 4;  // sub-pixel drawing: coordinates × 16
+    auto fixed = [&](int i) {
+        return cv::Point(static_cast<int>(std::lround(points(i, 0) * (1 << shift))),
+                         static_cast<int>(std::lround(points(i, 1) * (1 << shift))));
+    };
+    std::vector<cv::Point> line;
+    for (const Stroke& s : strokes) {
+        line.clear();
+        for (int i = s.first; i <= s.last; ++i) line.push_back(fixed(i));
+        cv::polylines(image, line, s.closed, colour, 1, cv::LINE_AA, shift);
+    }
+    for (int i = 0; i < kNumLandmarks; ++i) cv::circle(image, fixed(i), 2 << shift, colour, cv::FILLED, cv::LINE_AA, shift);
+}
+
+}  // namespace hf::track

@@ -1,0 +1,84 @@
+// The C++ face of the media reader: every stage that reads clips (training,
+// tracking, evaluation, the CLI, tests) goes through clipsrc + appsink, so
+// all of them see the same frames and the same timestamps (PLATFORM.md,
+// GRID .mpg timestamp trap).
+//
+// Errors: a missing or unreadable file throws hf::IoError; a file that is
+// not media, lacks the requested stream, or cannot be decoded throws
+// hf::FormatError. Messages are one sentence starting with the path.
+//
+// Thread safety: the free functions are thread-safe. A VideoReader is used
+// by one thread at a time.
+#pragma once
+
+#include <opencv2/core.hpp>
+
+#include <memory>
+#include <string>
+#include <vector>
+
+namespace hf::gst {
+
+// Initialises GStreamer once per process (no-op if the host already did)
+// and registers `clipsrc` in-process, so no plugin path is needed.
+// Thread-safe; cheap after the first call.
+void ensureInit();
+
+struct ClipInfo {
+    bool hasVideo = false;
+    bool hasAudio = false;
+    int width = 0, height = 0;  // video frame size, 0 without video
+    double fps = 0.0;           // video frame rate, 0 if unknown/variable
+    double duration = 0.0;      // seconds, from the container; 0 if unknown
+    int sampleRate = 0;         // audio rate of the file, 0 without audio
+    int channels = 0;
+};
+
+// Opens the clip up to the first decoded buffers and reports its streams.
+ClipInfo probeClip(const std::string& path);
+
+// Streams BGR frames of a clip in presentation order.
+class VideoReader {
+public:
+    VideoReader();
+    // As open(path).
+    explicit VideoReader(const std::string& path);
+    ~VideoReader();
+    VideoReader(const VideoReader&) = delete;
+    VideoReader& operator=(const VideoReader&) = delete;
+
+    // Starts decoding `path` (closing any previous clip).
+    // Throws hf::IoError / hf::FormatError (no video stream, not media).
+    void open(const std::string& path);
+    void close();
+    bool isOpen() const;
+
+    // Reads the next frame into `bgr` (CV_8UC3, reallocated only when the
+    // size changes) and its PTS in seconds (stream time). Returns
+    // false at the end of the clip. Throws hf::FormatError when decoding
+    // fails mid-stream. Requires isOpen().
+    bool next(cv::Mat& bgr, double& ptsSeconds);
+
+    int width() const;
+    int height() const;
+    double fps() const;
+    // Frames announced by the container (duration × fps, rounded), -1 if
+    // unknown; frames actually read may differ.
+    long frameCount() const;
+    long framesRead() const;
+    // Warnings posted while reading (e.g. a timestamp jump), one sentence each.
+    std::vector<std::string> warnings() const;
+
+private:
+    struct Impl;
+    std::unique_ptr<Impl> impl_;
+};
+
+// The whole audio track as mono float samples in [-1, 1] at `sampleRate`
+// (downmixed by audioconvert, resampled by audioresample). Throws
+// hf::FormatError when the clip has no audio stream. Warnings posted while
+// reading (timestamp jumps) are appended to `warnings` when given.
+std::vector<float> readAudio(const std::string& path, int sampleRate = 16000,
+                             std::vector<std::string>* warnings = nullptr);
+
+}  // namespace hf::gst

@@ -1,0 +1,54 @@
+// Private state of the mfcc element shared by gstmfcc.cpp (GObject glue:
+// properties, pads, events, states) and mfcc_framing.cpp (windows in,
+// timestamped feature buffers out). Not installed.
+#pragma once
+
+#include "feature_stream.hpp"
+#include "gstmfcc.h"
+
+#include <gst/base/gstadapter.h>
+
+#include <mutex>
+#include <string>
+#include <vector>
+
+struct Settings {
+    hf::audio::MfccOptions mfcc;  // defaults from MfccOptions
+    hf::audio::CmnMode cmn = hf::audio::CmnMode::Utterance;
+    int cmnWindow = hf::audio::RunningCmn::kDefaultWindowFrames;
+    std::string model;
+};
+
+struct MfccPrivate {
+    std::mutex lock;    // guards `settings` only
+    Settings settings;  // property values, read at caps and READY→PAUSED
+
+    // Streaming state: used with the sink pad's stream lock held (chain,
+    // serialized events) or in change_state while the pads are inactive.
+    hf::gst::SpeechModelFile model;                  // loaded at READY→PAUSED
+    std::unique_ptr<hf::gst::FeatureStream> stream;  // built at caps
+    GstAdapter* adapter = nullptr;
+    int rate = 0;
+    GstSegment segment;
+    GstClockTime base = GST_CLOCK_TIME_NONE;  // time of sample 0 of the run
+    guint64 samples = 0;                      // samples of the run
+    long windows = 0;                         // windows analysed in the run
+    bool discont = true, warnedNonFinite = false;
+    std::vector<hf::gst::FeatureFrame> ready;
+};
+
+struct _GstMfcc {
+    GstElement parent;
+    GstPad* sinkpad;
+    GstPad* srcpad;
+    MfccPrivate* priv;
+};
+
+// mfcc_framing.cpp; all require the sink pad's stream lock (or inactive pads).
+// Starts a new run: frame numbers and timestamps restart at the next buffer.
+void gst_mfcc_reset_run(MfccPrivate* p);
+// Analyses every complete window in the adapter and pushes the frames; at
+// the end of a run also the zero-padded tail and every held frame.
+GstFlowReturn gst_mfcc_process(GstMfcc* self, bool end_of_run);
+// gst_mfcc_process(self, true) (if configured), then gst_mfcc_reset_run.
+GstFlowReturn gst_mfcc_end_run(GstMfcc* self);

@@ -1,0 +1,386 @@
+/**
+ * SECTION:element-mfcc
+ * @title: mfcc
+ *
+ * Computes speech features of mono F32 audio, one 20 ms frame per output
+ * buffer (`application/x-hierface-features`, see features_caps.h): MFCC
+ * (hf::audio::Mfcc; optional Δ/ΔΔ) followed by cepstral mean normalisation,
+ * or, with `model`, the speech-PCA coefficients of that model
+ * (kind=speech-pca, model-id from the file; the model's own MFCC and CMN
+ * settings then replace the element's).
+ *
+ * 16 kHz is the default analysis rate and what speech models expect; other
+ * rates (8–96 kHz) are analysed at their own rate with the same 20 ms
+ * window (a model restricts the input to its own rate). Input buffers may
+ * have any size: a GstAdapter cuts the windows. Frame k of a run has PTS =
+ * (first buffer PTS, else segment start) + k × hop and lasts one hop; a run
+ * ends at EOS, where the last partial window is zero-padded (⌈samples/hop⌉
+ * frames), and at a DISCONT buffer, where held frames are sent and the
+ * partial window is dropped. FLUSH_STOP drops everything held. Input
+ * NaN/Inf posts one warning per stream and the affected frames carry the
+ * GAP flag. Δ delays output by 2 frames (ΔΔ: 4), reported in the latency.
+ *
+ * cmn=utterance (the default, as for offline training) holds every frame
+ * until EOS: behind a tee, give the other branch an unbounded queue
+ * (max-size-buffers=0 max-size-bytes=0 max-size-time=0) or the pipeline
+ * deadlocks. Use cmn=running for live input.
+ *
+ * Properties are applied when caps are set; `model` is loaded on
+ * READY→PAUSED (a missing or unreadable file is a RESOURCE error).
+ *
+ * ## Example launch lines
+ * |[
+ * gst-launch-1.0 clipsrc location=bbaf2n.mpg name=c c.audio ! audioconvert ! audioresample ! audio/x-raw,rate=16000,channels=1 ! mfcc ! fakesink dump=true c.video ! fakesink
+ * gst-launch-1.0 autoaudiosrc ! audioconvert ! audioresample ! audio/x-raw,format=F32LE,rate=16000,channels=1 ! mfcc cmn=running deltas=true ! fakesink
+ * gst-launch-1.0 filesrc location=speech.wav ! wavparse ! audioconvert ! audioresample ! mfcc model=speaker.hface ! fakesink
+ * ]|
+ */
+#include "gstmfcc-private.h"
+#include "hierface/core/error.hpp"
+#include "hierface/gst/features_caps.h"
+
+#include <gst/audio/audio.h>
+#include <gst/base/gstadapter.h>
+
+#include <mutex>
+#include <string>
+
+GST_DEBUG_CATEGORY(mfcc_debug);
+#define GST_CAT_DEFAULT mfcc_debug
+
+namespace {
+
+using hf::audio::CmnMode;
+const hf::audio::MfccOptions kDefaults;
+
+enum {
+    PROP_0, PROP_N_FILTERS, PROP_N_CEPS, PROP_LOW_FREQ, PROP_HIGH_FREQ, PROP_PRE_EMPHASIS,
+    PROP_DELTAS, PROP_DELTA_DELTAS, PROP_CMN, PROP_CMN_WINDOW, PROP_MODEL
+};
+
+GstStaticPadTemplate sink_template = GST_STATIC_PAD_TEMPLATE("sink", GST_PAD_SINK, GST_PAD_ALWAYS,
+    GST_STATIC_CAPS("audio/x-raw, format = (string) " GST_AUDIO_NE(F32) ", channels = (int) 1, "
+                    "rate = (int) [ 8000, 96000 ], layout = (string) interleaved"));
+GstStaticPadTemplate src_template = GST_STATIC_PAD_TEMPLATE("src", GST_PAD_SRC, GST_PAD_ALWAYS,
+    GST_STATIC_CAPS(HF_FEATURES_CAPS_TEMPLATE));
+
+}  // namespace
+
+G_DEFINE_TYPE(GstMfcc, gst_mfcc, GST_TYPE_ELEMENT);
+GST_ELEMENT_REGISTER_DEFINE(mfcc, "mfcc", GST_RANK_NONE, GST_TYPE_MFCC);
+
+GType gst_mfcc_cmn_get_type(void)
+{
+    static gsize type = 0;
+    static const GEnumValue values[] = {
+        {int(CmnMode::None), "No normalisation", "none"},
+        {int(CmnMode::Utterance), "Subtract the mean of the whole stream (holds all frames until EOS)", "utterance"},
+        {int(CmnMode::Running), "Subtract the mean of the last cmn-window frames (live)", "running"},
+        {0, nullptr, nullptr}};
+    if (g_once_init_enter(&type)) g_once_init_leave(&type, g_enum_register_static("GstMfccCmn", values));
+    return type;
+}
+
+static GstFlowReturn gst_mfcc_chain(GstPad*, GstObject* parent, GstBuffer* buf)
+{
+    auto* self = GST_MFCC(parent);
+    MfccPrivate* p = self->priv;
+    if (!p->stream) {
+        gst_buffer_unref(buf);
+        GST_ELEMENT_ERROR(self, CORE, NEGOTIATION, (nullptr), ("audio arrived before caps"));
+        return GST_FLOW_NOT_NEGOTIATED;
+    }
+    GstFlowReturn ret = GST_FLOW_OK;
+    if (GST_BUFFER_IS_DISCONT(buf) && p->samples > 0) {
+        gst_adapter_clear(p->adapter);  // the partial window is not padded
+        p->samples = guint64(p->windows) * guint64(p->stream->frameShift());
+        ret = gst_mfcc_end_run(self);
+    }
+    if (p->samples == 0)
+        p->base = GST_BUFFER_PTS_IS_VALID(buf) ? GST_BUFFER_PTS(buf) : p->segment.start;
+    p->samples += gst_buffer_get_size(buf) / sizeof(float);
+    gst_adapter_push(p->adapter, buf);
+    const GstFlowReturn r = gst_mfcc_process(self, false);
+    return ret != GST_FLOW_OK ? ret : r;
+}
+
+static gboolean set_caps(GstMfcc* self, GstCaps* caps)
+{
+    MfccPrivate* p = self->priv;
+    GstAudioInfo info;
+    if (!gst_audio_info_from_caps(&info, caps)) return FALSE;
+    const int rate = GST_AUDIO_INFO_RATE(&info);
+    if (p->stream && p->samples > 0) gst_mfcc_end_run(self);  // a rate change ends the run
+    Settings s;
+    {
+        std::lock_guard<std::mutex> g(p->lock);
+        s = p->settings;
+    }
+    const auto& model = p->model.model;
+    if (model && model->mfccOptions().sampleRate != rate) {
+        GST_ELEMENT_ERROR(self, STREAM, FORMAT, ("The speech model \"%s\" expects %d Hz audio, not %d Hz.",
+            s.model.c_str(), model->mfccOptions().sampleRate, rate), (nullptr));
+        return FALSE;
+    }
+    try {
+        s.mfcc.sampleRate = rate;
+        p->stream = model ? std::make_unique<hf::gst::FeatureStream>(model)
+                          : std::make_unique<hf::gst::FeatureStream>(s.mfcc, s.cmn, s.cmnWindow);
+    } catch (const std::exception& e) {
+        GST_ELEMENT_ERROR(self, LIBRARY, SETTINGS, ("Invalid mfcc settings: %s", e.what()), (nullptr));
+        return FALSE;
+    }
+    p->rate = rate;
+    gst_mfcc_reset_run(p);
+    hf::gst::FeaturesFormat fmt;
+    fmt.kind = model ? hf::gst::FeatureKind::SpeechPca : hf::gst::FeatureKind::Mfcc;
+    fmt.dims = p->stream->dims();
+    p->stream->frameRate(fmt.rateNum, fmt.rateDen);
+    fmt.cmn = hf::audio::cmnModeName(p->stream->cmn());
+    if (model) fmt.modelId = p->model.modelId;
+    GstCaps* out = hf::gst::makeFeaturesCaps(fmt);
+    GST_DEBUG_OBJECT(self, "output caps %" GST_PTR_FORMAT, out);
+    const gboolean ok = gst_pad_push_event(self->srcpad, gst_event_new_caps(out));
+    gst_caps_unref(out);
+    return ok;
+}
+
+static gboolean gst_mfcc_sink_event(GstPad* pad, GstObject* parent, GstEvent* event)
+{
+    auto* self = GST_MFCC(parent);
+    MfccPrivate* p = self->priv;
+    switch (GST_EVENT_TYPE(event)) {
+    case GST_EVENT_CAPS: {
+        GstCaps* caps;
+        gst_event_parse_caps(event, &caps);
+        const gboolean ok = set_caps(self, caps);
+        gst_event_unref(event);
+        return ok;
+    }
+    case GST_EVENT_SEGMENT: {
+        gst_event_copy_segment(event, &p->segment);
+        if (p->segment.format != GST_FORMAT_TIME) gst_segment_init(&p->segment, GST_FORMAT_TIME);
+        GstEvent* seg = gst_event_new_segment(&p->segment);
+        gst_event_set_seqnum(seg, gst_event_get_seqnum(event));
+        gst_event_unref(event);
+        return gst_pad_push_event(self->srcpad, seg);
+    }
+    case GST_EVENT_EOS:
+        gst_mfcc_end_run(self);
+        break;
+    case GST_EVENT_FLUSH_STOP:
+        gst_mfcc_reset_run(p);
+        gst_segment_init(&p->segment, GST_FORMAT_TIME);
+        p->warnedNonFinite = false;
+        break;
+    default:
+        break;
+    }
+    return gst_pad_event_default(pad, parent, event);
+}
+
+// Answers a CAPS query with `caps` (consumed) intersected with its filter.
+static gboolean answer_caps(GstQuery* query, GstCaps* caps)
+{
+    GstCaps* filter;
+    gst_query_parse_caps(query, &filter);
+    if (filter) {
+        GstCaps* c = gst_caps_intersect_full(filter, caps, GST_CAPS_INTERSECT_FIRST);
+        gst_caps_unref(caps);
+        caps = c;
+    }
+    gst_query_set_caps_result(query, caps);
+    gst_caps_unref(caps);
+    return TRUE;
+}
+
+static gboolean gst_mfcc_sink_query(GstPad* pad, GstObject* parent, GstQuery* query)
+{
+    auto* self = GST_MFCC(parent);
+    if (GST_QUERY_TYPE(query) == GST_QUERY_CAPS) {
+        GstCaps* caps = gst_pad_get_pad_template_caps(pad);
+        if (const auto& model = self->priv->model.model) {  // a model fixes the analysis rate
+            caps = gst_caps_make_writable(caps);
+            gst_caps_set_simple(caps, "rate", G_TYPE_INT, model->mfccOptions().sampleRate, nullptr);
+        }
+        return answer_caps(query, caps);
+    }
+    if (GST_QUERY_TYPE(query) == GST_QUERY_ALLOCATION) return FALSE;  // our output is not audio
+    return gst_pad_query_default(pad, parent, query);
+}
+
+static gboolean gst_mfcc_src_query(GstPad* pad, GstObject* parent, GstQuery* query)
+{
+    auto* self = GST_MFCC(parent);
+    MfccPrivate* p = self->priv;
+    if (GST_QUERY_TYPE(query) == GST_QUERY_CAPS) {
+        GstCaps* caps = gst_pad_get_current_caps(pad);
+        return answer_caps(query, caps ? caps : gst_pad_get_pad_template_caps(pad));
+    }
+    if (GST_QUERY_TYPE(query) == GST_QUERY_LATENCY) {
+        if (!gst_pad_peer_query(self->sinkpad, query)) return FALSE;
+        gboolean live;
+        GstClockTime min, max;
+        gst_query_parse_latency(query, &live, &min, &max);
+        if (p->stream && p->rate > 0) {
+            const guint64 samples = guint64(p->stream->frameLength()) +
+                                    guint64(p->stream->lookahead()) * guint64(p->stream->frameShift());
+            const GstClockTime ours = gst_util_uint64_scale(samples, GST_SECOND, p->rate);
+            min += ours;
+            if (p->stream->cmn() == CmnMode::Utterance)
+                max = GST_CLOCK_TIME_NONE;
+            else if (GST_CLOCK_TIME_IS_VALID(max))
+                max += ours;
+        }
+        gst_query_set_latency(query, live, min, max);
+        return TRUE;
+    }
+    return gst_pad_query_default(pad, parent, query);
+}
+
+static gboolean load_model(GstMfcc* self)
+{
+    MfccPrivate* p = self->priv;
+    std::string path;
+    {
+        std::lock_guard<std::mutex> g(p->lock);
+        path = p->settings.model;
+    }
+    p->model = {};
+    if (path.empty()) return TRUE;
+    try {
+        p->model = hf::gst::loadSpeechModel(path);
+    } catch (const hf::IoError& e) {
+        GST_ELEMENT_ERROR(self, RESOURCE, NOT_FOUND, ("Could not open the speech model \"%s\".", path.c_str()),
+            ("%s", e.what()));
+        return FALSE;
+    } catch (const std::exception& e) {
+        GST_ELEMENT_ERROR(self, RESOURCE, OPEN_READ, ("Could not read the speech model \"%s\".", path.c_str()),
+            ("%s", e.what()));
+        return FALSE;
+    }
+    GST_INFO_OBJECT(self, "speech model %s: %d modes", path.c_str(), p->model.model->modes());
+    return TRUE;
+}
+
+static GstStateChangeReturn gst_mfcc_change_state(GstElement* element, GstStateChange transition)
+{
+    auto* self = GST_MFCC(element);
+    MfccPrivate* p = self->priv;
+    if (transition == GST_STATE_CHANGE_READY_TO_PAUSED) {
+        if (!load_model(self)) return GST_STATE_CHANGE_FAILURE;
+        gst_segment_init(&p->segment, GST_FORMAT_TIME);
+        p->warnedNonFinite = false;
+    }
+    const GstStateChangeReturn ret = GST_ELEMENT_CLASS(gst_mfcc_parent_class)->change_state(element, transition);
+    if (transition == GST_STATE_CHANGE_PAUSED_TO_READY) {
+        gst_mfcc_reset_run(p);
+        p->stream.reset();
+        p->model = {};
+    }
+    return ret;
+}
+
+static void gst_mfcc_set_property(GObject* object, guint id, const GValue* v, GParamSpec* pspec)
+{
+    MfccPrivate* p = GST_MFCC(object)->priv;
+    std::lock_guard<std::mutex> g(p->lock);
+    Settings& s = p->settings;
+    switch (id) {
+    case PROP_N_FILTERS: s.mfcc.numFilters = g_value_get_int(v); break;
+    case PROP_N_CEPS: s.mfcc.numCeps = g_value_get_int(v); break;
+    case PROP_LOW_FREQ: s.mfcc.lowFreq = g_value_get_double(v); break;
+    case PROP_HIGH_FREQ: s.mfcc.highFreq = g_value_get_double(v); break;
+    case PROP_PRE_EMPHASIS: s.mfcc.preEmphasis = g_value_get_double(v); break;
+    case PROP_DELTAS: s.mfcc.deltas = g_value_get_boolean(v); break;
+    case PROP_DELTA_DELTAS: s.mfcc.deltaDeltas = g_value_get_boolean(v); break;
+    case PROP_CMN: s.cmn = CmnMode(g_value_get_enum(v)); break;
+    case PROP_CMN_WINDOW: s.cmnWindow = g_value_get_int(v); break;
+    case PROP_MODEL: s.model = g_value_get_string(v) ? g_value_get_string(v) : ""; break;
+    default: G_OBJECT_WARN_INVALID_PROPERTY_ID(object, id, pspec);
+    }
+}
+
+static void gst_mfcc_get_property(GObject* object, guint id, GValue* v, GParamSpec* pspec)
+{
+    MfccPrivate* p = GST_MFCC(object)->priv;
+    std::lock_guard<std::mutex> g(p->lock);
+    const Settings& s = p->settings;
+    switch (id) {
+    case PROP_N_FILTERS: g_value_set_int(v, s.mfcc.numFilters); break;
+    case PROP_N_CEPS: g_value_set_int(v, s.mfcc.numCeps); break;
+    case PROP_LOW_FREQ: g_value_set_double(v, s.mfcc.lowFreq); break;
+    case PROP_HIGH_FREQ: g_value_set_double(v, s.mfcc.highFreq); break;
+    case PROP_PRE_EMPHASIS: g_value_set_double(v, s.mfcc.preEmphasis); break;
+    case PROP_DELTAS: g_value_set_boolean(v, s.mfcc.deltas); break;
+    case PROP_DELTA_DELTAS: g_value_set_boolean(v, s.mfcc.deltaDeltas); break;
+    case PROP_CMN: g_value_set_enum(v, int(s.cmn)); break;
+    case PROP_CMN_WINDOW: g_value_set_int(v, s.cmnWindow); break;
+    case PROP_MODEL: g_value_set_string(v, s.model.empty() ? nullptr : s.model.c_str()); break;
+    default: G_OBJECT_WARN_INVALID_PROPERTY_ID(object, id, pspec);
+    }
+}
+
+static void gst_mfcc_finalize(GObject* object)
+{
+    auto* self = GST_MFCC(object);
+    g_object_unref(self->priv->adapter);
+    delete self->priv;
+    G_OBJECT_CLASS(gst_mfcc_parent_class)->finalize(object);
+}
+
+static void gst_mfcc_init(GstMfcc* self)
+{
+    self->priv = new MfccPrivate();
+    self->priv->adapter = gst_adapter_new();
+    gst_segment_init(&self->priv->segment, GST_FORMAT_TIME);
+    self->sinkpad = gst_pad_new_from_static_template(&sink_template, "sink");
+    gst_pad_set_chain_function(self->sinkpad, GST_DEBUG_FUNCPTR(gst_mfcc_chain));
+    gst_pad_set_event_function(self->sinkpad, GST_DEBUG_FUNCPTR(gst_mfcc_sink_event));
+    gst_pad_set_query_function(self->sinkpad, GST_DEBUG_FUNCPTR(gst_mfcc_sink_query));
+    gst_element_add_pad(GST_ELEMENT(self), self->sinkpad);
+    self->srcpad = gst_pad_new_from_static_template(&src_template, "src");
+    gst_pad_set_query_function(self->srcpad, GST_DEBUG_FUNCPTR(gst_mfcc_src_query));
+    gst_pad_use_fixed_caps(self->srcpad);
+    gst_element_add_pad(GST_ELEMENT(self), self->srcpad);
+}
+
+static void gst_mfcc_class_init(GstMfccClass* klass)
+{
+    GST_DEBUG_CATEGORY_INIT(mfcc_debug, "mfcc", 0, "hierface speech features");
+    auto* gc = G_OBJECT_CLASS(klass);
+    gc->set_property = gst_mfcc_set_property;
+    gc->get_property = gst_mfcc_get_property;
+    gc->finalize = gst_mfcc_finalize;
+    const auto flags = GParamFlags(G_PARAM_READWRITE | G_PARAM_STATIC_STRINGS | GST_PARAM_MUTABLE_READY);
+    const auto add = [gc](guint id, GParamSpec* spec) { g_object_class_install_property(gc, id, spec); };
+    add(PROP_N_FILTERS, g_param_spec_int("n-filters", "Mel filters", "Number of triangular mel filters", 1, 256,
+        kDefaults.numFilters, flags));
+    add(PROP_N_CEPS, g_param_spec_int("n-ceps", "Cepstra", "Cepstra kept per frame, c0 included (<= n-filters)",
+        1, 256, kDefaults.numCeps, flags));
+    add(PROP_LOW_FREQ, g_param_spec_double("low-freq", "Low frequency", "Lowest mel filter edge in Hz",
+        0.0, 48000.0, kDefaults.lowFreq, flags));
+    add(PROP_HIGH_FREQ, g_param_spec_double("high-freq", "High frequency",
+        "Highest mel filter edge in Hz (0 = Nyquist)", 0.0, 48000.0, kDefaults.highFreq, flags));
+    add(PROP_PRE_EMPHASIS, g_param_spec_double("pre-emphasis", "Pre-emphasis",
+        "Pre-emphasis coefficient k of y[n] = x[n] - k x[n-1] (0 = off)", 0.0, 1.0, kDefaults.preEmphasis, flags));
+    add(PROP_DELTAS, g_param_spec_boolean("deltas", "Deltas",
+        "Append deltas (regression over +-2 frames; delays output by 2 frames)", kDefaults.deltas, flags));
+    add(PROP_DELTA_DELTAS, g_param_spec_boolean("delta-deltas", "Delta-deltas",
+        "Also append delta-deltas (needs deltas; delays output by 4 frames)", kDefaults.deltaDeltas, flags));
+    add(PROP_CMN, g_param_spec_enum("cmn", "CMN", "Cepstral mean normalisation (utterance holds all frames until EOS)",
+        GST_TYPE_MFCC_CMN, int(CmnMode::Utterance), flags));
+    add(PROP_CMN_WINDOW, g_param_spec_int("cmn-window", "CMN window", "Frames averaged by cmn=running", 1, G_MAXINT,
+        hf::audio::RunningCmn::kDefaultWindowFrames, flags));
+    add(PROP_MODEL, g_param_spec_string("model", "Speech model",
+        "Path of a .hface model: output its speech-PCA coefficients (kind=speech-pca) computed with the model's "
+        "MFCC and CMN settings, which replace the properties above", nullptr, flags));
+
+    auto* ec = GST_ELEMENT_CLASS(klass);
+    ec->change_state = GST_DEBUG_FUNCPTR(gst_mfcc_change_state);
+    gst_element_class_add_static_pad_template(ec, &sink_template);
+    gst_element_class_add_static_pad_template(ec, &src_template);
+    gst_element_class_set_static_metadata(ec, "hierface speech features", "Filter/Analyzer/Audio",
+        "Computes 50 Hz MFCC or speech-PCA features of mono audio", "hierface project");
+    gst_type_mark_as_plugin_api(GST_TYPE_MFCC_CMN, GstPluginAPIFlags(0));
+}

@@ -1,0 +1,60 @@
+#!/usr/bin/env bash
+# The main job on the built-in default data: installs, builds, then runs the
+# stages that exist today on GRID s1 (if ../shared/data/grid/s1 is there) or
+# on a freshly generated synthetic speaker. Results go to $OUT (build/demo).
+set -euo pipefail
+cd "$(dirname "$0")/.."
+root=$PWD
+
+bash scripts/install-deps.sh
+BUILD=${BUILD:-build}
+[ -f "$BUILD/build.ninja" ] || meson setup "$BUILD" .
+meson compile -C "$BUILD"
+hf="$root/$BUILD/tools/hierface"
+export GST_PLUGIN_PATH="$root/$BUILD/plugins${GST_PLUGIN_PATH:+:$GST_PLUGIN_PATH}"
+
+OUT=${OUT:-$BUILD/demo}
+mkdir -p "$OUT"
+grid=${HIERFACE_DATA:-$root/../shared/data}/grid/s1
+if [ -d "$grid/video" ]; then
+  corpus=$grid
+  echo "== corpus: GRID s1 ($grid)"
+else
+  corpus=$OUT/synthetic
+  echo "== corpus: synthetic speaker (GRID not found at $grid)"
+  [ -f "$corpus/splits/test.txt" ] || "$hf" synthetic "$corpus" --clips 10 --seed 1
+fi
+
+# Demo size: a few clips keep the first run short; DEMO_CLIPS=all for every clip.
+n=${DEMO_CLIPS:-20}
+train_list=$OUT/train.txt test_list=$OUT/test.txt
+if [ "$n" = all ]; then
+  cp "$corpus/splits/train.txt" "$train_list"; cp "$corpus/splits/test.txt" "$test_list"
+else
+  head -n "$n" "$corpus/splits/train.txt" > "$train_list"
+  head -n 3 "$corpus/splits/test.txt" > "$test_list"
+fi
+
+echo "== speech model from $(wc -l < "$train_list") training clips"
+"$hf" speech "$corpus" --clips "$train_list" -o "$OUT/speaker.hface"
+
+echo "== features of the test clips: hierface features vs gst-launch mfcc"
+mkdir -p "$OUT/features"
+while read -r id; do
+  clip=$(ls "$corpus"/video/"$id".* | head -n 1)
+  "$hf" features "$clip" -o "$OUT/features/$id.csv"
+  "$hf" features "$clip" --model "$OUT/speaker.hface" -o "$OUT/features/$id.pca.csv"
+  cli_frames=$(( $(wc -l < "$OUT/features/$id.csv") - 1 ))
+  bash pipelines/features.sh "$clip" "$OUT/features/$id.f32" cmn=utterance
+  gst_frames=$(( $(stat -c %s "$OUT/features/$id.f32") / (4 * 13) ))
+  status=ok; [ "$cli_frames" = "$gst_frames" ] || status=MISMATCH
+  echo "$id: hierface features $cli_frames frames, gst-launch mfcc $gst_frames frames: $status"
+  [ "$status" = ok ]
+done < "$test_list"
+
+echo "== landmarks of the test clips (dlib bootstrap, then the thesis DSM tracker)"
+mapfile -t test_clips < <(while read -r id; do ls "$corpus"/video/"$id".* | head -n 1; done < "$test_list")
+"$hf" track "${test_clips[@]}" --method dlib --out "$OUT/landmarks"
+"$hf" track "${test_clips[@]}" --method dsm --bootstrap 50 --model "$OUT/speaker.hface" \
+  --out "$OUT/landmarks-dsm" --overlay
+echo "== done: results in $OUT (overlay videos in $OUT/landmarks-dsm/overlay)"

@@ -1,0 +1,125 @@
+// Twins of the launch lines in pipelines/*.sh, run to EOS under a timeout
+// (as gst-plugins-good's pipelines/simple-launch-lines.c), on a synthetic
+// clip made on the fly and, when present, on GRID.
+#include "hierface/gst/media_reader.hpp"
+#include "test_support.hpp"
+
+#include <gst/gst.h>
+#include <gtest/gtest.h>
+
+#include <cmath>
+#include <cstdlib>
+#include <filesystem>
+
+namespace {
+
+class GstEnv : public ::testing::Environment {
+public:
+    void SetUp() override { hf::gst::ensureInit(); }
+};
+const auto* const kEnv = ::testing::AddGlobalTestEnvironment(new GstEnv);
+
+// Runs `line` to EOS (30 s timeout) and returns the buffers that reached
+// the element named "out", or -1 on error/timeout.
+long runCounting(const std::string& line)
+{
+    GError* err = nullptr;
+    GstElement* pipe = gst_parse_launch(line.c_str(), &err);
+    if (!pipe) {
+        ADD_FAILURE() << (err ? err->message : "parse error") << ": " << line;
+        g_clear_error(&err);
+        return -1;
+    }
+    long count = 0;
+    GstElement* out = gst_bin_get_by_name(GST_BIN(pipe), "out");
+    GstPad* pad = gst_element_get_static_pad(out, "sink");
+    gst_pad_add_probe(pad, GST_PAD_PROBE_TYPE_BUFFER,
+        [](GstPad*, GstPadProbeInfo*, gpointer n) {
+            ++*static_cast<long*>(n);
+            return GST_PAD_PROBE_OK;
+        },
+        &count, nullptr);
+    gst_object_unref(pad);
+    gst_object_unref(out);
+    gst_element_set_state(pipe, GST_STATE_PLAYING);
+    GstBus* bus = gst_element_get_bus(pipe);
+    GstMessage* m = gst_bus_timed_pop_filtered(bus, 30 * GST_SECOND, GstMessageType(GST_MESSAGE_EOS | GST_MESSAGE_ERROR));
+    long result = count;
+    if (!m) {
+        ADD_FAILURE() << "no EOS within 30 s: " << line;
+        result = -1;
+    } else if (GST_MESSAGE_TYPE(m) == GST_MESSAGE_ERROR) {
+        GError* e = nullptr;
+        gst_message_parse_error(m, &e, nullptr);
+        ADD_FAILURE() << e->message << ": " << line;
+        g_error_free(e);
+        result = -1;
+    }
+    if (m) gst_message_unref(m);
+    gst_object_unref(bus);
+    gst_element_set_state(pipe, GST_STATE_NULL);
+    gst_object_unref(pipe);
+    return result;
+}
+
+// The launch line of pipelines/features.sh with its sink named "out".
+std::string featuresLine(const std::string& clip, const std::string& mfccProps = "")
+{
+    return "clipsrc location=" + clip +
+           " ! audioconvert ! audioresample ! audio/x-raw,rate=16000,channels=1,format=F32LE ! mfcc " + mfccProps +
+           " ! fakesink name=out";
+}
+
+std::string syntheticClip()
+{
+    static const std::string path = [] {
+        const std::string p = hf::test::scratchDir("launch-lines") + "/synthetic.mpg";
+        const std::string make =
+            "videotestsrc num-buffers=50 ! video/x-raw,format=I420,width=160,height=120,framerate=25/1 ! "
+            "mpeg2enc ! queue ! mplex name=m ! filesink name=out location=" + p +
+            " audiotestsrc num-buffers=20 samplesperbuffer=4410 ! audio/x-raw,rate=44100,channels=1 ! avenc_mp2 ! "
+            "mpegaudioparse ! queue ! m.";
+        EXPECT_GT(runCounting(make), 0);
+        return p;
+    }();
+    return path;
+}
+
+long expectedFrames(const std::string& clip)
+{
+    return long(std::ceil(double(hf::gst::readAudio(clip, 16000).size()) / 320.0));
+}
+
+TEST(FeaturesLine, SyntheticClipEveryRun)
+{
+    const std::string clip = syntheticClip();
+    const long want = expectedFrames(clip);
+    EXPECT_EQ(want, 101);  // 77 MP2 frames of 1152 samples at 44.1 kHz → 32183 samples at 16 kHz
+    // Leaves clipsrc's video pad unlinked: must never stall (it did one run
+    // in three with plain decodebin).
+    for (int run = 0; run < 5; ++run) EXPECT_EQ(runCounting(featuresLine(clip, "cmn=none")), want) << "run " << run;
+    EXPECT_EQ(runCounting(featuresLine(clip)), want);  // cmn=utterance holds until EOS
+    EXPECT_EQ(runCounting(featuresLine(clip, "cmn=running deltas=true")), want);
+}
+
+TEST(FeaturesLine, Grid)
+{
+    HF_REQUIRE_GRID();
+    const std::string clip = hf::test::gridDir() + "/video/bbaf2n.mpg";
+    if (!std::filesystem::exists(clip)) GTEST_SKIP() << clip << " not in this GRID copy";
+    EXPECT_EQ(runCounting(featuresLine(clip, "cmn=none")), 149);  // ⌈47647 / 320⌉
+}
+
+TEST(FeaturesScript, WritesOneFrameOf13FloatsPer20ms)
+{
+    if (std::system("command -v gst-launch-1.0 >/dev/null 2>&1") != 0) GTEST_SKIP() << "gst-launch-1.0 missing";
+    const char* root = std::getenv("HIERFACE_SOURCE_ROOT");
+    ASSERT_NE(root, nullptr);
+    const std::string clip = syntheticClip();
+    const std::string out = hf::test::scratchDir("features-script") + "/features.f32";
+    const std::string cmd = std::string(root) + "/pipelines/features.sh " + clip + " " + out + " cmn=none";
+    ASSERT_EQ(std::system(cmd.c_str()), 0) << cmd;
+    EXPECT_EQ(std::filesystem::file_size(out), size_t(expectedFrames(clip)) * 13 * sizeof(float));
+}
+
+}  // namespace

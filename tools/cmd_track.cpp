@@ -1,0 +1,349 @@
+// `hierface track CLIP|DIR...`: landmark files for clips (lib/track's
+// LandmarkTracker over hf::gst::VideoReader frames), cached and skipped when
+// up to date, with a progress bar, a summary and an optional overlay video.
+#include "cli.hpp"
+#include "commands.hpp"
+
+#include "hierface/core/corpus.hpp"
+#include "hierface/core/error.hpp"
+#include "hierface/core/landmark_file.hpp"
+#include "hierface/core/paths.hpp"
+#include "hierface/core/progress.hpp"
+#include "hierface/gst/media_reader.hpp"
+#include "hierface/gst/media_writer.hpp"
+#include "hierface/io/model_file.hpp"
+#include "hierface/track/dsm_tracker.hpp"
+#include "hierface/track/landmark_tracker.hpp"
+
+#include <opencv2/imgproc.hpp>
+
+#include <algorithm>
+#include <cmath>
+#include <cstdio>
+#include <filesystem>
+#include <functional>
+#include <optional>
+#include <vector>
+
+namespace fsys = std::filesystem;
+
+namespace hf::cli {
+
+namespace {
+
+constexpr int kWorstFramesShown = 5;
+
+// Where a clip's landmark file lives: --out when given, else beside the
+// clip when that folder is writable, else the user cache (one subfolder per
+// source folder, so equal ids of different speakers do not collide).
+std::string landmarkPathFor(const ClipEntry& clip, const std::string& outDir)
+{
+    const fsys::path video(clip.videoPath);
+    std::string dir = outDir;
+    if (dir.empty()) {
+        const std::string parent = video.parent_path().empty() ? "." : video.parent_path().string();
+        if (isWritableDir(parent)) {
+            dir = parent;
+        } else {
+            std::error_code ec;
+            const std::string key = fsys::weakly_canonical(fsys::absolute(parent), ec).string();
+            char hex[17];
+            std::snprintf(hex, sizeof hex, "%016zx", std::hash<std::string>{}(key));
+            dir = userCacheDir() + "/landmarks/" + hex;
+        }
+    }
+    fsys::create_directories(dir);
+    return (fsys::path(dir) / (clip.id + ".landmarks")).string();
+}
+
+// Up to date: newer than the clip, readable, about this clip, and every
+// frame with a face was found by `method` or corrected by hand.
+std::optional<LandmarkTrack> cachedTrack(const std::string& lmPath, const ClipEntry& clip, const std::string& method)
+{
+    std::error_code ec;
+    if (!fsys::exists(lmPath, ec)) return std::nullopt;
+    if (fsys::last_write_time(lmPath, ec) < fsys::last_write_time(clip.videoPath, ec)) return std::nullopt;
+    try {
+        LandmarkTrack t = readLandmarkFile(lmPath);
+        if (t.clip != fsys::path(clip.videoPath).filename().string()) return std::nullopt;
+        for (const auto& f : t.frames)
+            if (f.hasFace() && f.method != method && f.method != "manual") return std::nullopt;
+        return t;
+    } catch (const Error&) {
+        return std::nullopt;  // unreadable: track again
+    }
+}
+
+struct WorstFrame {
+    std::string clip;
+    int frame;
+    double confidence;
+};
+
+struct Summary {
+    long frames = 0, faces = 0;
+    int clips = 0, cached = 0, failed = 0;
+    double confidenceSum = 0;
+    std::vector<WorstFrame> worst;  // every frame, trimmed at the end
+
+    void add(const std::string& id, const LandmarkTrack& t)
+    {
+        ++clips;
+        for (const auto& f : t.frames) {
+            ++frames;
+            if (f.hasFace()) {
+                ++faces;
+                confidenceSum += f.confidence;
+            }
+            worst.push_back({id, f.index, f.hasFace() ? f.confidence : 0.0});
+        }
+    }
+};
+
+// Reads the clip once: tracks it (or takes `cached`) and writes the overlay.
+LandmarkTrack processClip(const ClipEntry& clip, track::LandmarkTracker& tracker, const LandmarkTrack* cached,
+                          const std::string& overlayPath, const std::function<void()>& frameDone)
+{
+    gst::VideoReader reader(clip.videoPath);
+    LandmarkTrack t;
+    t.clip = fsys::path(clip.videoPath).filename().string();
+    t.width = reader.width();
+    t.height = reader.height();
+    const double fps = reader.fps() > 0 ? reader.fps() : 25.0;
+    const bool integral = std::abs(fps - std::round(fps)) < 1e-3;
+    t.fpsDen = integral ? 1 : 1000;
+    t.fpsNum = static_cast<int>(std::lround(fps * t.fpsDen));
+    std::optional<gst::MediaWriter> overlay;
+    if (!overlayPath.empty()) {
+        gst::MediaWriterOptions o;
+        o.width = t.width;
+        o.height = t.height;
+        o.fpsNum = t.fpsNum;
+        o.fpsDen = t.fpsDen;
+        o.channels = 0;
+        o.container = gst::Container::Mp4;
+        overlay.emplace(overlayPath, o);
+    }
+    tracker.reset();
+    cv::Mat bgr, gray;
+    double pts = 0;
+    int k = 0;
+    for (;; ++k) {
+        try {
+            if (!reader.next(bgr, pts)) break;
+            // A frame without a timestamp (seen on the first frame of MPEG-1
+            // clips) comes back as GST_CLOCK_TIME_NONE; place it on the grid.
+            if (!(pts >= 0 && pts < 1e7)) pts = k * static_cast<double>(t.fpsDen) / t.fpsNum;
+            LandmarkFrame f;
+            if (cached) {
+                if (k < static_cast<int>(cached->frames.size())) f = cached->frames[k];
+                f.index = k;
+            } else {
+                track::toGray(bgr, false, gray);
+                f = track::toLandmarkFrame(tracker.process(gray), k, pts);
+            }
+            if (overlay) {
+                if (f.hasFace())
+                    track::drawLandmarks(bgr, f.points, f.confidence >= 0.5 ? cv::Scalar(0, 255, 0) : cv::Scalar(0, 0, 255));
+                overlay->writeVideo(bgr, pts);
+            }
+            t.frames.push_back(f);
+        } catch (const std::exception& e) {
+            throw DataError(clip.videoPath + " frame " + std::to_string(k) + ": " + e.what());
+        }
+        frameDone();
+    }
+    if (overlay) overlay->finish();
+    return cached ? *cached : t;
+}
+
+// --bootstrap N: dlib labels N frames spread evenly over the clips, the
+// thesis tracker is trained on them and saved into the model's /tracker.
+track::DsmModel bootstrapModel(const std::vector<ClipEntry>& clips, int n, const track::TrackerOptions& opt,
+                               const std::string& modelPath)
+{
+    std::vector<long> counts;
+    long total = 0;
+    for (const auto& c : clips) {
+        gst::VideoReader r(c.videoPath);
+        const long fc = r.frameCount() > 0 ? r.frameCount() : 75;
+        counts.push_back(fc);
+        total += fc;
+    }
+    std::vector<long> picks;
+    for (int i = 0; i < n; ++i) picks.push_back(static_cast<long>((i + 0.5) * total / n));
+    track::DlibOptions every = opt.dlib;
+    every.detectInterval = 1;
+    track::DlibLandmarker dlib(every);
+    std::vector<cv::Mat> grays;
+    std::vector<Landmarks> shapes;
+    ProgressBar bar("bootstrap", n, "frames");
+    long base = 0;
+    std::size_t next = 0;
+    for (std::size_t c = 0; c < clips.size() && next < picks.size(); ++c) {
+        if (picks[next] >= base + counts[c]) {
+            base += counts[c];
+            continue;
+        }
+        gst::VideoReader r(clips[c].videoPath);
+        cv::Mat bgr, gray;
+        double pts;
+        for (long k = 0; next < picks.size() && picks[next] < base + counts[c] && r.next(bgr, pts); ++k) {
+            if (base + k != picks[next]) continue;
+            ++next;
+            track::toGray(bgr, false, gray);
+            dlib.reset();
+            const track::DlibResult d = dlib.process(gray);
+            if (d.found) {
+                grays.push_back(gray.clone());
+                shapes.push_back(d.points);
+            }
+            bar.update(static_cast<long>(next), clips[c].id);
+        }
+        base += counts[c];
+    }
+    bar.finish(std::to_string(grays.size()) + " labelled by dlib");
+    track::DsmModel model = track::DsmModel::train(grays, shapes, track::DsmOptions{});
+    io::ModelWriter w = fsys::exists(modelPath) ? io::ModelWriter::update(modelPath) : io::ModelWriter::create(modelPath);
+    model.save(w);
+    w.commit();
+    std::fprintf(stderr, "bootstrap: DSM tracker trained on %zu frames written to %s:/tracker\n", grays.size(),
+                 modelPath.c_str());
+    return model;
+}
+
+}  // namespace
+
+int runTrack(int argc, char** argv)
+{
+    ArgParser p("track",
+                "CLIP|DIR... [--method dlib|dsm|hybrid] [--out DIR] [--model M] [--overlay] "
+                "[--detect-interval N] [--bootstrap N]",
+                "Finds the 68 iBUG landmarks in every frame of the clips and writes one landmark file per clip\n"
+                "(docs/file-formats.md): into --out DIR when given, else beside the clip when its folder is\n"
+                "writable, else in the user cache folder. Up-to-date files (newer than the clip, same method or\n"
+                "corrected by hand) are kept. Prints a summary with the least confident frames.");
+    p.option("method", "METHOD", "dlib (bootstrap), dsm (thesis tracker) or hybrid", "dlib");
+    p.option("out", "DIR", "folder for the landmark files (and overlays)");
+    p.option("model", "M", "speaker model with a /tracker group (dsm, hybrid; written by --bootstrap)");
+    p.option("predictor", "FILE", "dlib 68-point shape predictor", track::kDefaultPredictorPath);
+    p.option("detect-interval", "N", "run the face detector every N frames", std::to_string(track::DlibOptions{}.detectInterval));
+    p.option("bootstrap", "N", "dsm/hybrid: label N frames with dlib, train the tracker into --model, then track");
+    p.option("ids", "LIST", "id list selecting the clips of corpus folders");
+    p.flag("overlay", "also write overlay/<id>.mp4 beside the landmark files, with the landmarks drawn");
+    p.flag("force", "track again even when the landmark file is up to date");
+    p.positionals(1, -1);
+    if (!p.parse(argc, argv)) return 0;
+
+    track::TrackerOptions opt;
+    opt.method = track::parseTrackMethod(p.get("method"));
+    opt.dlib.predictorPath = p.get("predictor");
+    opt.dlib.detectInterval = p.getInt("detect-interval");
+    opt.modelPath = p.get("model");
+    const std::string method = track::methodName(opt.method);
+    if (opt.method != track::TrackMethod::Dlib && opt.modelPath.empty())
+        throw UsageError("--method " + method + " needs --model (a model with a /tracker group, or --bootstrap N)");
+    if (p.has("bootstrap") && opt.method == track::TrackMethod::Dlib)
+        throw UsageError("--bootstrap trains the dsm tracker; use it with --method dsm or hybrid");
+
+    const std::vector<ClipEntry> clips = resolveClips(p.args(), p.get("ids"));
+    std::optional<track::LandmarkTracker> tracker;
+    if (p.has("bootstrap")) {
+        const int n = p.getInt("bootstrap");
+        if (n < 1) throw UsageError("--bootstrap needs a positive frame count");
+        tracker.emplace(opt, bootstrapModel(clips, n, opt, opt.modelPath));
+    } else {
+        tracker.emplace(opt);
+    }
+
+    // Decide per clip first, so the bar's total counts only frames to read.
+    struct Job {
+        const ClipEntry* clip;
+        std::string lmPath;
+        std::optional<LandmarkTrack> cached;
+        long frames;
+    };
+    std::vector<Job> jobs;
+    long total = 0, known = 0;
+    const bool force = p.has("force"), overlay = p.has("overlay");
+    for (const auto& c : clips) {
+        Job j{&c, landmarkPathFor(c, p.get("out")), std::nullopt, 0};
+        if (!force && !p.has("bootstrap")) j.cached = cachedTrack(j.lmPath, c, method);
+        if (!j.cached || overlay) {
+            // MPEG-PS durations are often unknown before decoding: those
+            // clips count as the mean of the known ones, corrected as each
+            // clip finishes.
+            const gst::ClipInfo info = gst::probeClip(c.videoPath);
+            j.frames = std::lround(info.duration * (info.fps > 0 ? info.fps : 25.0));
+            if (j.frames > 0) {
+                total += j.frames;
+                ++known;
+            } else {
+                j.frames = -1;
+            }
+        }
+        jobs.push_back(std::move(j));
+    }
+    const long typical = known ? total / known : 0;
+    for (auto& j : jobs) {
+        if (j.frames >= 0) continue;
+        j.frames = typical;
+        total += typical;
+    }
+
+    Summary sum;
+    ProgressBar bar("track", total, "frames");
+    const Progress progress = bar.callback();
+    long done = 0;
+    for (auto& j : jobs) {
+        // Overlays go to a subfolder so corpus scans do not take them for clips.
+        std::string overlayPath;
+        if (overlay) {
+            const fsys::path dir = fsys::path(j.lmPath).parent_path() / "overlay";
+            fsys::create_directories(dir);
+            overlayPath = (dir / (j.clip->id + ".mp4")).string();
+        }
+        try {
+            if (j.cached && !overlay) {
+                ++sum.cached;
+                sum.add(j.clip->id, *j.cached);
+                continue;
+            }
+            long read = 0;
+            const LandmarkTrack t = processClip(*j.clip, *tracker, j.cached ? &*j.cached : nullptr, overlayPath,
+                                                [&] {
+                                                    ++read;
+                                                    progress(++done, total, j.clip->id);
+                                                });
+            total += read - j.frames;
+            if (j.cached) {
+                ++sum.cached;
+            } else {
+                writeLandmarkFile(j.lmPath, t);
+            }
+            sum.add(j.clip->id, t);
+        } catch (const Error& e) {
+            // One bad clip (truncated, undecodable) must not lose the others.
+            ++sum.failed;
+            std::fprintf(stderr, "\nhierface track: %s\n", e.what());
+        }
+    }
+    bar.finish(std::to_string(sum.clips) + " clips");
+
+    std::sort(sum.worst.begin(), sum.worst.end(),
+              [](const WorstFrame& a, const WorstFrame& b) { return a.confidence < b.confidence; });
+    std::printf("method %s: %d clips (%d up to date, %d failed), %ld frames, %ld faces found (%.1f %%)\n",
+                method.c_str(), sum.clips, sum.cached, sum.failed, sum.frames, sum.faces,
+                sum.frames ? 100.0 * sum.faces / sum.frames : 0.0);
+    if (sum.faces) {
+        std::printf("confidence: mean %.3f, worst %.3f\n", sum.confidenceSum / sum.faces, sum.worst.front().confidence);
+        std::printf("worst frames:");
+        for (int i = 0; i < kWorstFramesShown && i < static_cast<int>(sum.worst.size()); ++i)
+            std::printf(" %s:%d (%.3f)", sum.worst[i].clip.c_str(), sum.worst[i].frame, sum.worst[i].confidence);
+        std::printf("\n");
+    }
+    if (!jobs.empty()) std::printf("landmark files: %s\n", fsys::path(jobs.front().lmPath).parent_path().c_str());
+    return sum.failed ? 1 : 0;
+}
+
+}  // namespace hf::cli
