@@ -3,6 +3,7 @@ hf_lib_sources += files(
   'src/audio_file.cpp',
   'src/cmn.cpp',
   'src/deltas.cpp',
+  'src/feature_stream.cpp',
   'src/mel_filterbank.cpp',
   'src/mfcc.cpp',
   'src/mfcc_options.cpp',

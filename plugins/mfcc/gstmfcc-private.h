@@ -3,7 +3,7 @@
 // timestamped feature buffers out). Not installed.
 #pragma once
 
-#include "feature_stream.hpp"
+#include "hierface/audio/feature_stream.hpp"
 #include "gstmfcc.h"
 
 #include <gst/base/gstadapter.h>
@@ -25,8 +25,8 @@ struct MfccPrivate {
 
     // Streaming state: used with the sink pad's stream lock held (chain,
     // serialized events) or in change_state while the pads are inactive.
-    hf::gst::SpeechModelFile model;                  // loaded at READY→PAUSED
-    std::unique_ptr<hf::gst::FeatureStream> stream;  // built at caps
+    hf::audio::SpeechModelFile model;                  // loaded at READY→PAUSED
+    std::unique_ptr<hf::audio::FeatureStream> stream;  // built at caps
     GstAdapter* adapter = nullptr;
     int rate = 0;
     GstSegment segment;
@@ -34,7 +34,7 @@ struct MfccPrivate {
     guint64 samples = 0;                      // samples of the run
     long windows = 0;                         // windows analysed in the run
     bool discont = true, warnedNonFinite = false;
-    std::vector<hf::gst::FeatureFrame> ready;
+    std::vector<hf::audio::FeatureFrame> ready;
 };
 
 struct _GstMfcc {

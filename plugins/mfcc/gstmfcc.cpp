@@ -124,8 +124,8 @@ static gboolean set_caps(GstMfcc* self, GstCaps* caps)
     }
     try {
         s.mfcc.sampleRate = rate;
-        p->stream = model ? std::make_unique<hf::gst::FeatureStream>(model)
-                          : std::make_unique<hf::gst::FeatureStream>(s.mfcc, s.cmn, s.cmnWindow);
+        p->stream = model ? std::make_unique<hf::audio::FeatureStream>(model)
+                          : std::make_unique<hf::audio::FeatureStream>(s.mfcc, s.cmn, s.cmnWindow);
     } catch (const std::exception& e) {
         GST_ELEMENT_ERROR(self, LIBRARY, SETTINGS, ("Invalid mfcc settings: %s", e.what()), (nullptr));
         return FALSE;
@@ -249,7 +249,7 @@ static gboolean load_model(GstMfcc* self)
     p->model = {};
     if (path.empty()) return TRUE;
     try {
-        p->model = hf::gst::loadSpeechModel(path);
+        p->model = hf::audio::loadSpeechModel(path);
     } catch (const hf::IoError& e) {
         GST_ELEMENT_ERROR(self, RESOURCE, NOT_FOUND, ("Could not open the speech model \"%s\".", path.c_str()),
             ("%s", e.what()));

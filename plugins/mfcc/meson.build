@@ -1,4 +1,4 @@
 # The mfcc element: GObject glue (gstmfcc.cpp) over hf::audio, with the
 # buffer production in mfcc_framing.cpp and the plain-C++ frame bookkeeping
-# (Δ lookahead, CMN hold, speech PCA) in feature_stream.cpp.
-plugin_sources += files('gstmfcc.cpp', 'mfcc_framing.cpp', 'feature_stream.cpp')
+# (Δ lookahead, CMN hold, speech PCA) in lib/audio (hf::audio::FeatureStream).
+plugin_sources += files('gstmfcc.cpp', 'mfcc_framing.cpp')

@@ -1,4 +1,4 @@
-#include "feature_stream.hpp"
+#include "hierface/audio/feature_stream.hpp"
 
 #include "hierface/core/error.hpp"
 #include "hierface/io/model_file.hpp"
@@ -9,7 +9,7 @@
 #include <numeric>
 #include <string>
 
-namespace hf::gst {
+namespace hf::audio {
 
 namespace {
 bool allFinite(const std::vector<float>& v)
@@ -23,7 +23,7 @@ SpeechModelFile loadSpeechModel(const std::string& path)
     std::error_code ec;
     if (!std::filesystem::exists(path, ec)) throw IoError(withPath(path, "no such speech model file."));
     const io::ModelReader reader(path);
-    return {std::make_shared<const audio::SpeechModel>(audio::SpeechModel::load(reader)), reader.modelId()};
+    return {std::make_shared<const SpeechModel>(SpeechModel::load(reader)), reader.modelId()};
 }
 
 void FeatureStream::frameRate(int& num, int& den) const
@@ -33,13 +33,13 @@ void FeatureStream::frameRate(int& num, int& den) const
     den = frameShift() / g;
 }
 
-FeatureStream::FeatureStream(std::shared_ptr<const audio::SpeechModel> model)
+FeatureStream::FeatureStream(std::shared_ptr<const SpeechModel> model)
     : FeatureStream(model->mfccOptions(), model->cmnMode(), model->cmnWindowFrames())
 {
     model_ = std::move(model);
 }
 
-FeatureStream::FeatureStream(const audio::MfccOptions& options, audio::CmnMode cmn, int cmnWindow)
+FeatureStream::FeatureStream(const MfccOptions& options, CmnMode cmn, int cmnWindow)
     : options_(options),
       mfcc_(options),
       cmn_(cmn),
@@ -47,8 +47,8 @@ FeatureStream::FeatureStream(const audio::MfccOptions& options, audio::CmnMode c
 {
     if (cmnWindow < 1)
         throw InvalidArgument("cmn-window must be at least 1 frame, not " + std::to_string(cmnWindow) + ".");
-    if (cmn_ == audio::CmnMode::Running)
-        runningCmn_ = std::make_unique<audio::RunningCmn>(options_.outputDims(), cmnWindow);
+    if (cmn_ == CmnMode::Running)
+        runningCmn_ = std::make_unique<RunningCmn>(options_.outputDims(), cmnWindow);
 }
 
 bool FeatureStream::push(const float* window, std::vector<FeatureFrame>& out)
@@ -89,7 +89,7 @@ void FeatureStream::emit(long index, std::vector<FeatureFrame>& out)
 
 void FeatureStream::deliver(FeatureFrame&& f, std::vector<FeatureFrame>& out)
 {
-    if (cmn_ == audio::CmnMode::Utterance) {
+    if (cmn_ == CmnMode::Utterance) {
         held_.push_back(std::move(f));
         return;
     }
@@ -136,4 +136,4 @@ void FeatureStream::reset()
     firstStatic_ = pushed_ = emitted_ = 0;
 }
 
-}  // namespace hf::gst
+}  // namespace hf::audio

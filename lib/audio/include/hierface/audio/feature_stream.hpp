@@ -3,7 +3,7 @@
 // CMN (none, running, or utterance = held until finish()), then optionally
 // the speech PCA of a model (b_m per frame). Plain C++ (no
 // GStreamer) so that the element stays a thin adapter; all maths is the
-// library's (hf::audio::Mfcc, appendDeltas, RunningCmn, applyUtteranceCmn).
+// library's (hf::Mfcc, appendDeltas, RunningCmn, applyUtteranceCmn).
 //
 // Contract: feeding consecutive windows one hop apart and then finish()
 // yields exactly the rows of Mfcc::computeAll (+ CMN) on the same samples,
@@ -21,7 +21,7 @@
 #include <string>
 #include <vector>
 
-namespace hf::gst {
+namespace hf::audio {
 
 struct FeatureFrame {
     long index = 0;            // frame number since the last reset()
@@ -31,7 +31,7 @@ struct FeatureFrame {
 
 // A speech model read from a .hface file, with the file's model id.
 struct SpeechModelFile {
-    std::shared_ptr<const audio::SpeechModel> model;
+    std::shared_ptr<const SpeechModel> model;
     std::string modelId;
 };
 // Throws hf::IoError when `path` does not exist or cannot be opened and
@@ -41,9 +41,9 @@ SpeechModelFile loadSpeechModel(const std::string& path);
 class FeatureStream {
 public:
     // Throws hf::InvalidArgument for bad options or cmnWindow < 1.
-    FeatureStream(const audio::MfccOptions& options, audio::CmnMode cmn, int cmnWindow);
+    FeatureStream(const MfccOptions& options, CmnMode cmn, int cmnWindow);
     // Speech-PCA output: options, CMN and window are the model's.
-    explicit FeatureStream(std::shared_ptr<const audio::SpeechModel> model);
+    explicit FeatureStream(std::shared_ptr<const SpeechModel> model);
 
     bool speechPca() const { return model_ != nullptr; }
     // Frames per second as a reduced fraction sampleRate / frameShift.
@@ -51,8 +51,8 @@ public:
 
     // Values per output frame: MFCC dims, or the model's modes.
     int dims() const { return model_ ? model_->modes() : options_.outputDims(); }
-    const audio::MfccOptions& options() const { return options_; }
-    audio::CmnMode cmn() const { return cmn_; }
+    const MfccOptions& options() const { return options_; }
+    CmnMode cmn() const { return cmn_; }
     int frameLength() const { return options_.frameLength(); }
     int frameShift() const { return options_.frameShift(); }
     // Frames a window waits for before it is emitted (Δ lookahead);
@@ -73,11 +73,11 @@ private:
     void deliver(FeatureFrame&& frame, std::vector<FeatureFrame>& out);
     void finalize(FeatureFrame& frame);  // speech PCA, finiteness
 
-    std::shared_ptr<const audio::SpeechModel> model_;
-    audio::MfccOptions options_;
-    audio::Mfcc mfcc_;
-    audio::CmnMode cmn_;
-    std::unique_ptr<audio::RunningCmn> runningCmn_;
+    std::shared_ptr<const SpeechModel> model_;
+    MfccOptions options_;
+    Mfcc mfcc_;
+    CmnMode cmn_;
+    std::unique_ptr<RunningCmn> runningCmn_;
     int lookahead_;                       // 0, 2 (Δ) or 4 (Δ+ΔΔ)
     std::deque<Eigen::VectorXf> statics_;  // static cepstra of frames [firstStatic_, pushed_)
     long firstStatic_ = 0;
@@ -86,4 +86,4 @@ private:
     std::vector<FeatureFrame> held_;       // utterance CMN only
 };
 
-}  // namespace hf::gst
+}  // namespace hf::audio
