@@ -166,3 +166,14 @@ TEST(Paths, AtomicWriteLeavesOldFileOnFailure)
     EXPECT_EQ(n, 1);
     EXPECT_THROW(hf::writeTextAtomically("/nonexistent/dir/f.txt", "x"), hf::IoError);
 }
+
+TEST(Paths, ReadOnlyFoldersAreNotWritableEvenForRoot)
+{
+    const auto dir = hf::test::scratchDir("readonly");
+    EXPECT_TRUE(hf::isWritableDir(dir));
+    std::filesystem::permissions(dir, std::filesystem::perms::owner_read | std::filesystem::perms::owner_exec |
+                                          std::filesystem::perms::group_read | std::filesystem::perms::others_read);
+    EXPECT_FALSE(hf::isWritableDir(dir));
+    std::filesystem::permissions(dir, std::filesystem::perms::owner_all);
+    EXPECT_FALSE(hf::isWritableDir(dir + "/missing"));
+}

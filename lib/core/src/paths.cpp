@@ -2,6 +2,7 @@
 
 #include "hierface/core/error.hpp"
 
+#include <sys/stat.h>
 #include <unistd.h>
 
 #include <cerrno>
@@ -89,7 +90,12 @@ std::string userCacheDir()
 bool isWritableDir(const std::string& dir)
 {
     std::error_code ec;
-    return fsys::is_directory(dir, ec) && ::access(dir.c_str(), W_OK) == 0;
+    if (!fsys::is_directory(dir, ec) || ::access(dir.c_str(), W_OK) != 0) return false;
+    // access() says yes to root for any folder; a folder without a single
+    // write bit was made read-only on purpose (e.g. the shared corpora in
+    // CI), so respect that even as root.
+    struct stat st{};
+    return ::stat(dir.c_str(), &st) == 0 && (st.st_mode & 0222) != 0;
 }
 
 }  // namespace hf

@@ -22,7 +22,9 @@ std::string readTextFile(const std::string& path);
 // ~/.cache/hierface), created when missing.
 std::string userCacheDir();
 
-// True when the folder exists and this process may create files in it.
+// True when the folder exists, this process may create files in it and it
+// has at least one write permission bit (so root also leaves read-only
+// folders alone).
 bool isWritableDir(const std::string& dir);
 
 }  // namespace hf
