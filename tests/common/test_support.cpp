@@ -1,5 +1,9 @@
 #include "test_support.hpp"
 
+#include "hierface/core/paths.hpp"
+
+#include <sys/wait.h>
+
 #include <cstdlib>
 #include <filesystem>
 
@@ -61,6 +65,18 @@ std::string toolPath()
 bool underCi()
 {
     return env("CI") == "true";
+}
+
+ToolResult runTool(const std::string& args, const std::string& dir)
+{
+    const std::string outFile = dir + "/stdout.txt", errFile = dir + "/stderr.txt";
+    const std::string cmd = toolPath() + " " + args + " >" + outFile + " 2>" + errFile;
+    ToolResult r;
+    const int raw = std::system(cmd.c_str());
+    r.status = WIFEXITED(raw) ? WEXITSTATUS(raw) : -1;
+    r.out = readTextFile(outFile);
+    r.err = readTextFile(errFile);
+    return r;
 }
 
 }  // namespace hf::test

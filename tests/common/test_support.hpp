@@ -21,6 +21,14 @@ std::string toolPath();
 // True when running under CI (CI=true): data-dependent tests must not skip.
 bool underCi();
 
+// Runs `hierface ARGS` through the shell, capturing stdout and stderr
+// separately in files under `dir`.
+struct ToolResult {
+    int status = -1;  // exit status, -1 if killed by a signal
+    std::string out, err;
+};
+ToolResult runTool(const std::string& args, const std::string& dir);
+
 }  // namespace hf::test
 
 // Skips the test when the GRID corpus is absent, except under CI=true where

@@ -21,21 +21,11 @@ namespace fsys = std::filesystem;
 
 namespace {
 
-struct Result {
-    int status = -1;
-    std::string out, err;
-};
+using Result = hf::test::ToolResult;
 
 Result run(const std::string& args, const std::string& dir)
 {
-    const std::string outFile = dir + "/stdout.txt", errFile = dir + "/stderr.txt";
-    const std::string cmd = hf::test::toolPath() + " " + args + " >" + outFile + " 2>" + errFile;
-    Result r;
-    const int raw = std::system(cmd.c_str());
-    r.status = WIFEXITED(raw) ? WEXITSTATUS(raw) : -1;
-    r.out = hf::readTextFile(outFile);
-    r.err = hf::readTextFile(errFile);
-    return r;
+    return hf::test::runTool(args, dir);
 }
 
 // A 2-s synthetic clip (video only, MP4) in dir/clips; returns its truth.
