@@ -7,11 +7,11 @@ cd "$(dirname "$0")/.."
 root=$PWD
 
 bash scripts/install-deps.sh
-BUILD=${BUILD:-build}
+BUILD=$(realpath -m "${BUILD:-build}")
 [ -f "$BUILD/build.ninja" ] || meson setup "$BUILD" .
 meson compile -C "$BUILD"
-hf="$root/$BUILD/tools/hierface"
-export GST_PLUGIN_PATH="$root/$BUILD/plugins${GST_PLUGIN_PATH:+:$GST_PLUGIN_PATH}"
+hf="$BUILD/tools/hierface"
+export GST_PLUGIN_PATH="$BUILD/plugins${GST_PLUGIN_PATH:+:$GST_PLUGIN_PATH}"
 
 OUT=${OUT:-$BUILD/demo}
 mkdir -p "$OUT"

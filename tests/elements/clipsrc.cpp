@@ -288,6 +288,22 @@ TEST(Grid, SeventyFiveContiguousFrames)
     EXPECT_TRUE(r.warnings().empty());
 }
 
+TEST(Grid, DamagedClipStillGivesIncreasingTimes)
+{
+    HF_REQUIRE_GRID();
+    // bbizzn's decoder output repeats a PTS (frames 1 and 2 are both 0.08 s),
+    // which muxers refuse: the reader re-times the repeat and says so.
+    const std::string clip = hf::test::gridDir() + "/video/bbizzn.mpg";
+    if (!std::filesystem::exists(clip)) GTEST_SKIP() << "bbizzn.mpg is not in this copy of GRID s1";
+    hf::gst::VideoReader r;
+    const std::vector<double> pts = readAllPts(clip, r);
+    ASSERT_EQ(pts.size(), 75u);
+    for (size_t i = 1; i < pts.size(); ++i) EXPECT_GT(pts[i], pts[i - 1] + 0.02) << "frame " << i;
+    bool retimed = false;
+    for (const auto& w : r.warnings()) retimed |= w.find("re-timed") != std::string::npos;
+    EXPECT_TRUE(retimed);
+}
+
 TEST(Grid, AudioIsComplete)
 {
     HF_REQUIRE_GRID();

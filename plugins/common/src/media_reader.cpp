@@ -348,6 +348,9 @@ struct VideoReader::Impl {
     int width = 0, height = 0;
     double fps = 0.0;
     long frameCount = -1, framesRead = 0;
+    double lastPts = -1.0;          // seconds; < 0 before the first frame
+    std::vector<std::string> retimed;  // one note per re-timed frame (first few)
+    long retimedCount = 0;
 };
 
 VideoReader::VideoReader() : impl_(std::make_unique<Impl>()) {}
@@ -377,6 +380,9 @@ void VideoReader::open(const std::string& path)
     const double duration = p->durationSeconds();
     impl_->frameCount = duration > 0 && impl_->fps > 0 ? std::lround(duration * impl_->fps) : -1;
     impl_->framesRead = 0;
+    impl_->lastPts = -1.0;
+    impl_->retimed.clear();
+    impl_->retimedCount = 0;
     p->play();
     impl_->sink = sink;
     impl_->pipeline = std::move(p);
@@ -415,6 +421,20 @@ bool VideoReader::next(cv::Mat& bgr, double& ptsSeconds)
     ptsSeconds = GST_CLOCK_TIME_IS_VALID(st) ? double(st) / GST_SECOND
                  : impl_->fps > 0           ? double(impl_->framesRead) / impl_->fps
                                             : std::nan("");
+    // Every stage relies on strictly increasing frame times (muxers refuse
+    // anything else). Damaged clips repeat a PTS (GRID bbizzn frames 1–2
+    // are both 0.08 s): place such a frame one frame period after the
+    // previous one and say so once.
+    const double period = impl_->fps > 0 ? 1.0 / impl_->fps : 0.04;
+    // (Half a period of margin: re-timed values are sums of doubles.)
+    if (impl_->lastPts >= 0 && !(ptsSeconds > impl_->lastPts + 0.5 * period)) {
+        if (impl_->retimedCount++ == 0)
+            impl_->retimed.push_back("frame " + std::to_string(impl_->framesRead) + " has time " +
+                                     (std::isnan(ptsSeconds) ? std::string("none") : std::to_string(ptsSeconds)) +
+                                     " s, not after the previous frame; re-timed to follow it");
+        ptsSeconds = impl_->lastPts + period;
+    }
+    impl_->lastPts = ptsSeconds;
     impl_->width = bgr.cols;
     impl_->height = bgr.rows;
     ++impl_->framesRead;
@@ -429,7 +449,9 @@ long VideoReader::frameCount() const { return impl_->frameCount; }
 long VideoReader::framesRead() const { return impl_->framesRead; }
 std::vector<std::string> VideoReader::warnings() const
 {
-    return impl_->pipeline ? impl_->pipeline->warnings() : std::vector<std::string>();
+    std::vector<std::string> w = impl_->pipeline ? impl_->pipeline->warnings() : std::vector<std::string>();
+    w.insert(w.end(), impl_->retimed.begin(), impl_->retimed.end());
+    return w;
 }
 
 }  // namespace hf::gst
