@@ -31,7 +31,7 @@ hierface_data_dir = get_option('prefix') / get_option('datadir') / 'hierface'
 # GStreamer or GLib dependency (ARCHITECTURE.md principle 1).
 hf_lib_sources = []
 hf_lib_incdirs = []
-foreach m : ['core', 'stats', 'io', 'audio', 'synthetic', 'shape', 'track']
+foreach m : ['core', 'stats', 'io', 'audio', 'synthetic', 'shape', 'track', 'texture']
   if fs.exists('lib' / m / 'meson.build')
     subdir('lib' / m)
   endif

@@ -58,19 +58,7 @@ int runFeatures(int argc, char** argv)
         const auto cmn = audio::parseCmnMode(p.get("cmn"));
         const int window = p.getInt("cmn-window");
         const auto samples = readSpeech(input, opt.sampleRate, "features");
-        audio::Mfcc mfcc(opt);
-        features = mfcc.computeAll(samples);
-        if (cmn == audio::CmnMode::Utterance) {
-            audio::applyUtteranceCmn(features);
-        } else if (cmn == audio::CmnMode::Running) {
-            audio::RunningCmn running(static_cast<int>(features.cols()), window);
-            Eigen::VectorXf row(features.cols());
-            for (Eigen::Index r = 0; r < features.rows(); ++r) {
-                row = features.row(r).transpose();
-                running.apply(row.data());
-                features.row(r) = row.transpose();
-            }
-        }
+        features = audio::speechFeatures(samples, opt, cmn, window);
         names = featureColumnNames(static_cast<int>(features.cols()), opt.numCeps, false);
         frameSeconds = opt.frameShiftMs / 1000.0;
     }

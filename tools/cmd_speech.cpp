@@ -45,12 +45,8 @@ int runSpeech(int argc, char** argv)
     features.reserve(clips.size());
     ProgressBar bar("speech features", static_cast<long>(clips.size()), "clips");
     long frames = 0;
-    const audio::SpeechModel analysis(opt, cmn, audio::RunningCmn::kDefaultWindowFrames,
-                                      stats::PcaModel(Eigen::VectorXd::Zero(opt.outputDims()),
-                                                      Eigen::MatrixXd::Identity(opt.outputDims(), 1),
-                                                      Eigen::VectorXd::Ones(1), 1.0, 2));
     for (size_t i = 0; i < clips.size(); ++i) {
-        features.push_back(analysis.features(readSpeech(clips[i].videoPath, opt.sampleRate, "speech")));
+        features.push_back(audio::speechFeatures(readSpeech(clips[i].videoPath, opt.sampleRate, "speech"), opt, cmn));
         frames += features.back().rows();
         bar.update(static_cast<long>(i + 1), clips[i].id);
     }

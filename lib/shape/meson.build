@@ -5,3 +5,5 @@ hf_lib_sources += files(
   'src/procrustes.cpp',
   'src/shape2d.cpp',
 )
+hf_lib_sources += files('src/triangulation.cpp')
+hf_lib_sources += files('src/piecewise_affine.cpp')

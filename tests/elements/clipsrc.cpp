@@ -23,35 +23,63 @@ public:
 };
 const auto* const kEnv = ::testing::AddGlobalTestEnvironment(new GstEnv);
 
-// Runs a gst-launch line to EOS; fails the test on error or after 60 s.
-void runToEos(const std::string& line)
+// Runs a gst-launch line; true at EOS, false on error or after `seconds`.
+bool tryRunToEos(const std::string& line, int seconds, std::string& why)
 {
     GError* err = nullptr;
     GstElement* p = gst_parse_launch(line.c_str(), &err);
-    ASSERT_NE(p, nullptr) << (err ? err->message : "parse error") << " in " << line;
-    ASSERT_NE(gst_element_set_state(p, GST_STATE_PLAYING), GST_STATE_CHANGE_FAILURE);
-    GstBus* bus = gst_element_get_bus(p);
-    GstMessage* m = gst_bus_timed_pop_filtered(bus, 60 * GST_SECOND,
-        GstMessageType(GST_MESSAGE_EOS | GST_MESSAGE_ERROR));
-    ASSERT_NE(m, nullptr) << "timeout: " << line;
-    EXPECT_EQ(GST_MESSAGE_TYPE(m), GST_MESSAGE_EOS) << line;
-    gst_message_unref(m);
-    gst_object_unref(bus);
+    if (!p) {
+        why = std::string(err ? err->message : "parse error") + " in " + line;
+        g_clear_error(&err);
+        return false;
+    }
+    bool ok = false;
+    if (gst_element_set_state(p, GST_STATE_PLAYING) != GST_STATE_CHANGE_FAILURE) {
+        GstBus* bus = gst_element_get_bus(p);
+        GstMessage* m = gst_bus_timed_pop_filtered(bus, seconds * GST_SECOND,
+            GstMessageType(GST_MESSAGE_EOS | GST_MESSAGE_ERROR));
+        ok = m && GST_MESSAGE_TYPE(m) == GST_MESSAGE_EOS;
+        why = m ? (ok ? "" : "error") : "timeout";
+        if (m) gst_message_unref(m);
+        gst_object_unref(bus);
+    } else {
+        why = "could not start";
+    }
     gst_element_set_state(p, GST_STATE_NULL);
     gst_object_unref(p);
+    return ok;
+}
+
+// Runs a gst-launch line to EOS; fails the test on error or after 60 s.
+void runToEos(const std::string& line)
+{
+    std::string why;
+    ASSERT_TRUE(tryRunToEos(line, 60, why)) << why << ": " << line;
 }
 
 // 2 s MPEG-1 system stream like GRID's (mpeg2enc + mplex): 50 SMPTE-bar
 // frames 160×120 at 25 fps, 440 Hz sine at 44.1 kHz in MP2. (avenc_mpeg1video
 // rejects every frame rate in gst-libav 1.22, and mpegpsdemux clips the first
-// 0.47 s of mpegpsmux output, so neither is used.)
+// 0.47 s of mpegpsmux output, so neither is used.) Made once per process and
+// copied: mplex (a fixture tool, not code under test) occasionally stalls on
+// a loaded machine, so a stalled attempt is retried.
 std::string syntheticMpeg(const std::string& dir)
 {
+    static std::string made;
+    if (made.empty()) {
+        const std::string master = hf::test::scratchDir("clipsrc-fixture") + "/synthetic.mpg";
+        const std::string line =
+            "videotestsrc num-buffers=50 ! video/x-raw,format=I420,width=160,height=120,framerate=25/1 ! "
+            "mpeg2enc ! queue ! mplex name=m ! filesink location=" + master +
+            " audiotestsrc num-buffers=20 samplesperbuffer=4410 freq=440 ! audio/x-raw,rate=44100,channels=1 ! "
+            "avenc_mp2 ! mpegaudioparse ! queue ! m.";
+        std::string why;
+        for (int attempt = 0; attempt < 3 && made.empty(); ++attempt)
+            if (tryRunToEos(line, 30, why)) made = master;
+        if (made.empty()) ADD_FAILURE() << "could not make the fixture clip (" << why << "): " << line;
+    }
     const std::string path = dir + "/synthetic.mpg";
-    runToEos("videotestsrc num-buffers=50 ! video/x-raw,format=I420,width=160,height=120,framerate=25/1 ! "
-             "mpeg2enc ! queue ! mplex name=m ! filesink location=" + path +
-             " audiotestsrc num-buffers=20 samplesperbuffer=4410 freq=440 ! audio/x-raw,rate=44100,channels=1 ! "
-             "avenc_mp2 ! mpegaudioparse ! queue ! m.");
+    std::filesystem::copy_file(made, path, std::filesystem::copy_options::overwrite_existing);
     return path;
 }
 

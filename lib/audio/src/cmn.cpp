@@ -100,4 +100,28 @@ const char* cmnModeName(CmnMode mode)
     return "none";
 }
 
+void applyCmn(Eigen::MatrixXf& features, CmnMode mode, int windowFrames)
+{
+    if (mode == CmnMode::Utterance) {
+        applyUtteranceCmn(features);
+    } else if (mode == CmnMode::Running) {
+        RunningCmn running(static_cast<int>(features.cols()), windowFrames);
+        Eigen::VectorXf row(features.cols());
+        for (Eigen::Index r = 0; r < features.rows(); ++r) {
+            row = features.row(r).transpose();
+            running.apply(row.data());
+            features.row(r) = row.transpose();
+        }
+    }
+}
+
+Eigen::MatrixXf speechFeatures(const std::vector<float>& samples, const MfccOptions& options, CmnMode cmn,
+                               int cmnWindowFrames)
+{
+    Mfcc mfcc(options);
+    Eigen::MatrixXf f = mfcc.computeAll(samples);
+    applyCmn(f, cmn, cmnWindowFrames);
+    return f;
+}
+
 }  // namespace hf::audio

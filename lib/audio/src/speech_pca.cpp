@@ -67,20 +67,7 @@ SpeechModel SpeechModel::fit(const std::vector<Eigen::MatrixXf>& features,
 
 Eigen::MatrixXf SpeechModel::features(const std::vector<float>& samples) const
 {
-    Mfcc mfcc(mfcc_);
-    Eigen::MatrixXf f = mfcc.computeAll(samples);
-    if (cmn_ == CmnMode::Utterance) {
-        applyUtteranceCmn(f);
-    } else if (cmn_ == CmnMode::Running) {
-        RunningCmn running(static_cast<int>(f.cols()), cmnWindowFrames_);
-        Eigen::VectorXf row(f.cols());
-        for (Eigen::Index r = 0; r < f.rows(); ++r) {
-            row = f.row(r).transpose();
-            running.apply(row.data());
-            f.row(r) = row.transpose();
-        }
-    }
-    return f;
+    return speechFeatures(samples, mfcc_, cmn_, cmnWindowFrames_);
 }
 
 Eigen::MatrixXd SpeechModel::apply(const Eigen::MatrixXf& features) const

@@ -133,4 +133,13 @@ enum class CmnMode { None, Utterance, Running };
 CmnMode parseCmnMode(const std::string& name);
 const char* cmnModeName(CmnMode mode);
 
+// Applies `mode` to a whole feature matrix (frames × dims) in place:
+// utterance = subtract the column means, running = a RunningCmn of
+// `windowFrames` fed row by row (what a live stream would see).
+void applyCmn(Eigen::MatrixXf& features, CmnMode mode, int windowFrames = RunningCmn::kDefaultWindowFrames);
+
+// The features of a whole signal: MFCC (+Δ/ΔΔ) followed by `cmn`.
+Eigen::MatrixXf speechFeatures(const std::vector<float>& samples, const MfccOptions& options, CmnMode cmn,
+                               int cmnWindowFrames = RunningCmn::kDefaultWindowFrames);
+
 }  // namespace hf::audio
