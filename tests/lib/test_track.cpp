@@ -20,37 +20,7 @@
 #include <random>
 #include <vector>
 
-// Counts heap allocations while gCountAllocs is set (as in test_stats.cpp).
-#if defined(__GLIBC__)
-extern "C" void* __libc_malloc(std::size_t);
-extern "C" void* __libc_calloc(std::size_t, std::size_t);
-extern "C" void* __libc_realloc(void*, std::size_t);
-extern "C" void __libc_free(void*);
-namespace {
-std::atomic<bool> gCountAllocs{false};
-std::atomic<long> gAllocs{0};
-}  // namespace
-extern "C" void* malloc(std::size_t size)
-{
-    if (gCountAllocs.load(std::memory_order_relaxed)) gAllocs.fetch_add(1);
-    return __libc_malloc(size);
-}
-extern "C" void* calloc(std::size_t n, std::size_t size)
-{
-    if (gCountAllocs.load(std::memory_order_relaxed)) gAllocs.fetch_add(1);
-    return __libc_calloc(n, size);
-}
-extern "C" void* realloc(void* p, std::size_t size)
-{
-    if (gCountAllocs.load(std::memory_order_relaxed)) gAllocs.fetch_add(1);
-    return __libc_realloc(p, size);
-}
-extern "C" void free(void* p)
-{
-    __libc_free(p);
-}
-#define HF_CAN_COUNT_ALLOCS 1
-#endif
+#include "alloc_counter.hpp"
 
 namespace hf::track {
 namespace {
