@@ -12,6 +12,21 @@ project('hierface', 'c', 'cpp',
 cpp = meson.get_compiler('cpp')
 fs = import('fs')
 
+# Eigen's matrix products (texture PCA, reconstruction) run 2-4x faster with
+# AVX2 + FMA than with the x86-64 baseline (SSE2). Used when the compiler
+# accepts the flags and the building machine has the instructions (the build
+# is for this machine; -Dsimd=disabled builds a portable baseline binary).
+if not get_option('simd').disabled()
+  simd_ok = cpp.has_multi_arguments('-mavx2', '-mfma') and cpp.run(
+    'int main(void) { __builtin_cpu_init(); return __builtin_cpu_supports("avx2") && __builtin_cpu_supports("fma") ? 0 : 1; }',
+    name: 'CPU has AVX2 and FMA').returncode() == 0
+  if simd_ok
+    add_project_arguments('-mavx2', '-mfma', language: ['c', 'cpp'])
+  elif get_option('simd').enabled()
+    error('-Dsimd=enabled, but this compiler or CPU lacks AVX2/FMA')
+  endif
+endif
+
 # Third-party headers are "system" so their own warnings (Eigen + g++ 12
 # -Wmaybe-uninitialized, see PLATFORM.md) do not drown ours.
 eigen_dep = dependency('eigen3', version: '>= 3.4', include_type: 'system')
@@ -31,13 +46,13 @@ hierface_data_dir = get_option('prefix') / get_option('datadir') / 'hierface'
 # GStreamer or GLib dependency (ARCHITECTURE.md principle 1).
 hf_lib_sources = []
 hf_lib_incdirs = []
-foreach m : ['core', 'stats', 'io', 'audio', 'synthetic', 'shape', 'track', 'texture']
+foreach m : ['core', 'stats', 'io', 'audio', 'synthetic', 'shape', 'track', 'texture', 'model', 'eval', 'synth', 'render']
   if fs.exists('lib' / m / 'meson.build')
     subdir('lib' / m)
   endif
 endforeach
 
-hf_lib_deps = [eigen_dep, opencv_dep, sndfile_dep, hdf5_dep, dlib_dep, threads_dep]
+hf_lib_deps = [eigen_dep, opencv_dep, sndfile_dep, hdf5_dep, dlib_dep, threads_dep, json_dep]
 libhierface = library('hierface', hf_lib_sources,
   include_directories: hf_lib_incdirs,
   dependencies: hf_lib_deps,

@@ -1,9 +1,9 @@
 # Benchmarks print figures; they are not tests. Run them from a release
 # build pinned to one core: `taskset -c 0 build-release/bench/bench_<name>`.
-foreach b : ['mfcc', 'pca', 'track', 'dlib', 'track_grid', 'warp']
+foreach b : ['mfcc', 'pca', 'track', 'dlib', 'track_grid', 'warp', 'compose', 'model']
   src = 'bench_' + b + '.cpp'
   if fs.exists(src)
     # track_grid reads GRID clips through the GStreamer media reader.
-    executable('bench_' + b, src, dependencies: [b == 'track_grid' ? hierface_gst_dep : hierface_dep])
+    executable('bench_' + b, src, dependencies: [b in ['track_grid', 'model'] ? hierface_gst_dep : hierface_dep])
   endif
 endforeach

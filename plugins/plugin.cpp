@@ -14,6 +14,15 @@ GST_ELEMENT_REGISTER_DECLARE(mfcc);
 #ifdef HF_HAVE_LANDMARKTRACK
 GST_ELEMENT_REGISTER_DECLARE(landmarktrack);
 #endif
+#ifdef HF_HAVE_KEYFRAMESRC
+GST_ELEMENT_REGISTER_DECLARE(keyframesrc);
+#endif
+#ifdef HF_HAVE_HIERRECON
+GST_ELEMENT_REGISTER_DECLARE(hierrecon);
+#endif
+#ifdef HF_HAVE_BGCOMPOSE
+GST_ELEMENT_REGISTER_DECLARE(bgcompose);
+#endif
 
 static gboolean plugin_init(GstPlugin* plugin)
 {
@@ -26,6 +35,15 @@ static gboolean plugin_init(GstPlugin* plugin)
 #endif
 #ifdef HF_HAVE_LANDMARKTRACK
     ok |= GST_ELEMENT_REGISTER(landmarktrack, plugin);
+#endif
+#ifdef HF_HAVE_KEYFRAMESRC
+    ok |= GST_ELEMENT_REGISTER(keyframesrc, plugin);
+#endif
+#ifdef HF_HAVE_HIERRECON
+    ok |= GST_ELEMENT_REGISTER(hierrecon, plugin);
+#endif
+#ifdef HF_HAVE_BGCOMPOSE
+    ok |= GST_ELEMENT_REGISTER(bgcompose, plugin);
 #endif
     return ok;
 }

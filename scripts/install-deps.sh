@@ -8,7 +8,7 @@ packages=(
   g++ meson ninja-build pkg-config
   # core library
   libeigen3-dev libopencv-dev libsndfile1-dev libdlib-dev libdlib-data libhdf5-dev hdf5-tools
-  libblas-dev liblapack-dev
+  libblas-dev liblapack-dev nlohmann-json3-dev
   # GStreamer and the plugins pipelines use (mpegpsdemux is in -bad, x264enc in -ugly)
   libglib2.0-dev libgstreamer1.0-dev libgstreamer-plugins-base1.0-dev
   gstreamer1.0-tools gstreamer1.0-plugins-base gstreamer1.0-plugins-good

@@ -57,4 +57,8 @@ mapfile -t test_clips < <(while read -r id; do ls "$corpus"/video/"$id".* | head
 "$hf" track "${test_clips[@]}" --method dlib --out "$OUT/landmarks"
 "$hf" track "${test_clips[@]}" --method dsm --bootstrap 50 --model "$OUT/speaker.hface" \
   --out "$OUT/landmarks-dsm" --overlay
-echo "== done: results in $OUT (overlay videos in $OUT/landmarks-dsm/overlay)"
+echo "== hierarchical model (model 2) from the training clips, and its mode images"
+"$hf" build "$corpus" --clips "$train_list" -o "$OUT/speaker.hface"
+"$hf" inspect "$OUT/speaker.hface"
+"$hf" modes "$OUT/speaker.hface" -o "$OUT/modes"
+echo "== done: results in $OUT (overlay videos in $OUT/landmarks-dsm/overlay, modes in $OUT/modes/index.html)"

@@ -9,5 +9,12 @@ int runFeatures(int argc, char** argv);
 int runSpeech(int argc, char** argv);
 int runSynthetic(int argc, char** argv);
 int runTrack(int argc, char** argv);
+int runBuild(int argc, char** argv);
+int runInspect(int argc, char** argv);
+int runModes(int argc, char** argv);
+int runAnalyse(int argc, char** argv);
+int runJudge(int argc, char** argv);
+int runRender(int argc, char** argv);
+int runResynth(int argc, char** argv);
 
 }  // namespace hf::cli

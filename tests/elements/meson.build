@@ -1,6 +1,6 @@
 # One GstHarness + GoogleTest executable per element: tests/elements/<element>.cpp.
 element_test_exes = {}
-foreach e : ['mfcc', 'clipsrc', 'states', 'landmarktrack']
+foreach e : ['mfcc', 'clipsrc', 'states', 'landmarktrack', 'keyframesrc', 'hierrecon', 'bgcompose']
   src = e + '.cpp'
   if fs.exists(src)
     exe = executable('test_element_' + e, src,

@@ -68,6 +68,7 @@ TEST_P(StateCycle, UpAndDownTwice)
     const GstState up[] = {GST_STATE_READY, GST_STATE_PAUSED, GST_STATE_PLAYING};
     const GstState down[] = {GST_STATE_PAUSED, GST_STATE_READY, GST_STATE_NULL};
     for (int cycle = 0; cycle < 2; ++cycle) {
+        GstState reached = GST_STATE_NULL;
         for (GstState s : up) {
             GstStateChangeReturn r = gst_element_set_state(pipe, s);
             if (r == GST_STATE_CHANGE_ASYNC) r = gst_element_get_state(pipe, nullptr, nullptr, 10 * GST_SECOND);
@@ -79,8 +80,13 @@ TEST_P(StateCycle, UpAndDownTwice)
                 break;
             }
             EXPECT_NE(r, GST_STATE_CHANGE_ASYNC) << GetParam() << " stuck going to " << gst_element_state_get_name(s);
+            reached = s;
         }
-        for (GstState s : down) EXPECT_NE(gst_element_set_state(pipe, s), GST_STATE_CHANGE_FAILURE) << GetParam();
+        // Down through the states below the one reached (setting a state
+        // above it would be another upward step).
+        for (GstState s : down)
+            if (s < reached || s == GST_STATE_NULL)
+                EXPECT_NE(gst_element_set_state(pipe, s), GST_STATE_CHANGE_FAILURE) << GetParam();
         gst_bus_set_flushing(bus, TRUE);
         gst_bus_set_flushing(bus, FALSE);
     }

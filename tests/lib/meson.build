@@ -1,5 +1,6 @@
 # One GoogleTest executable per lib module: tests/lib/test_<module>.cpp.
-foreach m : ['core', 'stats', 'io', 'audio', 'synthetic', 'shape', 'track', 'texture', 'headers', 'warp']
+foreach m : ['core', 'stats', 'io', 'audio', 'synthetic', 'shape', 'track', 'texture', 'headers', 'warp',
+     'model', 'eval', 'synth', 'render', 'reconstruct']
   src = 'test_' + m + '.cpp'
   if fs.exists(src)
     exe = executable('test_' + m, src, dependencies: [test_common_dep])

@@ -88,7 +88,8 @@ TEST(ModelFile, Float32StorageAndLargeCompressedArrays)
     ModelReader r(path);
     EXPECT_LT((r.readMatrix("/nodes/face/texture_basis") - big).cwiseAbs().maxCoeff(), 1e-6);
     EXPECT_EQ(r.readMatrix("/nodes/face/texture_basis64"), big);
-    // Compressed: float32 random data packs well below 8 bytes per value.
+    // float32 is stored at 4 bytes per value (contiguous), the double copy
+    // compressed: together less than 12 bytes per value.
     EXPECT_LT(fsys::file_size(path), 300u * 400u * (4u + 8u));
 }
 

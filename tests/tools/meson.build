@@ -1,5 +1,5 @@
 # Command-line tests: run build/tools/hierface as a user would.
-foreach t : ['cli', 'track']
+foreach t : ['cli', 'track', 'build', 'judge', 'modes', 'render']
   src = 'test_' + t + '.cpp'
   if fs.exists(src)
     exe = executable('test_tools_' + t, src, dependencies: [test_common_dep, hierface_gst_dep, sndfile_dep])

@@ -182,25 +182,45 @@ std::vector<std::string> ModelReader::children(const std::string& group) const
     return names;
 }
 
+namespace {
+
+// Reads a 2-D dataset as row-major Scalar values (memType) after checking
+// its shape against the expected one (-1 = any).
+template <typename Scalar>
+Eigen::Matrix<Scalar, Eigen::Dynamic, Eigen::Dynamic> readMatrixAs(hid_t ds, const std::vector<hsize_t>& dims,
+                                                                   const std::string& file, const std::string& path,
+                                                                   int rows, int cols, hid_t memType)
+{
+    if (dims.size() != 2)
+        throw FormatError(withPath(file, "dataset " + path + " should be a matrix but has " +
+                                             std::to_string(dims.size()) + " dimensions"));
+    const auto r = static_cast<Eigen::Index>(dims[0]), c = static_cast<Eigen::Index>(dims[1]);
+    if ((rows >= 0 && r != rows) || (cols >= 0 && c != cols))
+        throw FormatError(withPath(file, "dataset " + path + " is " + std::to_string(r) + "x" + std::to_string(c) +
+                                             " but " + (rows >= 0 ? std::to_string(rows) : std::string("any")) + "x" +
+                                             (cols >= 0 ? std::to_string(cols) : std::string("any")) +
+                                             " was expected"));
+    Eigen::Matrix<Scalar, Eigen::Dynamic, Eigen::Dynamic, Eigen::RowMajor> rm(r, c);
+    if (r * c > 0)
+        check(H5Dread(ds, memType, H5S_ALL, H5S_ALL, H5P_DEFAULT, rm.data()), file,
+              "cannot read dataset " + path + " (damaged or truncated file)");
+    return rm;
+}
+
+}  // namespace
+
 Eigen::MatrixXd ModelReader::readMatrix(const std::string& path, int rows, int cols) const
 {
     std::vector<hsize_t> dims;
     Handle ds = impl_->openDataset(path, dims);
-    if (dims.size() != 2)
-        throw FormatError(withPath(impl_->path, "dataset " + path + " should be a matrix but has " +
-                                                    std::to_string(dims.size()) + " dimensions"));
-    const auto r = static_cast<Eigen::Index>(dims[0]), c = static_cast<Eigen::Index>(dims[1]);
-    if ((rows >= 0 && r != rows) || (cols >= 0 && c != cols))
-        throw FormatError(withPath(impl_->path, "dataset " + path + " is " + std::to_string(r) + "x" +
-                                                    std::to_string(c) + " but " +
-                                                    (rows >= 0 ? std::to_string(rows) : std::string("any")) + "x" +
-                                                    (cols >= 0 ? std::to_string(cols) : std::string("any")) +
-                                                    " was expected"));
-    Eigen::Matrix<double, Eigen::Dynamic, Eigen::Dynamic, Eigen::RowMajor> rm(r, c);
-    if (r * c > 0)
-        check(H5Dread(ds, H5T_NATIVE_DOUBLE, H5S_ALL, H5S_ALL, H5P_DEFAULT, rm.data()), impl_->path,
-              "cannot read dataset " + path + " (damaged or truncated file)");
-    return rm;
+    return readMatrixAs<double>(ds, dims, impl_->path, path, rows, cols, H5T_NATIVE_DOUBLE);
+}
+
+Eigen::MatrixXf ModelReader::readMatrixFloat(const std::string& path, int rows, int cols) const
+{
+    std::vector<hsize_t> dims;
+    Handle ds = impl_->openDataset(path, dims);
+    return readMatrixAs<float>(ds, dims, impl_->path, path, rows, cols, H5T_NATIVE_FLOAT);
 }
 
 Eigen::VectorXd ModelReader::readVector(const std::string& path, int size) const

@@ -94,8 +94,11 @@ struct ModelWriter::Impl {
         Handle dcpl(H5Pcreate(H5P_DATASET_CREATE), H5Pclose);
         hsize_t total = 1;
         for (auto d : dims) total *= d;
-        // Large arrays (texture bases) are chunked and compressed; small ones stay contiguous.
-        if (total >= 65536 && H5Zfilter_avail(H5Z_FILTER_DEFLATE) > 0) {
+        // Large double arrays are chunked and compressed; float32 arrays (texture
+        // bases, colour-table coefficients) stay contiguous: that data is
+        // noise-like (deflate saved about 3 % on a GRID model) and inflating it
+        // tripled the load time.
+        if (!asFloat32 && total >= 65536 && H5Zfilter_avail(H5Z_FILTER_DEFLATE) > 0) {
             std::vector<hsize_t> chunk(dims);
             if (chunk.size() == 2) chunk[0] = std::max<hsize_t>(1, std::min<hsize_t>(dims[0], 262144 / std::max<hsize_t>(1, dims[1])));
             else chunk[0] = std::min<hsize_t>(dims[0], 262144);

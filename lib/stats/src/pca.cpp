@@ -96,6 +96,31 @@ Eigenspace eigenspaceSvd(const Eigen::Ref<const Eigen::MatrixXd>& g, Eigen::Vect
     return e;
 }
 
+// D < n: eigenvectors of the D × D scatter matrix G Gᵀ (a symmetric rank
+// update and a D × D eigen-solve, several times faster than a thin SVD of
+// the D × n block at the sizes of a block build).
+Eigenspace eigenspaceCovariance(const Eigen::Ref<const Eigen::MatrixXd>& g, Eigen::VectorXd mean,
+                                double energy, int maxModes)
+{
+    const double n = static_cast<double>(g.cols());
+    Eigenspace e;
+    e.count = g.cols();
+    e.totalVariance = g.squaredNorm() / n;
+    Eigen::MatrixXd scatter = Eigen::MatrixXd::Zero(g.rows(), g.rows());
+    scatter.selfadjointView<Eigen::Lower>().rankUpdate(g);
+    Eigen::SelfAdjointEigenSolver<Eigen::MatrixXd> eig(scatter);
+    if (eig.info() != Eigen::Success)
+        throw DataError("the eigen-decomposition of a " + std::to_string(g.rows()) + " × " +
+                        std::to_string(g.rows()) + " scatter matrix did not converge.");
+    const Eigen::VectorXd lambda = eig.eigenvalues().reverse().cwiseMax(0.0) / n;
+    const int k = modesForEnergy(lambda.head(nonZeroCount(lambda)), e.totalVariance, energy,
+                                 maxModes);
+    e.eigenvalues = lambda.head(k);
+    e.basis = eig.eigenvectors().rightCols(k).rowwise().reverse();
+    e.mean = std::move(mean);
+    return e;
+}
+
 Eigenspace eigenspaceTurkPentland(const Eigen::Ref<const Eigen::MatrixXd>& g,
                                   Eigen::VectorXd mean, double energy, int maxModes)
 {
@@ -127,7 +152,7 @@ Eigenspace eigenspaceOfBlock(Eigen::Ref<Eigen::MatrixXd> block, double energy, i
     Eigen::VectorXd mean = block.rowwise().mean();
     block.colwise() -= mean;
     if (block.rows() < block.cols())
-        return eigenspaceSvd(block, std::move(mean), energy, maxModes);
+        return eigenspaceCovariance(block, std::move(mean), energy, maxModes);
     return eigenspaceTurkPentland(block, std::move(mean), energy, maxModes);
 }
 

@@ -3,8 +3,8 @@
 // With Φ = [U_X, ν] orthonormal and ν spanning what [U_Y, d] adds to U_X,
 // Φᵀ C Φ is computed from small products only:
 //   Φᵀ U_X = [I; 0],  Φᵀ U_Y = [A; B],  Φᵀ d = [a; b]
-// where [A a] = U_Xᵀ[U_Y d] and [B b] = νᵀ[U_Y d] falls out of the QR that
-// builds ν. Nothing bigger than D × (modes + 1) is ever formed.
+// where [A a] = U_Xᵀ[U_Y d] and [B b] = νᵀ[U_Y d], with ν built from the
+// residual's small Gram matrix. Nothing bigger than D × (modes + 1) is ever formed.
 #include "hierface/core/error.hpp"
 #include "hierface/stats/pca.hpp"
 #include "pca_internal.hpp"
@@ -66,19 +66,31 @@ Eigenspace mergeEigenspaces(const PcaModel& x, Eigenspace&& y, double energy, in
     hm.noalias() -= ux * second;
     coeff += second;
 
+    // ν: an orthonormal basis of the residual H, from the eigen-decomposition
+    // of the small Gram matrix HᵀH (GEMM-bound, unlike a column-pivoted
+    // Householder QR of a D × h matrix, which runs at matrix-vector speed):
+    // ν = H W Σ^-½ over the eigenvalues above the tolerance, then the same
+    // step once more on ν so it is orthonormal to rounding. νᵀH follows.
     Eigen::Index r = 0;
     Eigen::MatrixXd nu(dims, 0);
     Eigen::MatrixXd rTop(0, h);  // νᵀH
     if (h > 0) {
-        Eigen::ColPivHouseholderQR<Eigen::Ref<Eigen::MatrixXd>> qr(hm);
-        const Eigen::Index diag = std::min(dims, h);
-        while (r < diag && std::abs(qr.matrixQR()(r, r)) > kResidualTolerance) ++r;
-        nu = Eigen::MatrixXd::Identity(dims, r);
-        // Reflectors past r leave the first r columns of Q untouched.
-        nu.applyOnTheLeft(qr.householderQ().setLength(r));
-        // HP = QR, so νᵀH is the first r rows of R Pᵀ.
-        rTop = Eigen::MatrixXd(qr.matrixQR().topRows(r).triangularView<Eigen::Upper>()) *
-               qr.colsPermutation().transpose();
+        nu = hm;
+        for (int pass = 0; pass < 2 && nu.cols() > 0; ++pass) {
+            Eigen::MatrixXd gram = Eigen::MatrixXd::Zero(nu.cols(), nu.cols());
+            gram.selfadjointView<Eigen::Lower>().rankUpdate(nu.transpose());
+            Eigen::SelfAdjointEigenSolver<Eigen::MatrixXd> ge(gram);
+            if (ge.info() != Eigen::Success)
+                throw DataError("the residual basis of an eigenspace merge could not be built.");
+            const double floor = kResidualTolerance * kResidualTolerance;
+            Eigen::Index keep = 0;
+            while (keep < gram.cols() && ge.eigenvalues()(gram.cols() - 1 - keep) > floor) ++keep;
+            const Eigen::MatrixXd w = ge.eigenvectors().rightCols(keep) *
+                                      ge.eigenvalues().tail(keep).cwiseSqrt().cwiseInverse().asDiagonal();
+            nu = (nu * w).eval();
+        }
+        r = nu.cols();
+        rTop = nu.transpose() * hm;
     }
 
     // Φᵀ C Φ, m × m with m = p + r.

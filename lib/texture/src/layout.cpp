@@ -25,7 +25,7 @@ constexpr int kVersion = 1;
 struct RawNode {
     LayoutNode node;
     std::string parentName;
-    int parentLine = 0, pointsLine = 0, anchorsLine = 0, foreheadLine = 0;
+    int parentLine = 0, pointsLine = 0, anchorsLine = 0, foreheadLine = 0, animatedLine = 0, precedenceLine = 0;
 };
 
 class Parser {
@@ -143,8 +143,17 @@ public:
                     fail(lineNo, "'virtual_forehead' takes 'yes' or 'no'.");
                 open->node.virtualForehead = v == "yes";
                 open->foreheadLine = lineNo;
+            } else if (key == "animated" || key == "shape_over_children") {
+                std::string v, rest;
+                if (!(in >> v) || (in >> rest) || (v != "yes" && v != "no"))
+                    fail(lineNo, "'" + key + "' takes 'yes' or 'no'.");
+                int& seen = key == "animated" ? open->animatedLine : open->precedenceLine;
+                if (seen) fail(lineNo, "node '" + open->node.name + "' has two '" + key + "' lines.");
+                seen = lineNo;
+                (key == "animated" ? open->node.animated : open->node.shapeOverChildren) = v == "yes";
             } else {
-                fail(lineNo, "unknown directive '" + key + "' (expected parent, points, anchors, virtual_forehead or end).");
+                fail(lineNo, "unknown directive '" + key +
+                                 "' (expected parent, points, anchors, virtual_forehead, animated, shape_over_children or end).");
             }
         }
         if (!haveHeader) fail(std::max(lineNo, 1), "empty file: not a hierface layout.");
@@ -190,6 +199,7 @@ public:
         }
         for (int i = 0; i < count; ++i) {
             const RawNode& n = nodes[i];
+            if (i == root && n.animatedLine == 0) nodes[i].node.animated = false;  // the root is animated by its children
             if (n.node.virtualForehead && i != root)
                 fail(n.foreheadLine, "only the root node may have virtual forehead points ('" + n.node.name + "' is not the root).");
             if (parent[i] < 0) continue;

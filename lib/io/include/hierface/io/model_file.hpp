@@ -83,6 +83,9 @@ public:
     // Expected sizes of -1 accept any; otherwise a mismatch throws
     // hf::FormatError naming the dataset and both shapes.
     Eigen::MatrixXd readMatrix(const std::string& path, int rows = -1, int cols = -1) const;
+    // The same in single precision, without a double copy (large float32
+    // tables: colour look-up rows, per-frame parameters).
+    Eigen::MatrixXf readMatrixFloat(const std::string& path, int rows = -1, int cols = -1) const;
     Eigen::VectorXd readVector(const std::string& path, int size = -1) const;
     std::vector<int> readIntVector(const std::string& path) const;
 

@@ -8,6 +8,8 @@
 //     points 17-21 36-41 0 1 27
 //     anchors 0 1 27     (optional, subset of points)
 //     virtual_forehead yes|no   (optional, root only)
+//     animated yes|no           (optional; default yes, root no)
+//     shape_over_children yes|no (optional; default no)
 //   end
 // '#' starts a comment; blank lines are ignored; parents may be defined after
 // their children.
@@ -27,6 +29,14 @@ struct LayoutNode {
     std::vector<int> points;     // iBUG-68 indices in the order written, no repeats
     std::vector<int> anchors;    // subset of points
     bool virtualForehead = false;
+    // Driven by parameters of its own (keyframes, speech). "Dumb" nodes
+    // (the root, the lower face) are animated only through their children.
+    // Default: yes, except for the root.
+    bool animated = true;
+    // In the shape merge a child's points normally override its parent's;
+    // with this set the node's own displacement wins over its children's
+    // (brows over eyes, METHOD.md §11).
+    bool shapeOverChildren = false;
     int line = 0;                // line of the "node" directive
 };
 

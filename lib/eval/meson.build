@@ -1,0 +1,5 @@
+hf_lib_incdirs += include_directories('include')
+hf_lib_sources += files(
+  'src/judge.cpp',
+  'src/judge_json.cpp',
+)

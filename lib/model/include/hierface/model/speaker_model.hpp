@@ -1,0 +1,53 @@
+// The whole hierarchical model of one speaker (METHOD.md §5): the node
+// layout, one NodeModel per node, and which training frames the per-frame
+// tables (LUT rows, training parameters) belong to. Stored in the model
+// container (lib/io) under /layout, /corpus and /nodes/<name>; /speech,
+// /tracker and /synth live in the same file and are kept when the
+// appearance part is rewritten.
+//
+// Thread safety: immutable after build/load; const methods are reentrant.
+#pragma once
+
+#include "hierface/model/node_model.hpp"
+#include "hierface/texture/layout.hpp"
+
+#include <cstdint>
+#include <string>
+#include <vector>
+
+namespace hf::model {
+
+constexpr int kAppearanceFormatVersion = 1;  // of the /nodes + /corpus layout
+
+struct CorpusSummary {
+    std::vector<std::string> clipIds;   // training clips, in build order
+    std::vector<int> clipFrames;        // frames read per clip
+    std::int64_t framesUsed = 0;        // frames in the model (LUT rows)
+    std::int64_t framesSkipped = 0;     // no face, bad shape or unreadable
+    int width = 0, height = 0;          // training frame size
+    double fps = 25.0;
+    // Per LUT row r: which clip and frame it came from.
+    std::vector<int> frameClip;
+    std::vector<int> frameIndex;
+};
+
+class SpeakerModel {
+public:
+    texture::Layout layout;
+    std::string layoutText;            // as parsed (stored verbatim)
+    std::vector<NodeModel> nodes;      // layout order: nodes[0] is the root
+    CorpusSummary corpus;
+    double energy = 0.98;              // variance kept per model
+
+    int find(const std::string& name) const;              // -1 when absent
+    const NodeModel& node(const std::string& name) const; // hf::InvalidArgument when absent
+
+    // Writes /layout, /corpus, /nodes into `writer` (replacing them).
+    void save(io::ModelWriter& writer) const;
+    // Reads a model file. Throws hf::IoError / hf::FormatError naming the
+    // file and the group that is missing or inconsistent.
+    static SpeakerModel load(const std::string& path);
+    static SpeakerModel load(const io::ModelReader& reader);
+};
+
+}  // namespace hf::model

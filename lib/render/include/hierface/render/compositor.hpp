@@ -1,0 +1,136 @@
+// Background addition (thesis §9.4, METHOD.md §12): puts a synthetic face
+// (RGBA image + its 68-point shape) into a background frame that carries its
+// own 68 tracked landmarks.
+//
+// Per frame:
+//  1. Similarity fit (rotation + translation, optionally scale) of the face
+//     shape onto the background landmarks, on stableFitPoints() only, so an
+//     open synthetic mouth or a raised brow does not turn or shift the head.
+//  2. Optional background warp from the background's own landmarks to the
+//     fitted face shape (piecewise affine over warpShape(): landmarks 0..59,
+//     the virtual forehead and a fixed ring), so the old brows, chin and lips
+//     cannot show through the feathered border. A frame whose warp would fold
+//     a triangle is not warped (and counted).
+//  3. The face, moved by the similarity, is blended over the result with a
+//     linear feather: weight = alpha/255 · min(1, d/feather), d the Euclidean
+//     distance (face-image pixels) to the nearest pixel outside the mask
+//     (alpha = 0, or outside the face image).
+//
+// Pixel (x, y) has its centre at coordinates (x, y), as landmarks do.
+//
+// Thread safety: a Compositor keeps scratch buffers and counters, so one per
+// stream/thread; distinct objects are independent. The free functions are
+// reentrant.
+#pragma once
+
+#include "hierface/core/landmark_scheme.hpp"
+#include "hierface/shape/shape2d.hpp"
+#include "hierface/shape/triangulation.hpp"
+
+#include <opencv2/core.hpp>
+
+#include <cstdint>
+#include <vector>
+
+namespace hf::render {
+
+// Where the colour channels of the background's pixels are (0-based byte
+// indices). The remaining byte of a 4-byte pixel (alpha or padding) is warped
+// with the background but never replaced by the face.
+struct ChannelOrder {
+    int r = 2, g = 1, b = 0;
+    static ChannelOrder bgr() { return {2, 1, 0}; }
+    static ChannelOrder rgb() { return {0, 1, 2}; }
+};
+
+// Landmarks used for the similarity fit: the top of the jaw line at the ears
+// (0, 16), the nose (27..35) and the eye corners (36, 39, 42, 45). These are
+// fixed to the skull: the rest of the jaw line (1..15) swings with the mouth
+// (even 1 and 15 move as the mandible turns), brows and lids move with
+// expressions and blinks, the mouth with speech.
+const std::vector<int>& stableFitPoints();
+
+// Layout of the background-warp mesh points (kWarpPoints rows):
+//   0..59   landmarks 0..59. The inner lip points 60..67 are left out: they
+//           coincide when the mouth is closed and their triangles flip
+//           whenever one mouth opens and the other does not, while the
+//           pasted face covers the mouth anyway.
+//   60..69  the virtual forehead (hf::texture::virtualForehead).
+//   70..77  a fixed ring: the corners and edge midpoints of `ring`, the same
+//           in source and target, so the warp is continuous with the
+//           unwarped frame outside it.
+constexpr int kWarpLandmarks = 60;
+constexpr int kWarpRing = 8;
+constexpr int kWarpPoints = kWarpLandmarks + 10 + kWarpRing;
+using WarpShape = Eigen::Matrix<double, kWarpPoints, 2>;
+
+// Requires points 36 and 45 of p to differ (else hf::DataError).
+WarpShape warpShape(const Landmarks& p, const cv::Rect2d& ring);
+
+// The ring both shapes share: the bounding box of the non-ring warp points of
+// a and b, grown by margin × its larger side on every side.
+cv::Rect2d warpRing(const Landmarks& a, const Landmarks& b, double margin);
+
+// True when a triangle of `triangles` has (near-)zero or negative signed area
+// (shape/triangulation.hpp convention) in `from` or in `to`.
+bool warpFolds(const WarpShape& from, const WarpShape& to, const shape::Triangulation& triangles);
+
+// The similarity (face-shape pixels -> background pixels) minimising the
+// squared distance over `points`. Requires >= 2 distinct valid indices and
+// finite shapes (else hf::InvalidArgument).
+shape::Similarity fitFaceShape(const Landmarks& faceShape, const Landmarks& background,
+                               const std::vector<int>& points, bool withScale);
+
+struct CompositorOptions {
+    bool warpBackground = true;  // step 2 on/off
+    int feather = 10;            // px (face image), >= 0; 0 = hard edge
+    bool scaleFit = false;       // also fit scale (footage at another zoom)
+    std::vector<int> fitPoints = stableFitPoints();  // >= 2 distinct indices < 68
+    double ringMargin = 0.25;    // warp ring margin (fraction of the face box), > 0
+};
+
+struct ComposeResult {
+    shape::Similarity transform;  // face-image pixels -> background pixels
+    Landmarks shape;              // transform applied to the face shape
+    bool warped = false;          // the background was warped
+    bool folded = false;          // warp requested but skipped: it would fold
+    cv::Rect touched;             // only pixels in here may differ from the background
+};
+
+class Compositor {
+public:
+    // `warpTriangles` indexes warpShape() rows and must be positively
+    // oriented (triangulation.hpp); empty = Delaunay of the first warped
+    // frame's background warp shape, then kept. Throws hf::InvalidArgument
+    // for bad options or out-of-range indices.
+    explicit Compositor(const CompositorOptions& options = {}, shape::Triangulation warpTriangles = {});
+
+    // Throws hf::InvalidArgument for bad options (the mesh is kept).
+    void setOptions(const CompositorOptions& options);
+    const CompositorOptions& options() const { return opt_; }
+
+    // Requires: background CV_8UC3 or CV_8UC4, non-empty; faceRgba CV_8UC4
+    // (R, G, B, A), non-empty; finite landmarks; `order` three distinct
+    // indices below background.channels(); `out` not sharing memory with
+    // background. Else hf::InvalidArgument (hf::DataError for landmarks
+    // with coincident outer eye corners).
+    // Ensures: out has background's size and type; pixels outside
+    // result.touched equal the background's. Allocates only when the sizes
+    // of the images change.
+    ComposeResult compose(const cv::Mat& background, const Landmarks& backgroundLandmarks,
+                          const cv::Mat& faceRgba, const Landmarks& faceShape, cv::Mat& out,
+                          ChannelOrder order = ChannelOrder::bgr());
+
+    const shape::Triangulation& warpTriangles() const { return triangles_; }
+    std::int64_t frames() const { return frames_; }
+    std::int64_t foldedFrames() const { return folded_; }
+
+private:
+    CompositorOptions opt_;
+    shape::Triangulation triangles_;
+    std::int64_t frames_ = 0, folded_ = 0;
+    // Scratch reused across frames (see compositor_kernels.hpp).
+    cv::Mat alpha_, mask_, dist_, premultiplied_;
+};
+
+}  // namespace hf::render

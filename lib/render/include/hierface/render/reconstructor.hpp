@@ -1,0 +1,95 @@
+// Reconstruction of a face image from node parameters (thesis §9.1–9.3,
+// METHOD.md §11):
+//  1 per node: c → model-frame shape and normalised luminance; the colour
+//    look-up row nearest in Y-PCA space (luminance de-normalised with the
+//    training mean α, β for the search) gives I, Q and — by default — the
+//    α, β that return the luminance to true grey levels (that row's
+//    lighting, so colour and brightness come from one real frame);
+//  2 texture merge, top-down, shape-free: each node's patch is warped from
+//    its mean shape onto its points' place in the root's mean shape, parents
+//    first, so brows land on the face, eyes on brows, mouth on lower face;
+//  3 parent approximation: the merged Y, I, Q projected through the root's
+//    Y/I/Q PCA, each weight clamped to ±clampSd s.d., reconstructed —
+//    removes seams and lighting jumps between regions;
+//  4 shape merge: root mean + each node's displacement (x − x̄) at its
+//    points; children override parents unless the parent has
+//    shape_over_children (brows over eyes); anchors keep the root's value;
+//  5 warp from the root's mean shape to the merged shape on an RGBA canvas
+//    (alpha = mesh mask incl. the virtual forehead); optional unsharp mask
+//    (eq 9.7).
+// Nodes without input render their mean (c = 0).
+//
+// The per-frame colour choice (step 1) is separate from composing (2–5) so
+// offline callers can smooth the colour trajectories over time
+// (inverse-s.d. filter, temporal_filter.hpp) between the two.
+//
+// Thread safety: a Reconstructor keeps scratch buffers: one per thread.
+#pragma once
+
+#include "hierface/core/landmark_scheme.hpp"
+#include "hierface/model/speaker_model.hpp"
+
+#include <opencv2/core.hpp>
+
+#include <memory>
+#include <vector>
+
+namespace hf::render {
+
+enum class Photometric { LutRow, TrainingMean };
+
+struct ReconstructOptions {
+    bool parentApproximation = true;
+    double parentClampSd = 2.0;
+    Photometric photometric = Photometric::LutRow;
+    bool unsharp = false;
+    double unsharpAlpha = 0.1;   // eq 9.7
+    int margin = 24;             // canvas pixels around the root's frame
+};
+
+// One node's colour for one frame: the chosen LUT row's I/Q coefficients
+// and α, β (or the training means when the node has no LUT).
+struct NodeColour {
+    int lutRow = -1;
+    Eigen::VectorXf iCoefficients, qCoefficients;
+    double alpha = 1.0, beta = 0.0;
+};
+
+struct FaceRender {
+    cv::Mat rgba;                 // CV_8UC4 RGBA canvas, alpha 255 inside the face
+    Landmarks shape;              // the 68 points in canvas pixels
+    shape::Shape2d extended;      // 78 points (with the virtual forehead)
+};
+
+class Reconstructor {
+public:
+    // Requires a loaded model (nodes with warps). Throws hf::InvalidArgument.
+    Reconstructor(std::shared_ptr<const model::SpeakerModel> model, const ReconstructOptions& options = {});
+
+    const model::SpeakerModel& model() const { return *model_; }
+    cv::Size canvasSize() const { return canvas_; }
+
+    // params[k] belongs to model().nodes[k]; an empty vector means c = 0.
+    // Requires params.size() == nodes and each non-empty size == the node's
+    // modes (else hf::InvalidArgument). Non-finite values are the caller's
+    // to clamp (hierrecon warns).
+    std::vector<NodeColour> chooseColours(const std::vector<Eigen::VectorXd>& params) const;
+    void compose(const std::vector<Eigen::VectorXd>& params, const std::vector<NodeColour>& colours, FaceRender& out);
+    // chooseColours + compose.
+    void render(const std::vector<Eigen::VectorXd>& params, FaceRender& out);
+
+private:
+    struct NodeState;
+    std::shared_ptr<const model::SpeakerModel> model_;
+    ReconstructOptions options_;
+    cv::Size canvas_;
+    Eigen::RowVector2d offset_;             // root model frame → canvas
+    std::vector<int> order_;                // nodes, parents first
+    std::vector<std::vector<int>> rootRow_; // per node: its points' rows in the root
+    std::vector<int> owner_;                // per root point: node whose displacement it takes (-1 none)
+    std::vector<int> ownerRow_;             // that node's row of the point
+    std::vector<shape::Shape2d> placement_; // per node: its points in the root's frame
+    cv::Mat merged_, patch_, bgr_, canvasBgr_, canvasMask_, ones_;
+};
+
+}  // namespace hf::render

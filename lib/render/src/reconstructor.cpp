@@ -1,0 +1,218 @@
+#include "hierface/render/reconstructor.hpp"
+
+#include "hierface/core/error.hpp"
+#include "hierface/texture/yiq.hpp"
+
+#include <opencv2/imgproc.hpp>
+
+#include <algorithm>
+#include <cmath>
+
+namespace hf::render {
+
+namespace {
+
+// Luminance of c (de-normalised) and its colour row.
+Eigen::VectorXf luminance(const model::NodeModel& n, const Eigen::VectorXd& c, double alpha, double beta)
+{
+    return n.denormalise(n.synthesise(c).grey, alpha, beta);
+}
+
+Eigen::VectorXd paramsOrZero(const model::NodeModel& n, const Eigen::VectorXd& c)
+{
+    return c.size() ? c : Eigen::VectorXd::Zero(n.appearance.modes());
+}
+
+// Interleaves (Y, I, Q) per pixel, the layout of PiecewiseAffineWarp::gather.
+Eigen::VectorXf interleave(const Eigen::VectorXf& y, const Eigen::VectorXf& i, const Eigen::VectorXf& q)
+{
+    Eigen::VectorXf v(3 * y.size());
+    for (Eigen::Index k = 0; k < y.size(); ++k) {
+        v(3 * k) = y(k);
+        v(3 * k + 1) = i(k);
+        v(3 * k + 2) = q(k);
+    }
+    return v;
+}
+
+// x ← μ + P clamp(Pᵀ(x − μ)), the clamp at ±limit·√λ.
+void approximate(const stats::PcaModel& pca, double limit, Eigen::VectorXf& x)
+{
+    Eigen::VectorXd b = pca.basis().transpose() * (x.cast<double>() - pca.mean());
+    const Eigen::VectorXd lim = limit * pca.eigenvalues().cwiseMax(0.0).cwiseSqrt();
+    b = b.cwiseMax(-lim).cwiseMin(lim);
+    x = (pca.mean() + pca.basis() * b).cast<float>();
+}
+
+}  // namespace
+
+Reconstructor::Reconstructor(std::shared_ptr<const model::SpeakerModel> model, const ReconstructOptions& options)
+    : model_(std::move(model)), options_(options)
+{
+    if (!model_ || model_->nodes.empty()) throw InvalidArgument("the reconstructor needs a model with nodes.");
+    const model::NodeModel& root = model_->nodes[0];
+    if (!root.warp) throw InvalidArgument("the model's nodes have no warps (load the model with SpeakerModel::load).");
+    if (options.margin < 0 || !(options.parentClampSd > 0))
+        throw InvalidArgument("reconstruction options: margin must be >= 0 and the parent clamp > 0.");
+    canvas_ = cv::Size(root.frameSize.width + 2 * options.margin, root.frameSize.height + 2 * options.margin);
+    offset_ = root.reference.colwise().mean() - root.pdm.meanShape().colwise().mean();
+    offset_.array() += options.margin;
+
+    // Parents first: the layout lists parents before children.
+    const size_t nn = model_->nodes.size();
+    for (size_t k = 0; k < nn; ++k) order_.push_back(static_cast<int>(k));
+    rootRow_.resize(nn);
+    placement_.resize(nn);
+    for (size_t k = 0; k < nn; ++k) {
+        const model::NodeModel& n = model_->nodes[k];
+        for (int p : n.points) {
+            const auto it = std::find(root.points.begin(), root.points.end(), p);
+            if (it == root.points.end())
+                throw InvalidArgument("node " + n.name + " has point " + std::to_string(p) + " that the root lacks.");
+            rootRow_[k].push_back(static_cast<int>(it - root.points.begin()));
+        }
+        placement_[k] = model::selectPoints(root.reference, rootRow_[k]);
+    }
+    // Shape precedence: walk parents first; a node claims its (non-anchor)
+    // points unless an ancestor that wins over its children holds them.
+    owner_.assign(root.points.size(), -1);
+    ownerRow_.assign(root.points.size(), -1);
+    const auto isAncestor = [&](int a, int k) {
+        for (int p = model_->nodes[static_cast<size_t>(k)].parent; p >= 0; p = model_->nodes[static_cast<size_t>(p)].parent)
+            if (p == a) return true;
+        return false;
+    };
+    for (size_t k = 0; k < nn; ++k) {
+        const model::NodeModel& n = model_->nodes[k];
+        for (size_t r = 0; r < n.points.size(); ++r) {
+            if (std::find(n.anchors.begin(), n.anchors.end(), n.points[r]) != n.anchors.end()) continue;
+            const int rr = rootRow_[k][r];
+            const int cur = owner_[static_cast<size_t>(rr)];
+            const bool keep = cur >= 0 && isAncestor(cur, static_cast<int>(k)) &&
+                              model_->layout.nodes[static_cast<size_t>(cur)].shapeOverChildren;
+            if (keep) continue;
+            owner_[static_cast<size_t>(rr)] = static_cast<int>(k);
+            ownerRow_[static_cast<size_t>(rr)] = static_cast<int>(r);
+        }
+    }
+    // Anchors keep the mean face: no owner at all.
+    for (size_t k = 0; k < nn; ++k)
+        for (int a : model_->nodes[k].anchors) {
+            const auto it = std::find(root.points.begin(), root.points.end(), a);
+            const size_t rr = static_cast<size_t>(it - root.points.begin());
+            owner_[rr] = -1;
+        }
+    ones_ = cv::Mat(root.frameSize, CV_8UC1, cv::Scalar(0));
+    ones_.setTo(255, root.warp->mask());
+}
+
+std::vector<NodeColour> Reconstructor::chooseColours(const std::vector<Eigen::VectorXd>& params) const
+{
+    const auto& nodes = model_->nodes;
+    if (params.size() != nodes.size())
+        throw InvalidArgument("the reconstructor got parameters for " + std::to_string(params.size()) + " nodes, the model has " +
+                              std::to_string(nodes.size()) + ".");
+    std::vector<NodeColour> out(nodes.size());
+    for (size_t k = 0; k < nodes.size(); ++k) {
+        const model::NodeModel& n = nodes[k];
+        if (params[k].size() && params[k].size() != n.appearance.modes())
+            throw InvalidArgument("node " + n.name + " takes " + std::to_string(n.appearance.modes()) + " parameters, got " +
+                                  std::to_string(params[k].size()) + ".");
+        NodeColour& c = out[k];
+        c.alpha = n.alphaMean;
+        c.beta = n.betaMean;
+        if (n.lut.empty()) {
+            c.iCoefficients = Eigen::VectorXf::Zero(n.i.modes());
+            c.qCoefficients = Eigen::VectorXf::Zero(n.q.modes());
+            continue;
+        }
+        const Eigen::VectorXf lum = luminance(n, paramsOrZero(n, params[k]), n.alphaMean, n.betaMean);
+        const Eigen::VectorXf yc = (n.y.basis().transpose() * (lum.cast<double>() - n.y.mean())).cast<float>();
+        c.lutRow = n.lut.nearest(yc);
+        c.iCoefficients = n.lut.i().row(c.lutRow).transpose();
+        c.qCoefficients = n.lut.q().row(c.lutRow).transpose();
+        if (options_.photometric == Photometric::LutRow) {
+            c.alpha = n.lut.alpha()(c.lutRow);
+            c.beta = n.lut.beta()(c.lutRow);
+        }
+    }
+    return out;
+}
+
+void Reconstructor::compose(const std::vector<Eigen::VectorXd>& params, const std::vector<NodeColour>& colours,
+                            FaceRender& out)
+{
+    const auto& nodes = model_->nodes;
+    if (params.size() != nodes.size() || colours.size() != nodes.size())
+        throw InvalidArgument("the reconstructor needs parameters and colours for every node.");
+    const model::NodeModel& root = nodes[0];
+    shape::Shape2d finalShape = root.pdm.meanShape();
+    std::vector<shape::Shape2d> displacement(nodes.size());
+
+    for (int k : order_) {
+        const model::NodeModel& n = nodes[static_cast<size_t>(k)];
+        const Eigen::VectorXd c = paramsOrZero(n, params[static_cast<size_t>(k)]);
+        const model::NodeSynthesis s = n.synthesise(c);
+        displacement[static_cast<size_t>(k)] = s.shape - n.pdm.meanShape();
+        const NodeColour& col = colours[static_cast<size_t>(k)];
+        const Eigen::VectorXf y = n.denormalise(s.grey, col.alpha, col.beta);
+        const Eigen::VectorXf i = (n.i.mean() + n.i.basis() * col.iCoefficients.cast<double>()).cast<float>();
+        const Eigen::VectorXf q = (n.q.mean() + n.q.basis() * col.qCoefficients.cast<double>()).cast<float>();
+        const Eigen::VectorXf v = interleave(y, i, q);
+        if (k == 0) {
+            merged_ = n.warp->scatter(v, CV_32FC3);
+        } else {
+            patch_ = n.warp->scatter(v, CV_32FC3);
+            n.warp->render(patch_, placement_[static_cast<size_t>(k)], merged_);
+        }
+    }
+
+    if (options_.parentApproximation) {
+        const Eigen::VectorXf v = root.warp->gather(merged_);
+        const Eigen::Index np = root.pixels();
+        Eigen::VectorXf y(np), i(np), q(np);
+        for (Eigen::Index k = 0; k < np; ++k) {
+            y(k) = v(3 * k);
+            i(k) = v(3 * k + 1);
+            q(k) = v(3 * k + 2);
+        }
+        approximate(root.y, options_.parentClampSd, y);
+        approximate(root.i, options_.parentClampSd, i);
+        approximate(root.q, options_.parentClampSd, q);
+        merged_ = root.warp->scatter(interleave(y, i, q), CV_32FC3);
+    }
+
+    for (size_t r = 0; r < root.points.size(); ++r) {
+        const int k = owner_[r];
+        if (k >= 0) finalShape.row(static_cast<Eigen::Index>(r)) += displacement[static_cast<size_t>(k)].row(ownerRow_[r]);
+    }
+    out.extended = finalShape.rowwise() + offset_;
+    texture::yiqToBgr(merged_, bgr_);
+    canvasBgr_.create(canvas_, CV_8UC3);
+    canvasBgr_.setTo(cv::Scalar::all(0));
+    canvasMask_.create(canvas_, CV_8UC1);
+    canvasMask_.setTo(cv::Scalar::all(0));
+    root.warp->render(bgr_, out.extended, canvasBgr_);
+    root.warp->render(ones_, out.extended, canvasMask_);
+    if (options_.unsharp) {
+        const float a = static_cast<float>(options_.unsharpAlpha), s = 1.0f / (a + 1.0f);
+        const cv::Mat kernel = (cv::Mat_<float>(3, 3) << -a, a - 1, -a, a - 1, a + 5, a - 1, -a, a - 1, -a) * s;
+        cv::filter2D(canvasBgr_, canvasBgr_, -1, kernel);
+    }
+    out.rgba.create(canvas_, CV_8UC4);
+    const cv::Mat in[] = {canvasBgr_, canvasMask_};
+    const int fromTo[] = {2, 0, 1, 1, 0, 2, 3, 3};  // B,G,R,mask → R,G,B,A
+    cv::mixChannels(in, 2, &out.rgba, 1, fromTo, 4);
+    for (int p = 0; p < kNumLandmarks; ++p) {
+        const auto it = std::find(root.points.begin(), root.points.end(), p);
+        if (it == root.points.end()) throw InvalidArgument("the root node lacks landmark " + std::to_string(p) + ".");
+        out.shape.row(p) = out.extended.row(it - root.points.begin());
+    }
+}
+
+void Reconstructor::render(const std::vector<Eigen::VectorXd>& params, FaceRender& out)
+{
+    compose(params, chooseColours(params), out);
+}
+
+}  // namespace hf::render

@@ -1,0 +1,3 @@
+# The bgcompose element: GstVideoAggregator glue (gstbgcompose.cpp) over
+# hf::render::Compositor (lib/render).
+plugin_sources += files('gstbgcompose.cpp')

@@ -1,0 +1,313 @@
+// Tests for lib/eval, the lip-sync judge: synthetic landmark series whose
+// mouth opening follows a known signal, so shifts, scales, holes and the
+// expected distances are known exactly. Fixed seeds.
+#include "hierface/core/error.hpp"
+#include "hierface/eval/judge.hpp"
+
+#include <gtest/gtest.h>
+
+#include <cmath>
+#include <limits>
+#include <random>
+#include <vector>
+
+namespace hf::eval {
+namespace {
+
+constexpr double kNaN = std::numeric_limits<double>::quiet_NaN();
+
+// A face with eye corners 100 px apart and a mouth whose lower lip drops
+// by `opening` px (inner lip gap = 2 + opening).
+Landmarks face(double opening)
+{
+    Landmarks p;
+    for (int i = 0; i < kNumLandmarks; ++i) p.row(i) << 100.0 + 1.5 * i, 150.0 + (i % 7);
+    p.row(36) << 100, 100;
+    p.row(45) << 200, 100;
+    // Outer lip 48..59 on an ellipse, inner lip 60..67 inside it.
+    for (int i = 0; i < 12; ++i) {
+        const double a = 2 * M_PI * i / 12;
+        p.row(48 + i) << 150 - 25 * std::cos(a), 200 - 10 * std::sin(a);
+    }
+    for (int i = 0; i < 8; ++i) {
+        const double a = 2 * M_PI * i / 8;
+        p.row(60 + i) << 150 - 15 * std::cos(a), 200 - 1 * std::sin(a);
+    }
+    for (int i : {55, 56, 57, 65, 66, 67}) p(i, 1) += opening;
+    return p;
+}
+
+// A speech-like opening signal: smooth random bumps, 0..~12 px.
+std::vector<double> openingSignal(int n, unsigned seed)
+{
+    std::mt19937 rng(seed);
+    std::uniform_real_distribution<double> u(0.0, 1.0);
+    std::vector<double> raw(n), s(n, 0.0);
+    for (auto& v : raw) v = u(rng) < 0.3 ? 12.0 * u(rng) : 0.0;
+    for (int t = 0; t < n; ++t) {
+        double sum = 0, w = 0;
+        for (int k = -2; k <= 2; ++k) {
+            if (t + k < 0 || t + k >= n) continue;
+            const double wk = 3 - std::abs(k);
+            sum += wk * raw[t + k];
+            w += wk;
+        }
+        s[t] = sum / w;
+    }
+    return s;
+}
+
+std::vector<Landmarks> series(const std::vector<double>& signal, int from = 0, int count = -1)
+{
+    if (count < 0) count = static_cast<int>(signal.size()) - from;
+    std::vector<Landmarks> out;
+    for (int t = from; t < from + count; ++t) out.push_back(face(signal[t]));
+    return out;
+}
+
+Landmarks noFace()
+{
+    return Landmarks::Constant(kNaN);
+}
+
+TEST(MouthOpening, MeanOfTheThreeInnerGaps)
+{
+    Landmarks p = Landmarks::Zero();
+    p.row(61) << 0, 0;
+    p.row(67) << 0, 4;
+    p.row(62) << 10, 0;
+    p.row(66) << 13, 6;  // |(3, 6)| = sqrt(45)
+    p.row(63) << 20, 0;
+    p.row(65) << 20, -8;
+    EXPECT_NEAR(mouthOpening(p), (4 + std::sqrt(45.0) + 8) / 3, 1e-12);
+    EXPECT_NEAR(eyeDistance(face(0)), 100.0, 1e-12);
+    EXPECT_NEAR(mouthOpening(face(5)) - mouthOpening(face(0)), 5.0, 1e-9);
+    EXPECT_TRUE(hasFace(p));
+    p(40, 0) = kNaN;
+    EXPECT_FALSE(hasFace(p));
+}
+
+TEST(Pearson, KnownValuesAndUndefinedCases)
+{
+    EXPECT_NEAR(pearson({1, 2, 3, 4}, {2, 4, 6, 8}), 1.0, 1e-12);
+    EXPECT_NEAR(pearson({1, 2, 3, 4}, {8, 6, 4, 2}), -1.0, 1e-12);
+    // x = (-1, 0, 1), y = (1, -1, 1): sum xy = 0.
+    EXPECT_NEAR(pearson({-1, 0, 1}, {1, -1, 1}), 0.0, 1e-12);
+    EXPECT_NEAR(pearson({1, 2, 3}, {1, 3, 2}), 0.5, 1e-12);
+    EXPECT_TRUE(std::isnan(pearson({0.1, 0.1, 0.1, 0.1}, {1, 2, 3, 4})));
+    EXPECT_TRUE(std::isnan(pearson({1, 2, 3}, {0, 0, 0})));
+    EXPECT_TRUE(std::isnan(pearson({1}, {2})));
+    EXPECT_TRUE(std::isnan(pearson({}, {})));
+}
+
+TEST(Judge, IdenticalSeriesGiveROneLagZeroLmdZero)
+{
+    const auto t = series(openingSignal(75, 1));
+    const JudgeResult r = judge(t, t);
+    EXPECT_EQ(r.frames, 75);
+    EXPECT_EQ(r.valid, 75);
+    EXPECT_NEAR(r.r0, 1.0, 1e-12);
+    EXPECT_EQ(r.lag, 0);
+    EXPECT_NEAR(r.rLag, 1.0, 1e-12);
+    EXPECT_NEAR(r.lmd, 0.0, 1e-15);
+    EXPECT_NEAR(r.eyePx, 100.0, 1e-12);
+    ASSERT_EQ(r.rByLag.size(), 11u);
+    EXPECT_LT(r.rByLag[5 + 3], 0.9) << "a smooth random signal should not correlate with itself 3 frames on";
+}
+
+TEST(Judge, LateSynthGivesPositiveLag)
+{
+    // synth(t) = F(t), truth(t) = F(t + 3): synth shows 3 frames late what
+    // truth shows, so truth(t) = synth(t + 3).
+    const auto f = openingSignal(78, 2);
+    const auto truth = series(f, 3, 75), synth = series(f, 0, 75);
+    const JudgeResult r = judge(truth, synth);
+    EXPECT_EQ(r.lag, 3);
+    EXPECT_NEAR(r.rLag, 1.0, 1e-9);
+    EXPECT_NEAR(r.rByLag[5 + 3], r.rLag, 0);
+    EXPECT_LT(r.r0, 0.9);
+    EXPECT_GT(r.lmd, 0.0);
+
+    // Early synth: negative lag.
+    const JudgeResult e = judge(series(f, 0, 75), series(f, 2, 75));
+    EXPECT_EQ(e.lag, -2);
+    EXPECT_NEAR(e.rLag, 1.0, 1e-9);
+
+    // A shift beyond the search range is not found.
+    const JudgeResult narrow = judge(truth, synth, 2);
+    EXPECT_NE(narrow.lag, 3);
+    EXPECT_EQ(narrow.rByLag.size(), 5u);
+    EXPECT_LT(narrow.rLag, 0.99);
+}
+
+TEST(Judge, InvariantToScaleAndHeadMotion)
+{
+    const auto f = openingSignal(60, 3);
+    auto truth = series(f);
+    auto synth = series(f);
+    std::mt19937 rng(4);
+    std::normal_distribution<double> noise(0.0, 0.8);
+    for (auto& p : synth)
+        for (int i = 0; i < kNumLandmarks; ++i) p.row(i) += Eigen::RowVector2d(noise(rng), noise(rng));
+    const JudgeResult base = judge(truth, synth);
+    EXPECT_GT(base.r0, 0.8);
+    EXPECT_LT(base.r0, 0.999);
+    EXPECT_GT(base.lmd, 0.003);
+
+    // The same videos at 2.5× the resolution, placed elsewhere in the frame.
+    auto st = truth, ss = synth;
+    for (auto& p : st) p = (2.5 * p).rowwise() + Eigen::RowVector2d(40, -7);
+    for (auto& p : ss) p = (2.5 * p).rowwise() + Eigen::RowVector2d(40, -7);
+    const JudgeResult scaled = judge(st, ss);
+    EXPECT_NEAR(scaled.eyePx, 2.5 * base.eyePx, 1e-9);
+    EXPECT_NEAR(scaled.r0, base.r0, 1e-9);
+    EXPECT_NEAR(scaled.lmd, base.lmd, 1e-12);
+    EXPECT_EQ(scaled.lag, base.lag);
+
+    // A synth head that wanders around the frame: the mouth centroid is
+    // removed per frame, the opening is a distance, so nothing changes.
+    auto moved = synth;
+    for (size_t k = 0; k < moved.size(); ++k) moved[k].rowwise() += Eigen::RowVector2d(3.0 * k, -2.0 * std::sin(k));
+    const JudgeResult m = judge(truth, moved);
+    EXPECT_NEAR(m.r0, base.r0, 1e-9);
+    EXPECT_NEAR(m.lmd, base.lmd, 1e-12);
+}
+
+TEST(Judge, MoreNoiseScoresWorse)
+{
+    const auto f = openingSignal(75, 5);
+    const auto truth = series(f);
+    double lastR = 1.0, lastLmd = 0.0;
+    for (double sd : {0.3, 1.0, 3.0}) {
+        auto synth = truth;
+        std::mt19937 rng(6);
+        std::normal_distribution<double> noise(0.0, sd);
+        for (auto& p : synth)
+            for (int i = 48; i < 68; ++i) p.row(i) += Eigen::RowVector2d(noise(rng), noise(rng));
+        const JudgeResult r = judge(truth, synth);
+        EXPECT_LT(r.r0, lastR) << "noise " << sd;
+        EXPECT_GT(r.lmd, lastLmd) << "noise " << sd;
+        lastR = r.r0;
+        lastLmd = r.lmd;
+    }
+}
+
+TEST(Judge, LmdIsTheCentredMouthDistanceOverTheEyeDistance)
+{
+    const auto truth = series(openingSignal(20, 7));
+    auto synth = truth;
+    // Point 48 moves d px: after centring it is 0.95 d off, the other 19
+    // points d / 20 each, so the mean is (0.95 + 19 × 0.05) d / 20 = 0.095 d.
+    const double d = 4.0;
+    for (auto& p : synth) p(48, 0) += d;
+    const JudgeResult r = judge(truth, synth);
+    EXPECT_NEAR(r.lmd, 0.095 * d / 100.0, 1e-12);
+    EXPECT_NEAR(r.r0, 1.0, 1e-12) << "point 48 is no inner-lip point";
+}
+
+TEST(Judge, EyeDistanceIsTruthsMedian)
+{
+    auto truth = series(openingSignal(21, 8));
+    auto synth = truth;
+    truth[4].row(45) << 1100, 100;  // one bad frame: its eye distance is 1000
+    for (auto& p : synth) p.row(45) << 400, 100;  // SYNTH's eyes do not count
+    EXPECT_NEAR(judge(truth, synth).eyePx, 100.0, 1e-12);
+}
+
+TEST(Judge, FramesWithoutAFaceAreSkippedPairwise)
+{
+    const auto f = openingSignal(78, 9);
+    auto truth = series(f, 3, 75), synth = series(f, 0, 75);
+    truth[10] = noFace();
+    truth[11] = noFace();
+    synth[40] = noFace();
+    synth[10] = noFace();
+    const JudgeResult r = judge(truth, synth);
+    EXPECT_EQ(r.frames, 75);
+    EXPECT_EQ(r.valid, 72);  // 10, 11, 40
+    EXPECT_EQ(r.lag, 3);
+    EXPECT_NEAR(r.rLag, 1.0, 1e-9);
+
+    auto same = series(f);
+    auto holes = same;
+    for (int k : {0, 7, 30, 77}) holes[k] = noFace();
+    const JudgeResult h = judge(same, holes);
+    EXPECT_EQ(h.valid, 74);
+    EXPECT_NEAR(h.r0, 1.0, 1e-12);
+    EXPECT_NEAR(h.lmd, 0.0, 1e-15);
+    EXPECT_TRUE(std::isfinite(h.lmd));
+}
+
+TEST(Judge, UnequalLengthsCompareTheCommonPrefix)
+{
+    const auto f = openingSignal(75, 10);
+    const auto truth = series(f);
+    const auto synth = series(f, 0, 50);
+    const JudgeResult r = judge(truth, synth);
+    EXPECT_EQ(r.truthFrames, 75);
+    EXPECT_EQ(r.synthFrames, 50);
+    EXPECT_EQ(r.frames, 50);
+    EXPECT_EQ(r.valid, 50);
+    EXPECT_NEAR(r.r0, 1.0, 1e-12);
+    const JudgeResult back = judge(synth, truth);
+    EXPECT_EQ(back.truthFrames, 50);
+    EXPECT_EQ(back.synthFrames, 75);
+    EXPECT_EQ(back.frames, 50);
+}
+
+TEST(Judge, ConstantSeriesGiveUndefinedRNotACrash)
+{
+    const auto truth = series(openingSignal(30, 11));
+    const std::vector<Landmarks> still(30, face(3.0));
+    const JudgeResult r = judge(truth, still);
+    EXPECT_TRUE(std::isnan(r.r0));
+    EXPECT_TRUE(std::isnan(r.rLag));
+    EXPECT_EQ(r.lag, 0);
+    EXPECT_TRUE(std::isfinite(r.lmd));
+    EXPECT_GT(r.lmd, 0.0);
+    const std::string json = toJsonLine(r, "a.mpg", "b.mp4");
+    EXPECT_NE(json.find("\"r0\":null,\"lag\":null,\"r_lag\":null"), std::string::npos) << json;
+    EXPECT_EQ(json.find("nan"), std::string::npos) << json;
+}
+
+TEST(Judge, Errors)
+{
+    const auto t = series(openingSignal(10, 12));
+    EXPECT_THROW(judge(t, series(openingSignal(2, 13))), DataError);
+    EXPECT_THROW(judge(t, {}), DataError);
+    auto holes = t;
+    for (size_t k = 2; k < holes.size(); ++k) holes[k] = noFace();
+    EXPECT_THROW(judge(t, holes), DataError);  // 2 frames with a face on both sides
+    holes[5] = t[5];
+    EXPECT_NO_THROW(judge(t, holes));          // 3 are enough
+    EXPECT_THROW(judge(std::vector<Landmarks>(10, noFace()), t), DataError);
+    EXPECT_THROW(judge(t, t, -1), InvalidArgument);
+    try {
+        judge(t, std::vector<Landmarks>(10, noFace()));
+        FAIL() << "no DataError";
+    } catch (const DataError& e) {
+        EXPECT_NE(std::string(e.what()).find("only 0 of 10"), std::string::npos) << e.what();
+    }
+}
+
+TEST(JudgeJson, OneLineWithEveryFieldInOrder)
+{
+    JudgeResult r;
+    r.truthFrames = 75;
+    r.synthFrames = 74;
+    r.frames = 74;
+    r.valid = 73;
+    r.eyePx = 61.234;
+    r.r0 = 0.93456;
+    r.lag = -1;
+    r.rLag = 0.95;
+    r.lmd = 0.0089123;
+    EXPECT_EQ(toJsonLine(r, "a \"b\"\\c.mpg", "s.mp4"),
+              "{\"truth\":\"a \\\"b\\\"\\\\c.mpg\",\"synth\":\"s.mp4\",\"frames\":74,\"r0\":0.9346,\"lag\":-1,"
+              "\"r_lag\":0.9500,\"lmd\":0.008912,\"truth_frames\":75,\"synth_frames\":74,\"valid\":73,"
+              "\"eye_px\":61.23}");
+    EXPECT_EQ(toJsonLine(r, "tab\there", "x").find('\t'), std::string::npos);
+}
+
+}  // namespace
+}  // namespace hf::eval

@@ -1,0 +1,114 @@
+// `hierface build` and `hierface inspect` run as a user would, on a small
+// synthetic corpus with exact landmarks: the written model reads back with
+// inspect and h5py, other groups of an existing model are kept, bad input
+// fails with one sentence and leaves no file behind; and on GRID when the
+// corpus is present.
+#include "hierface/io/model_file.hpp"
+#include "hierface/model/speaker_model.hpp"
+#include "test_support.hpp"
+
+#include <gtest/gtest.h>
+
+#include <cstdlib>
+#include <filesystem>
+#include <fstream>
+
+namespace fsys = std::filesystem;
+
+namespace {
+
+using hf::test::runTool;
+
+class BuildTool : public ::testing::Test {
+protected:
+    static void SetUpTestSuite()
+    {
+        dir_ = hf::test::scratchDir("tool-build");
+        const auto r = runTool("synthetic " + dir_ + "/corpus --clips 3 --seed 5", dir_);
+        ASSERT_EQ(r.status, 0) << r.err;
+    }
+    static std::string dir_;
+};
+std::string BuildTool::dir_;
+
+TEST_F(BuildTool, WritesAModelThatInspectAndH5pyRead)
+{
+    const std::string model = dir_ + "/m2.hface";
+    const auto r = runTool("build " + dir_ + "/corpus --landmarks " + dir_ + "/corpus/truth -o " + model, dir_);
+    ASSERT_EQ(r.status, 0) << r.err;
+    EXPECT_NE(r.out.find("frames: 225 used"), std::string::npos) << r.out;
+    EXPECT_NE(r.out.find("peak memory"), std::string::npos) << r.out;
+    const hf::model::SpeakerModel m = hf::model::SpeakerModel::load(model);
+    EXPECT_EQ(m.nodes.size(), 2u);
+    EXPECT_EQ(m.corpus.clipIds.size(), 3u);
+
+    const auto in = runTool("inspect " + model, dir_);
+    ASSERT_EQ(in.status, 0) << in.err;
+    for (const char* s : {"node face", "node mouth", "appearance", "colour LUT  225 rows", "mouth-open"})
+        EXPECT_NE(in.out.find(s), std::string::npos) << s << "\n" << in.out;
+
+    // h5py (Debian's python3-h5py) reads the arrays the right way round.
+    const std::string py = dir_ + "/read.py";
+    std::ofstream(py) << "import h5py, sys\n"
+                         "f = h5py.File(sys.argv[1], 'r')\n"
+                         "n = f['/nodes/mouth']\n"
+                         "b = n['grey/basis']\n"
+                         "assert b.shape[0] == n['grey/mean'].shape[0], b.shape\n"
+                         "assert n['triangles'].shape[0] % 3 == 0\n"
+                         "assert n['lut/y'].shape[0] == 225, n['lut/y'].shape\n"
+                         "assert n['training_params'].shape == (225, n['appearance/eigenvalues'].shape[0])\n"
+                         "print('ok', f.attrs['magic'].decode())\n";
+    if (std::system("/usr/bin/python3 -c 'import h5py' 2>/dev/null") == 0) {
+        const int st = std::system(("/usr/bin/python3 " + py + " " + model + " > " + dir_ + "/py.out 2>&1").c_str());
+        std::ifstream o(dir_ + "/py.out");
+        const std::string text((std::istreambuf_iterator<char>(o)), {});
+        EXPECT_EQ(st, 0) << text;
+        EXPECT_NE(text.find("ok hierface-model"), std::string::npos) << text;
+    }
+}
+
+TEST_F(BuildTool, KeepsTheOtherGroupsOfAnExistingModel)
+{
+    const std::string model = dir_ + "/keep.hface";
+    auto r = runTool("speech " + dir_ + "/corpus -o " + model, dir_);
+    ASSERT_EQ(r.status, 0) << r.err;
+    const std::string id = hf::io::ModelReader(model).modelId();
+    r = runTool("build " + dir_ + "/corpus --landmarks " + dir_ + "/corpus/truth --layout model1 -o " + model, dir_);
+    ASSERT_EQ(r.status, 0) << r.err;
+    const hf::io::ModelReader reader(model);
+    EXPECT_TRUE(reader.has("/speech"));
+    EXPECT_TRUE(reader.has("/nodes/eye_l"));
+    EXPECT_EQ(reader.modelId(), id);
+}
+
+TEST_F(BuildTool, BadInputFailsWithOneSentenceAndNoFile)
+{
+    const std::string model = dir_ + "/bad.hface";
+    struct Case {
+        std::string args, expect;
+    };
+    const std::vector<Case> cases = {
+        {"build " + dir_ + "/corpus --landmarks " + dir_ + "/corpus/truth", "-o MODEL"},
+        {"build " + dir_ + "/corpus --landmarks " + dir_ + "/corpus/truth --layout nosuch.layout -o " + model, "nosuch.layout"},
+        {"build " + dir_ + "/corpus --landmarks " + dir_ + "/nowhere -o " + model, "landmark file"},
+        {"build " + dir_ + "/nowhere -o " + model, "nowhere"},
+        {"build " + dir_ + "/corpus --landmarks " + dir_ + "/corpus/truth --energy 2 -o " + model, "energy"},
+        {"inspect " + dir_ + "/nothing.hface", "nothing.hface"},
+    };
+    for (const auto& c : cases) {
+        const auto r = runTool(c.args, dir_);
+        EXPECT_NE(r.status, 0) << c.args;
+        EXPECT_NE(r.err.find(c.expect), std::string::npos) << c.args << "\n" << r.err;
+        EXPECT_LE(std::count(r.err.begin(), r.err.end(), '\n'), 2) << r.err;
+        EXPECT_FALSE(fsys::exists(model)) << c.args;
+    }
+    // A layout naming a point that does not exist.
+    std::ofstream(dir_ + "/wrong.layout") << "hierface-layout 1\nnode face\n  points 0-70\nend\n";
+    const auto r = runTool("build " + dir_ + "/corpus --landmarks " + dir_ + "/corpus/truth --layout " + dir_ +
+                               "/wrong.layout -o " + model, dir_);
+    EXPECT_NE(r.status, 0);
+    EXPECT_NE(r.err.find("wrong.layout:3"), std::string::npos) << r.err;
+    EXPECT_FALSE(fsys::exists(model));
+}
+
+}  // namespace

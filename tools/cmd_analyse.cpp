@@ -1,0 +1,398 @@
+// `hierface analyse MODEL -o DIR`: how the appearance parameters move over
+// the training clips. Per node, the first K modes of c against time for a
+// few clips; for nodes whose eye-open meaning is known, the eye-open mode's
+// trajectory with the blinks found in it, and blink onset/offset durations
+// over all training clips (thesis §10.1: onset ≈ 3, offset ≈ 7 frames at
+// 25 fps). DIR/index.html links the plots.
+#include "cli.hpp"
+#include "commands.hpp"
+#include "plot.hpp"
+
+#include "hierface/core/error.hpp"
+#include "hierface/core/paths.hpp"
+#include "hierface/io/model_file.hpp"
+#include "hierface/model/speaker_model.hpp"
+
+#include <algorithm>
+#include <cmath>
+#include <cstdio>
+#include <limits>
+#include <map>
+#include <sstream>
+
+namespace hf::cli {
+
+namespace {
+
+constexpr double kNaN = std::numeric_limits<double>::quiet_NaN();
+// A blink is a run of frames below mean − (--blink-sd) · s.d. of the
+// eye-open trajectory; its start and end are where the eye is back at its
+// open level (the clip's median) to within kOpenBand of the blink's depth,
+// walking through wiggles smaller than kWiggle of the depth. On the
+// synthetic speaker these give its exact 3/7-frame onset/offset.
+constexpr double kOpenBand = 0.02, kWiggle = 0.1;
+
+// The training rows of one clip, in frame order.
+struct ClipRows {
+    int clip = 0;
+    std::vector<int> frame, row;
+};
+
+std::vector<ClipRows> groupByClip(const model::CorpusSummary& c, std::int64_t rows)
+{
+    if (static_cast<std::int64_t>(c.frameClip.size()) != rows || static_cast<std::int64_t>(c.frameIndex.size()) != rows)
+        throw FormatError("the model's corpus summary does not list a clip and frame for each of its " + std::to_string(rows) +
+                          " training frames.");
+    std::vector<std::vector<std::pair<int, int>>> per(c.clipIds.size());
+    for (std::int64_t r = 0; r < rows; ++r) {
+        const int k = c.frameClip[static_cast<size_t>(r)];
+        if (k < 0 || k >= static_cast<int>(per.size()))
+            throw FormatError("training frame " + std::to_string(r) + " names clip " + std::to_string(k) + ", which the corpus does not have.");
+        per[static_cast<size_t>(k)].push_back({c.frameIndex[static_cast<size_t>(r)], static_cast<int>(r)});
+    }
+    std::vector<ClipRows> out;
+    for (size_t k = 0; k < per.size(); ++k) {
+        std::sort(per[k].begin(), per[k].end());
+        ClipRows cr;
+        cr.clip = static_cast<int>(k);
+        for (const auto& [f, r] : per[k]) {
+            cr.frame.push_back(f);
+            cr.row.push_back(r);
+        }
+        out.push_back(std::move(cr));
+    }
+    return out;
+}
+
+// Time axis and values of one clip, NaN where frames are missing so the
+// plot does not bridge gaps.
+void clipSeries(const ClipRows& cr, const std::vector<double>& v, double fps, std::vector<double>& x, std::vector<double>& y)
+{
+    x.clear();
+    y.clear();
+    for (size_t k = 0; k < cr.frame.size(); ++k) {
+        if (k > 0 && cr.frame[k] != cr.frame[k - 1] + 1) {
+            x.push_back((cr.frame[k - 1] + 1) / fps);
+            y.push_back(kNaN);
+        }
+        x.push_back(cr.frame[k] / fps);
+        y.push_back(v[static_cast<size_t>(cr.row[k])]);
+    }
+}
+
+struct Blink {
+    int clip = 0;
+    int start = 0, minimum = 0, end = 0;  // frame numbers in the clip
+    double depth = 0;                     // open level − minimum, in s.d.
+    bool complete = false;                // start and end seen inside the clip
+};
+
+double median(std::vector<double> v)
+{
+    if (v.empty()) return kNaN;
+    const size_t h = v.size() / 2;
+    std::nth_element(v.begin(), v.begin() + static_cast<std::ptrdiff_t>(h), v.end());
+    return v[h];
+}
+
+// Blinks in one clip of the eye-open trajectory `e` (indexed by row).
+std::vector<Blink> findBlinks(const ClipRows& cr, const std::vector<double>& e, double threshold)
+{
+    const size_t n = cr.frame.size();
+    std::vector<double> v(n);
+    for (size_t k = 0; k < n; ++k) v[k] = e[static_cast<size_t>(cr.row[k])];
+    const double open = median(v);
+    const auto next = [&](size_t k) { return k + 1 < n && cr.frame[k + 1] == cr.frame[k] + 1; };
+    const auto prev = [&](size_t k) { return k > 0 && cr.frame[k - 1] == cr.frame[k] - 1; };
+    std::vector<Blink> out;
+    for (size_t k = 0; k < n;) {
+        if (!(v[k] < threshold)) {
+            ++k;
+            continue;
+        }
+        size_t m = k, r = k;
+        while (next(r) && v[r + 1] < threshold) {
+            ++r;
+            if (v[r] < v[m]) m = r;
+        }
+        // From the deepest frame, follow the trajectory back up on both
+        // sides for as long as it keeps rising and is not yet open again.
+        // Wiggles smaller than kWiggle of the depth (tracking noise on real
+        // video) do not end the walk; the blink ends at the highest frame
+        // the walk reached.
+        const double band = open - kOpenBand * (open - v[m]), wiggle = kWiggle * (open - v[m]);
+        size_t s = m, t = m, a = m, z = m;
+        while (v[a] < band && prev(a) && v[a - 1] > v[a] - wiggle) {
+            --a;
+            if (v[a] > v[s]) s = a;
+        }
+        while (v[z] < band && next(z) && v[z + 1] > v[z] - wiggle) {
+            ++z;
+            if (v[z] > v[t]) t = z;
+        }
+        Blink b;
+        b.clip = cr.clip;
+        b.start = cr.frame[s];
+        b.minimum = cr.frame[m];
+        b.end = cr.frame[t];
+        b.depth = open - v[m];
+        // A walk stopped by the clip's edge or a missing frame while the
+        // eye was still closing/opening has not seen the whole blink.
+        b.complete = (v[a] >= band || prev(a)) && (v[z] >= band || next(z));
+        out.push_back(b);
+        k = std::max(r, t) + 1;
+    }
+    return out;
+}
+
+struct BlinkStats {
+    int detected = 0, complete = 0;
+    double onsetMedian = kNaN, offsetMedian = kNaN, onsetMean = kNaN, offsetMean = kNaN;
+};
+
+BlinkStats summarise(const std::vector<Blink>& blinks)
+{
+    BlinkStats s;
+    std::vector<double> on, off;
+    for (const auto& b : blinks) {
+        ++s.detected;
+        if (!b.complete) continue;
+        ++s.complete;
+        on.push_back(b.minimum - b.start);
+        off.push_back(b.end - b.minimum);
+    }
+    if (!on.empty()) {
+        s.onsetMedian = median(on);
+        s.offsetMedian = median(off);
+        double a = 0, c = 0;
+        for (size_t k = 0; k < on.size(); ++k) a += on[k], c += off[k];
+        s.onsetMean = a / on.size();
+        s.offsetMean = c / off.size();
+    }
+    return s;
+}
+
+const model::ModeMeaning* eyeOpenMeaning(const model::NodeModel& n)
+{
+    for (const auto& m : n.meanings)
+        if (m.feature == model::Feature::EyeOpen) return &m;
+    return nullptr;
+}
+
+std::vector<std::string> splitList(const std::string& s)
+{
+    std::vector<std::string> out;
+    std::stringstream in(s);
+    std::string item;
+    while (std::getline(in, item, ','))
+        if (!item.empty()) out.push_back(item);
+    return out;
+}
+
+const cv::Size kPanel(960, 210);
+
+}  // namespace
+
+int runAnalyse(int argc, char** argv)
+{
+    ArgParser p("analyse", "MODEL -o DIR [--node N] [--clips ID,ID,...] [--modes K]",
+                "Plots each node's first K appearance parameters (in s.d.) against time over training clips, one\n"
+                "PNG per node; for nodes with an eye-open meaning also the eye-open trajectory with the blinks found\n"
+                "in it (dips below mean - 2 s.d. by default), and prints blink onset/offset durations over all training clips.\n"
+                "Writes DIR/index.html linking the plots and DIR/blinks.csv.");
+    p.option("out", "DIR", "output folder (created when missing)");
+    p.option("node", "N", "only this node");
+    p.option("clips", "ID,ID,...", "clips to plot (default: the first 4; for blink plots the 4 with most blinks)");
+    p.option("modes", "K", "modes per node", "3");
+    p.option("blink-sd", "S", "a blink dips below the eye-open mean minus S standard deviations", "2");
+    p.positionals(1, 1);
+    if (!p.parse(argc, argv)) return 0;
+    if (!p.has("out")) throw UsageError("the output folder is missing: -o DIR");
+    const std::string path = p.args()[0], dir = p.get("out");
+    const int modes = p.getInt("modes");
+    if (modes < 1) throw UsageError("--modes must be at least 1");
+    const double blinkSd = p.getDouble("blink-sd");
+    if (!(blinkSd > 0 && blinkSd < 10)) throw UsageError("--blink-sd must be between 0 and 10");
+
+    const io::ModelReader reader(path);
+    if (!reader.has("/nodes"))
+        throw FormatError(withPath(path, "the model has no appearance part (/nodes); run `hierface build` first."));
+    const model::SpeakerModel m = model::SpeakerModel::load(reader);
+    const auto& corpus = m.corpus;
+    const double fps = corpus.fps > 0 ? corpus.fps : 25.0;
+
+    std::vector<const model::NodeModel*> nodes;
+    if (p.has("node")) {
+        const int k = m.find(p.get("node"));
+        if (k < 0) {
+            std::string names;
+            for (const auto& n : m.nodes) names += (names.empty() ? "" : ", ") + n.name;
+            throw InvalidArgument(withPath(path, "no node '" + p.get("node") + "' in the model (its nodes: " + names + ")."));
+        }
+        nodes.push_back(&m.nodes[static_cast<size_t>(k)]);
+    } else {
+        for (const auto& n : m.nodes) nodes.push_back(&n);
+    }
+    std::vector<int> chosen;
+    if (p.has("clips")) {
+        for (const auto& id : splitList(p.get("clips"))) {
+            const auto it = std::find(corpus.clipIds.begin(), corpus.clipIds.end(), id);
+            if (it == corpus.clipIds.end())
+                throw InvalidArgument(withPath(path, "clip '" + id + "' is not one of the model's " +
+                                                         std::to_string(corpus.clipIds.size()) + " training clips (the first is '" +
+                                                         (corpus.clipIds.empty() ? std::string() : corpus.clipIds[0]) + "')."));
+            chosen.push_back(static_cast<int>(it - corpus.clipIds.begin()));
+        }
+        if (chosen.empty()) throw UsageError("--clips needs at least one clip id");
+    }
+    plot::prepareOutputDir(dir);
+
+    std::ostringstream html, csv;
+    html << "<!DOCTYPE html>\n<html><head><meta charset=\"utf-8\"><title>analysis of " << plot::htmlEscape(path)
+         << "</title>\n<style>body{font-family:sans-serif;margin:2em}</style></head><body>\n<h1>Appearance parameters over "
+            "the training clips</h1>\n<p>model <code>"
+         << plot::htmlEscape(path) << "</code>: " << corpus.clipIds.size() << " training clips, " << corpus.framesUsed
+         << " frames at " << fps << " fps. Parameters are in units of their standard deviation; modes numbered from 0 as c[k].</p>\n";
+    csv << "node,clip,start_frame,min_frame,end_frame,onset_frames,offset_frames,depth_sd,complete\n";
+
+    for (const auto* n : nodes) {
+        const int k = std::min(modes, n->appearance.modes());
+        const Eigen::MatrixXf& P = n->trainingParams;
+        if (k < 1 || P.rows() == 0) {
+            std::printf("node %s: no appearance parameters, skipped\n", n->name.c_str());
+            continue;
+        }
+        if (P.cols() != n->appearance.modes())
+            throw FormatError(withPath(path, "node " + n->name + "'s training parameters have " + std::to_string(P.cols()) +
+                                                 " columns for " + std::to_string(n->appearance.modes()) + " modes."));
+        const std::vector<ClipRows> clips = groupByClip(corpus, P.rows());
+        const Eigen::VectorXd sd = n->appearance.standardDeviations();
+        std::vector<std::vector<double>> z(static_cast<size_t>(k), std::vector<double>(static_cast<size_t>(P.rows())));
+        for (int j = 0; j < k; ++j)
+            for (Eigen::Index r = 0; r < P.rows(); ++r)
+                z[static_cast<size_t>(j)][static_cast<size_t>(r)] = sd(j) > 0 ? P(r, j) / sd(j) : 0.0;
+
+        std::vector<int> shown = chosen;
+        if (shown.empty())
+            for (int c = 0; c < static_cast<int>(clips.size()) && c < 4; ++c) shown.push_back(c);
+        std::vector<cv::Mat> panels;
+        std::vector<double> x, y;
+        for (const int c : shown) {
+            plot::Axes ax;
+            ax.title = n->name + ": c[0.." + std::to_string(k - 1) + "], clip " + corpus.clipIds[static_cast<size_t>(c)];
+            ax.xLabel = "time (s)";
+            ax.yLabel = "c / s.d.";
+            for (int j = 0; j < k; ++j) {
+                clipSeries(clips[static_cast<size_t>(c)], z[static_cast<size_t>(j)], fps, x, y);
+                plot::Line l;
+                l.label = "mode " + std::to_string(j);
+                for (const auto& mm : n->meanings)
+                    if (mm.mode == j) l.label += std::string(" (") + model::featureName(mm.feature) + (mm.sign > 0 ? " +)" : " -)");
+                l.x = x;
+                l.y = y;
+                l.colour = plot::paletteColour(j);
+                l.thickness = 2;
+                ax.lines.push_back(std::move(l));
+            }
+            panels.push_back(plot::draw(ax, kPanel));
+        }
+        const std::string trajPng = n->name + "-modes.png";
+        plot::writePng(dir + "/" + trajPng, plot::stack(panels));
+        std::printf("node %s: modes 0-%d over %zu clips -> %s/%s\n", n->name.c_str(), k - 1, shown.size(), dir.c_str(), trajPng.c_str());
+        html << "<h2>" << plot::htmlEscape(n->name) << "</h2>\n<p><img src=\"" << plot::htmlEscape(trajPng) << "\" alt=\"modes of "
+             << plot::htmlEscape(n->name) << "\"></p>\n";
+
+        const model::ModeMeaning* eye = eyeOpenMeaning(*n);
+        if (!eye) continue;
+        // The eye-open trajectory, in s.d., rising as the eye opens.
+        const int em = eye->mode;
+        std::vector<double> e(static_cast<size_t>(P.rows()));
+        for (Eigen::Index r = 0; r < P.rows(); ++r) e[static_cast<size_t>(r)] = sd(em) > 0 ? eye->sign * P(r, em) / sd(em) : 0.0;
+        double mean = 0, var = 0;
+        for (double v : e) mean += v;
+        mean /= static_cast<double>(e.size());
+        for (double v : e) var += (v - mean) * (v - mean);
+        const double threshold = mean - blinkSd * std::sqrt(var / static_cast<double>(e.size()));
+        std::vector<Blink> blinks;
+        std::vector<int> perClip(clips.size(), 0);
+        for (const auto& cr : clips) {
+            for (const Blink& b : findBlinks(cr, e, threshold)) {
+                blinks.push_back(b);
+                ++perClip[static_cast<size_t>(b.clip)];
+                char line[200];
+                std::snprintf(line, sizeof line, "%s,%s,%d,%d,%d,%d,%d,%.3f,%d\n", n->name.c_str(),
+                              corpus.clipIds[static_cast<size_t>(b.clip)].c_str(), b.start, b.minimum, b.end, b.minimum - b.start,
+                              b.end - b.minimum, b.depth, b.complete ? 1 : 0);
+                csv << line;
+            }
+        }
+        const BlinkStats st = summarise(blinks);
+        double seconds = 0;
+        for (const auto& cr : clips) seconds += cr.frame.size() / fps;
+        char stats[400];
+        std::snprintf(stats, sizeof stats,
+                      "blinks %s (eye-open = %+d * c[%d], r = %.2f): %d detected (%d complete) in %zu clips, %.1f per minute; "
+                      "onset median %.1f frames (mean %.2f), offset median %.1f frames (mean %.2f) at %.4g fps",
+                      n->name.c_str(), eye->sign, em, eye->correlation, st.detected, st.complete, clips.size(),
+                      seconds > 0 ? 60.0 * st.detected / seconds : 0.0, st.onsetMedian, st.onsetMean, st.offsetMedian, st.offsetMean, fps);
+        std::printf("%s\n", stats);
+
+        std::vector<int> blinkShown = chosen;
+        if (blinkShown.empty()) {
+            std::vector<int> order(clips.size());
+            for (size_t c = 0; c < order.size(); ++c) order[c] = static_cast<int>(c);
+            std::stable_sort(order.begin(), order.end(),
+                             [&](int a, int b) { return perClip[static_cast<size_t>(a)] > perClip[static_cast<size_t>(b)]; });
+            for (size_t c = 0; c < order.size() && c < 4; ++c) blinkShown.push_back(order[c]);
+        }
+        panels.clear();
+        for (const int c : blinkShown) {
+            plot::Axes ax;
+            ax.title = n->name + ": eye-open (" + (eye->sign > 0 ? "+" : "-") + "c[" + std::to_string(em) + "]), clip " +
+                       corpus.clipIds[static_cast<size_t>(c)] + ", " + std::to_string(perClip[static_cast<size_t>(c)]) + " blinks";
+            ax.xLabel = "time (s)";
+            ax.yLabel = "eye-open / s.d.";
+            clipSeries(clips[static_cast<size_t>(c)], e, fps, x, y);
+            plot::Line l;
+            l.label = "eye-open";
+            l.x = x;
+            l.y = y;
+            l.colour = plot::paletteColour(0);
+            l.thickness = 2;
+            ax.lines.push_back(std::move(l));
+            char thr[40];
+            std::snprintf(thr, sizeof thr, "mean - %g s.d.", blinkSd);
+            ax.hlines.push_back({thr, threshold, cv::Scalar(60, 60, 200)});
+            plot::Markers on{"blink start", {}, {}, plot::paletteColour(2), plot::MarkerShape::InvertedTriangle, 5};
+            plot::Markers low{"closed", {}, {}, plot::paletteColour(3), plot::MarkerShape::Circle, 4};
+            plot::Markers off{"blink end", {}, {}, plot::paletteColour(1), plot::MarkerShape::Triangle, 5};
+            const ClipRows& cr = clips[static_cast<size_t>(c)];
+            const auto valueAt = [&](int frame) {
+                const auto it = std::lower_bound(cr.frame.begin(), cr.frame.end(), frame);
+                return e[static_cast<size_t>(cr.row[static_cast<size_t>(it - cr.frame.begin())])];
+            };
+            for (const auto& b : blinks) {
+                if (b.clip != c) continue;
+                on.x.push_back(b.start / fps), on.y.push_back(valueAt(b.start));
+                low.x.push_back(b.minimum / fps), low.y.push_back(valueAt(b.minimum));
+                off.x.push_back(b.end / fps), off.y.push_back(valueAt(b.end));
+            }
+            ax.markers = {on, low, off};
+            panels.push_back(plot::draw(ax, kPanel));
+        }
+        const std::string blinkPng = n->name + "-blinks.png";
+        plot::writePng(dir + "/" + blinkPng, plot::stack(panels));
+        std::printf("node %s: blink plot over %zu clips -> %s/%s\n", n->name.c_str(), blinkShown.size(), dir.c_str(), blinkPng.c_str());
+        html << "<h3>" << plot::htmlEscape(n->name) << " blinks</h3>\n<p>" << plot::htmlEscape(stats)
+             << ". A blink is a dip below mean &minus; " << blinkSd << " s.d.; it starts and ends where the trajectory is back at the clip's "
+                "median (open) level; onset = start to closed, offset = closed to end.</p>\n<p><img src=\""
+             << plot::htmlEscape(blinkPng) << "\" alt=\"blinks of " << plot::htmlEscape(n->name) << "\"></p>\n";
+    }
+    html << "<p><a href=\"blinks.csv\">blinks.csv</a>: every blink found.</p>\n</body></html>\n";
+    writeTextAtomically(dir + "/blinks.csv", csv.str());
+    writeTextAtomically(dir + "/index.html", html.str());
+    std::printf("wrote %s/index.html\n", dir.c_str());
+    return 0;
+}
+
+}  // namespace hf::cli

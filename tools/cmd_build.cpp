@@ -1,0 +1,173 @@
+// `hierface build CORPUS|CLIPS -o MODEL`: landmarks for every clip (cached
+// files, tracked with dlib when missing), then every node of the layout
+// (lib/model's buildSpeakerModel), written into the model file. Groups of
+// other stages (/speech, /tracker, /synth) in an existing model are kept.
+#include "cli.hpp"
+#include "commands.hpp"
+#include "landmark_cache.hpp"
+
+#include "hierface/core/corpus.hpp"
+#include "hierface/core/error.hpp"
+#include "hierface/core/progress.hpp"
+#include "hierface/gst/media_reader.hpp"
+#include "hierface/io/model_file.hpp"
+#include "hierface/model/model_builder.hpp"
+
+#include <sys/resource.h>
+
+#include <algorithm>
+#include <chrono>
+#include <cstdio>
+#include <filesystem>
+#include <memory>
+
+namespace fsys = std::filesystem;
+
+namespace hf::cli {
+
+namespace {
+
+// The training clips' frames through the project's one media reader.
+class ClipFrames : public model::FrameSource {
+public:
+    explicit ClipFrames(const std::vector<ClipEntry>& clips) : clips_(clips) {}
+    void open(int index) override { reader_ = std::make_unique<gst::VideoReader>(clips_[index].videoPath); }
+    bool next(cv::Mat& bgr) override
+    {
+        double pts;
+        return reader_ && reader_->next(bgr, pts);
+    }
+
+private:
+    const std::vector<ClipEntry>& clips_;
+    std::unique_ptr<gst::VideoReader> reader_;
+};
+
+// Landmarks of every clip: --landmarks DIR, else the tracker's cache (any
+// method), else dlib now (cached for next time).
+std::vector<model::TrainingClip> landmarksFor(const std::vector<ClipEntry>& clips, const std::string& dir,
+                                              const std::string& predictor, int& tracked)
+{
+    std::vector<model::TrainingClip> out;
+    std::vector<const ClipEntry*> todo;
+    std::vector<std::string> todoPath;
+    for (const auto& c : clips) {
+        if (!dir.empty()) {
+            const std::string path = (fsys::path(dir) / (c.id + ".landmarks")).string();
+            if (!fsys::exists(path)) throw IoError("no landmark file " + path + " for clip " + c.videoPath + ".");
+            out.push_back({c.id, readLandmarkFile(path)});
+            continue;
+        }
+        const std::string path = landmarkPathFor(c, {});
+        if (auto t = cachedTrack(path, c, {})) {
+            out.push_back({c.id, std::move(*t)});
+        } else {
+            out.push_back({c.id, {}});
+            todo.push_back(&c);
+            todoPath.push_back(path);
+        }
+    }
+    tracked = static_cast<int>(todo.size());
+    if (todo.empty()) return out;
+    track::TrackerOptions opt;
+    opt.dlib.predictorPath = predictor;
+    track::LandmarkTracker tracker(opt);
+    ProgressBar bar("track", static_cast<long>(todo.size()), "clips");
+    for (size_t k = 0; k < todo.size(); ++k) {
+        LandmarkTrack t = processClip(*todo[k], tracker, nullptr, {}, [] {});
+        writeLandmarkFile(todoPath[k], t);
+        for (auto& tc : out)
+            if (tc.id == todo[k]->id && tc.track.frames.empty()) tc.track = t;
+        bar.update(static_cast<long>(k + 1), todo[k]->id);
+    }
+    bar.finish(std::to_string(todo.size()) + " clips tracked");
+    return out;
+}
+
+double peakMemoryMiB()
+{
+    rusage u{};
+    getrusage(RUSAGE_SELF, &u);
+    return u.ru_maxrss / 1024.0;
+}
+
+}  // namespace
+
+int runBuild(int argc, char** argv)
+{
+    ArgParser p("build", "CORPUS_DIR|CLIP... -o MODEL [--layout model1|model2|FILE] [--energy E] [--clips LIST]",
+                "Builds the hierarchical appearance model (every node of the layout: PDM, appearance, Y/I/Q\n"
+                "models, colour look-up table) from the clips. Landmarks come from --landmarks DIR, else from\n"
+                "up-to-date landmark files (see `hierface track`), else dlib tracks the clip now and caches the\n"
+                "result. An existing model file keeps its other groups (/speech, /tracker, /synth).");
+    p.option("out", "MODEL", "model file to write (.hface)");
+    p.option("layout", "L", "node layout: model1, model2 or a layout file", "model2");
+    p.option("energy", "E", "variance kept by every model", "0.98");
+    p.option("clips", "LIST", "id list selecting the clips of a corpus folder (e.g. splits/train.txt)");
+    p.option("landmarks", "DIR", "folder of <id>.landmarks files to use (e.g. a synthetic corpus' truth/)");
+    p.option("predictor", "FILE", "dlib 68-point shape predictor for clips without landmarks",
+             track::kDefaultPredictorPath);
+    p.option("threads", "N", "worker threads", "2");
+    p.option("scratch", "DIR", "folder for the temporary texture files (default $TMPDIR or /tmp)");
+    p.option("min-confidence", "C", "skip frames tracked with less confidence", "0");
+    p.option("max-modes", "N", "cap on the modes of each texture PCA while it is built (time, memory and file size)",
+             std::to_string(model::BuildOptions{}.maxWorkingModes));
+    p.positionals(1, -1);
+    if (!p.parse(argc, argv)) return 0;
+    if (!p.has("out")) throw UsageError("-o MODEL is required");
+    const std::string out = p.get("out");
+    model::BuildOptions o;
+    o.layout = p.get("layout");
+    o.energy = p.getDouble("energy");
+    o.threads = p.getInt("threads");
+    o.scratchDir = p.get("scratch");
+    o.minConfidence = p.getDouble("min-confidence");
+    o.maxWorkingModes = p.getInt("max-modes");
+    o.workingEnergy = std::max(o.workingEnergy, o.energy);
+    o.validate();
+    const texture::Layout layout = texture::resolveLayout(o.layout);  // fail before any tracking
+
+    const auto t0 = std::chrono::steady_clock::now();
+    const std::vector<ClipEntry> clips = resolveClips(p.args(), p.get("clips"));
+    int tracked = 0;
+    const std::vector<model::TrainingClip> training = landmarksFor(clips, p.get("landmarks"), p.get("predictor"), tracked);
+    std::fprintf(stderr, "build: %zu clips (%d tracked now), layout %s (%zu nodes)\n", clips.size(), tracked,
+                 o.layout.c_str(), layout.nodes.size());
+
+    ClipFrames frames(clips);
+    std::unique_ptr<ProgressBar> bar;
+    std::string stage;
+    const Progress progress = [&](long done, long total, const std::string& detail) {
+        if (detail != stage) {
+            if (bar) bar->finish();
+            stage = detail;
+            bar = std::make_unique<ProgressBar>(detail, total, "frames");
+        }
+        bar->update(done);
+    };
+    model::BuildReport report;
+    const model::SpeakerModel m = model::buildSpeakerModel(training, frames, o, progress, &report);
+    if (bar) bar->finish();
+
+    const bool exists = fsys::exists(out);
+    if (exists) io::ModelReader check(out);  // refuse to overwrite a foreign file's groups blindly
+    io::ModelWriter w = exists ? io::ModelWriter::update(out) : io::ModelWriter::create(out);
+    m.save(w);
+    w.commit();
+    const double seconds = std::chrono::duration<double>(std::chrono::steady_clock::now() - t0).count();
+
+    for (const auto& warn : report.warnings) std::fprintf(stderr, "warning: %s\n", warn.c_str());
+    std::printf("frames: %lld used, %lld skipped, %lld without a face\n", static_cast<long long>(report.framesUsed),
+                static_cast<long long>(report.framesSkipped), static_cast<long long>(report.framesNoFace));
+    std::printf("%-12s %7s %6s %6s %6s %6s %6s %6s %8s\n", "node", "pixels", "pdm", "grey", "app", "Y", "I", "Q", "energy");
+    for (const auto& n : m.nodes)
+        std::printf("%-12s %7d %6d %6d %6d %6d %6d %6d %8.3f\n", n.name.c_str(), n.pixels(), n.pdm.modes(), n.grey.modes(),
+                    n.appearance.modes(), n.y.modes(), n.i.modes(), n.q.modes(), n.appearance.combined().keptEnergy());
+    std::printf("stages:");
+    for (const auto& s : report.stages) std::printf(" %s %.1f s;", s.stage.c_str(), s.seconds);
+    std::printf("\ntime %.1f s, peak memory %.0f MiB, model %s (%.1f MB)\n", seconds, peakMemoryMiB(), out.c_str(),
+                fsys::file_size(out) / 1e6);
+    return 0;
+}
+
+}  // namespace hf::cli
