@@ -12,12 +12,6 @@ namespace hf::render {
 
 namespace {
 
-// Luminance of c (de-normalised) and its colour row.
-Eigen::VectorXf luminance(const model::NodeModel& n, const Eigen::VectorXd& c, double alpha, double beta)
-{
-    return n.denormalise(n.synthesise(c).grey, alpha, beta);
-}
-
 Eigen::VectorXd paramsOrZero(const model::NodeModel& n, const Eigen::VectorXd& c)
 {
     return c.size() ? c : Eigen::VectorXd::Zero(n.appearance.modes());
@@ -35,13 +29,13 @@ Eigen::VectorXf interleave(const Eigen::VectorXf& y, const Eigen::VectorXf& i, c
     return v;
 }
 
-// x ← μ + P clamp(Pᵀ(x − μ)), the clamp at ±limit·√λ.
-void approximate(const stats::PcaModel& pca, double limit, Eigen::VectorXf& x)
+// x ← μ + P clamp(Pᵀ(x − μ)), the clamp at ±limit.
+void approximate(const Eigen::MatrixXf& basis, const Eigen::VectorXf& mean, const Eigen::VectorXf& limit, Eigen::VectorXf& x)
 {
-    Eigen::VectorXd b = pca.basis().transpose() * (x.cast<double>() - pca.mean());
-    const Eigen::VectorXd lim = limit * pca.eigenvalues().cwiseMax(0.0).cwiseSqrt();
-    b = b.cwiseMax(-lim).cwiseMin(lim);
-    x = (pca.mean() + pca.basis() * b).cast<float>();
+    Eigen::VectorXf b = basis.transpose() * (x - mean);
+    b = b.cwiseMax(-limit).cwiseMin(limit);
+    x = mean;
+    x.noalias() += basis * b;
 }
 
 }  // namespace
@@ -102,8 +96,38 @@ Reconstructor::Reconstructor(std::shared_ptr<const model::SpeakerModel> model, c
             const size_t rr = static_cast<size_t>(it - root.points.begin());
             owner_[rr] = -1;
         }
+    cache_.resize(nn);
+    for (size_t k = 0; k < nn; ++k) {
+        const model::NodeModel& n = model_->nodes[k];
+        NodeCache& c = cache_[k];
+        c.grey = n.grey.basis().cast<float>();
+        c.greyMean = n.grey.mean().cast<float>();
+        c.y = n.y.basis().cast<float>();
+        c.yMean = n.y.mean().cast<float>();
+        c.i = n.i.basis().cast<float>();
+        c.iMean = n.i.mean().cast<float>();
+        c.q = n.q.basis().cast<float>();
+        c.qMean = n.q.mean().cast<float>();
+        const auto limit = [&](const stats::PcaModel& m) {
+            return (options.parentClampSd * m.eigenvalues().cwiseMax(0.0).cwiseSqrt()).cast<float>().eval();
+        };
+        c.yLimit = limit(n.y);
+        c.iLimit = limit(n.i);
+        c.qLimit = limit(n.q);
+    }
     ones_ = cv::Mat(root.frameSize, CV_8UC1, cv::Scalar(0));
     ones_.setTo(255, root.warp->mask());
+}
+
+void Reconstructor::synthesise(int k, const Eigen::VectorXd& c, Eigen::VectorXf& grey, shape::Shape2d* shape) const
+{
+    const model::NodeModel& n = model_->nodes[static_cast<size_t>(k)];
+    Eigen::VectorXd bx, bg;
+    n.appearance.fromParams(c, bx, bg);
+    const NodeCache& nc = cache_[static_cast<size_t>(k)];
+    grey = nc.greyMean;
+    grey.noalias() += nc.grey * bg.cast<float>();
+    if (shape) *shape = shape::unflatten(n.pdm.mean() + n.pdm.pca().basis() * bx);
 }
 
 std::vector<NodeColour> Reconstructor::chooseColours(const std::vector<Eigen::VectorXd>& params) const
@@ -126,8 +150,11 @@ std::vector<NodeColour> Reconstructor::chooseColours(const std::vector<Eigen::Ve
             c.qCoefficients = Eigen::VectorXf::Zero(n.q.modes());
             continue;
         }
-        const Eigen::VectorXf lum = luminance(n, paramsOrZero(n, params[k]), n.alphaMean, n.betaMean);
-        const Eigen::VectorXf yc = (n.y.basis().transpose() * (lum.cast<double>() - n.y.mean())).cast<float>();
+        Eigen::VectorXf grey;
+        synthesise(static_cast<int>(k), paramsOrZero(n, params[k]), grey, nullptr);
+        const NodeCache& nc = cache_[k];
+        const Eigen::VectorXf lum = (static_cast<float>(n.alphaMean) * grey.array() + static_cast<float>(n.betaMean)).matrix();
+        const Eigen::VectorXf yc = nc.y.transpose() * (lum - nc.yMean);
         c.lutRow = n.lut.nearest(yc);
         c.iCoefficients = n.lut.i().row(c.lutRow).transpose();
         c.qCoefficients = n.lut.q().row(c.lutRow).transpose();
@@ -152,12 +179,16 @@ void Reconstructor::compose(const std::vector<Eigen::VectorXd>& params, const st
     for (int k : order_) {
         const model::NodeModel& n = nodes[static_cast<size_t>(k)];
         const Eigen::VectorXd c = paramsOrZero(n, params[static_cast<size_t>(k)]);
-        const model::NodeSynthesis s = n.synthesise(c);
-        displacement[static_cast<size_t>(k)] = s.shape - n.pdm.meanShape();
+        Eigen::VectorXf grey;
+        shape::Shape2d sh;
+        synthesise(k, c, grey, &sh);
+        displacement[static_cast<size_t>(k)] = sh - n.pdm.meanShape();
         const NodeColour& col = colours[static_cast<size_t>(k)];
-        const Eigen::VectorXf y = n.denormalise(s.grey, col.alpha, col.beta);
-        const Eigen::VectorXf i = (n.i.mean() + n.i.basis() * col.iCoefficients.cast<double>()).cast<float>();
-        const Eigen::VectorXf q = (n.q.mean() + n.q.basis() * col.qCoefficients.cast<double>()).cast<float>();
+        const NodeCache& nc = cache_[static_cast<size_t>(k)];
+        const Eigen::VectorXf y = (static_cast<float>(col.alpha) * grey.array() + static_cast<float>(col.beta)).matrix();
+        Eigen::VectorXf i = nc.iMean, q = nc.qMean;
+        i.noalias() += nc.i * col.iCoefficients;
+        q.noalias() += nc.q * col.qCoefficients;
         const Eigen::VectorXf v = interleave(y, i, q);
         if (k == 0) {
             merged_ = n.warp->scatter(v, CV_32FC3);
@@ -176,9 +207,10 @@ void Reconstructor::compose(const std::vector<Eigen::VectorXd>& params, const st
             i(k) = v(3 * k + 1);
             q(k) = v(3 * k + 2);
         }
-        approximate(root.y, options_.parentClampSd, y);
-        approximate(root.i, options_.parentClampSd, i);
-        approximate(root.q, options_.parentClampSd, q);
+        const NodeCache& rc = cache_[0];
+        approximate(rc.y, rc.yMean, rc.yLimit, y);
+        approximate(rc.i, rc.iMean, rc.iLimit, i);
+        approximate(rc.q, rc.qMean, rc.qLimit, q);
         merged_ = root.warp->scatter(interleave(y, i, q), CV_32FC3);
     }
 

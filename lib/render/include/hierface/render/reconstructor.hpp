@@ -79,7 +79,15 @@ public:
     void render(const std::vector<Eigen::VectorXd>& params, FaceRender& out);
 
 private:
-    struct NodeState;
+    // Single-precision copies of the texture models used per frame (the
+    // products through 400-mode bases dominate the cost).
+    struct NodeCache {
+        Eigen::MatrixXf grey, y, i, q;            // bases
+        Eigen::VectorXf greyMean, yMean, iMean, qMean;
+        Eigen::VectorXf yLimit, iLimit, qLimit;   // parent clamps (root only)
+    };
+    // Normalised grey and model-frame shape of node k for parameters c.
+    void synthesise(int k, const Eigen::VectorXd& c, Eigen::VectorXf& grey, shape::Shape2d* shape) const;
     std::shared_ptr<const model::SpeakerModel> model_;
     ReconstructOptions options_;
     cv::Size canvas_;
@@ -89,6 +97,7 @@ private:
     std::vector<int> owner_;                // per root point: node whose displacement it takes (-1 none)
     std::vector<int> ownerRow_;             // that node's row of the point
     std::vector<shape::Shape2d> placement_; // per node: its points in the root's frame
+    std::vector<NodeCache> cache_;
     cv::Mat merged_, patch_, bgr_, canvasBgr_, canvasMask_, ones_;
 };
 
