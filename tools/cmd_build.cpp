@@ -49,7 +49,7 @@ std::vector<model::TrainingClip> landmarksFor(const std::vector<ClipEntry>& clip
                                               const std::string& predictor, int& tracked)
 {
     std::vector<model::TrainingClip> out;
-    std::vector<const ClipEntry*> todo;
+    std::vector<size_t> todo;  // indices into clips/out still to track
     std::vector<std::string> todoPath;
     for (const auto& c : clips) {
         if (!dir.empty()) {
@@ -62,9 +62,9 @@ std::vector<model::TrainingClip> landmarksFor(const std::vector<ClipEntry>& clip
         if (auto t = cachedTrack(path, c, {})) {
             out.push_back({c.id, std::move(*t)});
         } else {
-            out.push_back({c.id, {}});
-            todo.push_back(&c);
+            todo.push_back(out.size());
             todoPath.push_back(path);
+            out.push_back({c.id, {}});
         }
     }
     tracked = static_cast<int>(todo.size());
@@ -74,11 +74,10 @@ std::vector<model::TrainingClip> landmarksFor(const std::vector<ClipEntry>& clip
     track::LandmarkTracker tracker(opt);
     ProgressBar bar("track", static_cast<long>(todo.size()), "clips");
     for (size_t k = 0; k < todo.size(); ++k) {
-        LandmarkTrack t = processClip(*todo[k], tracker, nullptr, {}, [] {});
-        writeLandmarkFile(todoPath[k], t);
-        for (auto& tc : out)
-            if (tc.id == todo[k]->id && tc.track.frames.empty()) tc.track = t;
-        bar.update(static_cast<long>(k + 1), todo[k]->id);
+        const size_t i = todo[k];
+        out[i].track = processClip(clips[i], tracker, nullptr, {}, [] {});
+        writeLandmarkFile(todoPath[k], out[i].track);
+        bar.update(static_cast<long>(k + 1), clips[i].id);
     }
     bar.finish(std::to_string(todo.size()) + " clips tracked");
     return out;

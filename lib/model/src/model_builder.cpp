@@ -241,8 +241,11 @@ SpeakerModel buildSpeakerModel(const std::vector<TrainingClip>& clips, FrameSour
         StageProgress sp(progress, "textures", static_cast<long>(rows.size()));
         std::vector<std::vector<std::uint8_t>> zero(work.size());
         for (size_t k = 0; k < work.size(); ++k) zero[k].assign(work[k].spill->recordBytes(), 0);
+        std::vector<cv::Mat> patch(work.size());
+        std::vector<std::vector<std::uint8_t>> record(work.size());
+        for (size_t k = 0; k < work.size(); ++k) record[k].resize(work[k].spill->recordBytes());
         size_t next = 0;
-        cv::Mat bgr, patch;
+        cv::Mat bgr;
         for (size_t c = 0; c < clips.size(); ++c) {
             int frameNo = 0, read = 0;
             const size_t first = next;
@@ -253,21 +256,25 @@ SpeakerModel buildSpeakerModel(const std::vector<TrainingClip>& clips, FrameSour
                     ++read;
                     if (frameNo++ != rows[next].frame) continue;
                     if (bgr.type() != CV_8UC3) throw DataError("frames must be 8-bit BGR");
-                    // Each node's sampling is independent: spread over threads.
-                    runParallel(static_cast<int>(work.size()), threads, [&](int k) {
-                        cv::Mat p;
-                        work[k].model.warp->sample(bgr, selectPoints(rows[next].ext, work[k].model.points), p);
+                    // Sampling a node costs a fraction of decoding the frame,
+                    // so it runs inline with per-node buffers reused.
+                    for (size_t k = 0; k < work.size(); ++k) {
+                        work[k].model.warp->sample(bgr, selectPoints(rows[next].ext, work[k].model.points), patch[k]);
                         const cv::Mat& mask = work[k].model.warp->mask();
-                        std::vector<std::uint8_t> rec;
-                        rec.reserve(work[k].spill->recordBytes());
-                        for (int y = 0; y < p.rows; ++y) {
+                        std::uint8_t* out = record[k].data();
+                        for (int y = 0; y < patch[k].rows; ++y) {
                             const std::uint8_t* m = mask.ptr<std::uint8_t>(y);
-                            const std::uint8_t* s = p.ptr<std::uint8_t>(y);
-                            for (int x = 0; x < p.cols; ++x)
-                                if (m[x]) rec.insert(rec.end(), s + 3 * x, s + 3 * x + 3);
+                            const std::uint8_t* px = patch[k].ptr<std::uint8_t>(y);
+                            for (int x = 0; x < patch[k].cols; ++x)
+                                if (m[x]) {
+                                    out[0] = px[3 * x];
+                                    out[1] = px[3 * x + 1];
+                                    out[2] = px[3 * x + 2];
+                                    out += 3;
+                                }
                         }
-                        work[k].spill->append(rec.data());
-                    });
+                        work[k].spill->append(record[k].data());
+                    }
                     valid[next] = 1;
                     ++next;
                     sp.add(1);
@@ -309,34 +316,39 @@ SpeakerModel buildSpeakerModel(const std::vector<TrainingClip>& clips, FrameSour
         NodeWork& w = work[k];
         const int n = w.model.pixels();
         std::vector<std::uint8_t> buf(static_cast<size_t>(chunk) * w.spill->recordBytes());
-        Eigen::VectorXf y(n);
+        Eigen::VectorXd g(n);
         w.beta = Eigen::VectorXd::Zero(nRows);
         w.alpha = Eigen::VectorXd::Zero(nRows);
-        Eigen::VectorXd ref;
-        Eigen::VectorXd acc(n);
-        for (int it = 0; it < 100; ++it) {
-            acc.setZero();
+        // One pass over the valid rows: g = the row's luminance minus its
+        // mean β (stored), handed to `use(row, g)`; buffers are reused.
+        const auto eachCentred = [&](const std::function<void(std::int64_t, const Eigen::VectorXd&)>& use) {
             for (std::int64_t r0 = 0; r0 < nRows; r0 += chunk) {
                 const std::int64_t cnt = std::min<std::int64_t>(chunk, nRows - r0);
                 w.spill->read(r0, cnt, buf.data());
                 for (std::int64_t r = 0; r < cnt; ++r) {
                     if (!valid[r0 + r]) continue;
                     const std::uint8_t* p = buf.data() + r * w.spill->recordBytes();
-                    for (int j = 0; j < n; ++j) y(j) = yiq.at(0, p + 3 * j);
-                    const double b = y.cast<double>().mean();
-                    w.beta(r0 + r) = b;
-                    if (ref.size() == 0) {
-                        // ḡ starts as the first sample with any contrast.
-                        Eigen::VectorXd g = y.cast<double>().array() - b;
-                        if (g.norm() > 1e-9) ref = g / g.norm();
-                        else continue;
-                    }
-                    const Eigen::VectorXd g = y.cast<double>().array() - b;
-                    const double a = g.dot(ref);
-                    w.alpha(r0 + r) = a;
-                    if (a > 0) acc += g / a;
+                    for (int j = 0; j < n; ++j) g(j) = yiq.at(0, p + 3 * j);
+                    w.beta(r0 + r) = g.mean();
+                    g.array() -= w.beta(r0 + r);
+                    use(r0 + r, g);
                 }
             }
+        };
+        Eigen::VectorXd ref;
+        Eigen::VectorXd acc(n);
+        for (int it = 0; it < 100; ++it) {
+            acc.setZero();
+            eachCentred([&](std::int64_t r, const Eigen::VectorXd& gc) {
+                // ḡ starts as the first sample with any contrast.
+                if (ref.size() == 0) {
+                    if (gc.norm() <= 1e-9) return;
+                    ref = gc / gc.norm();
+                }
+                const double a = gc.dot(ref);
+                w.alpha(r) = a;
+                if (a > 0) acc += gc / a;
+            });
             if (ref.size() == 0) throw DataError("node " + w.model.name + ": every training patch is flat.");
             Eigen::VectorXd next = acc.array() - acc.mean();
             if (next.norm() <= 0) throw DataError("node " + w.model.name + ": photometric normalisation failed.");
@@ -346,16 +358,7 @@ SpeakerModel buildSpeakerModel(const std::vector<TrainingClip>& clips, FrameSour
             if (change < 1e-9) break;
         }
         // Final α against the settled ḡ.
-        for (std::int64_t r0 = 0; r0 < nRows; r0 += chunk) {
-            const std::int64_t cnt = std::min<std::int64_t>(chunk, nRows - r0);
-            w.spill->read(r0, cnt, buf.data());
-            for (std::int64_t r = 0; r < cnt; ++r) {
-                if (!valid[r0 + r]) continue;
-                const std::uint8_t* p = buf.data() + r * w.spill->recordBytes();
-                for (int j = 0; j < n; ++j) y(j) = yiq.at(0, p + 3 * j);
-                w.alpha(r0 + r) = (y.cast<double>().array() - w.beta(r0 + r)).matrix().dot(ref);
-            }
-        }
+        eachCentred([&](std::int64_t r, const Eigen::VectorXd& gc) { w.alpha(r) = gc.dot(ref); });
         w.model.greyReference = ref;
     });
     // A frame whose patch does not resemble a node's mean (α ≤ 0: a bad

@@ -119,29 +119,34 @@ Reconstructor::Reconstructor(std::shared_ptr<const model::SpeakerModel> model, c
     ones_.setTo(255, root.warp->mask());
 }
 
-void Reconstructor::synthesise(int k, const Eigen::VectorXd& c, Eigen::VectorXf& grey, shape::Shape2d* shape) const
-{
-    const model::NodeModel& n = model_->nodes[static_cast<size_t>(k)];
-    Eigen::VectorXd bx, bg;
-    n.appearance.fromParams(c, bx, bg);
-    const NodeCache& nc = cache_[static_cast<size_t>(k)];
-    grey = nc.greyMean;
-    grey.noalias() += nc.grey * bg.cast<float>();
-    if (shape) *shape = shape::unflatten(n.pdm.mean() + n.pdm.pca().basis() * bx);
-}
-
-std::vector<NodeColour> Reconstructor::chooseColours(const std::vector<Eigen::VectorXd>& params) const
+void Reconstructor::synthesiseAll(const std::vector<Eigen::VectorXd>& params)
 {
     const auto& nodes = model_->nodes;
     if (params.size() != nodes.size())
         throw InvalidArgument("the reconstructor got parameters for " + std::to_string(params.size()) + " nodes, the model has " +
                               std::to_string(nodes.size()) + ".");
-    std::vector<NodeColour> out(nodes.size());
+    grey_.resize(nodes.size());
+    shape_.resize(nodes.size());
     for (size_t k = 0; k < nodes.size(); ++k) {
         const model::NodeModel& n = nodes[k];
         if (params[k].size() && params[k].size() != n.appearance.modes())
             throw InvalidArgument("node " + n.name + " takes " + std::to_string(n.appearance.modes()) + " parameters, got " +
                                   std::to_string(params[k].size()) + ".");
+        Eigen::VectorXd bx, bg;
+        n.appearance.fromParams(paramsOrZero(n, params[k]), bx, bg);
+        const NodeCache& nc = cache_[k];
+        grey_[k] = nc.greyMean;
+        grey_[k].noalias() += nc.grey * bg.cast<float>();
+        shape_[k] = shape::unflatten(n.pdm.mean() + n.pdm.pca().basis() * bx);
+    }
+}
+
+std::vector<NodeColour> Reconstructor::coloursOfSynthesised() const
+{
+    const auto& nodes = model_->nodes;
+    std::vector<NodeColour> out(nodes.size());
+    for (size_t k = 0; k < nodes.size(); ++k) {
+        const model::NodeModel& n = nodes[k];
         NodeColour& c = out[k];
         c.alpha = n.alphaMean;
         c.beta = n.betaMean;
@@ -150,10 +155,8 @@ std::vector<NodeColour> Reconstructor::chooseColours(const std::vector<Eigen::Ve
             c.qCoefficients = Eigen::VectorXf::Zero(n.q.modes());
             continue;
         }
-        Eigen::VectorXf grey;
-        synthesise(static_cast<int>(k), paramsOrZero(n, params[k]), grey, nullptr);
         const NodeCache& nc = cache_[k];
-        const Eigen::VectorXf lum = (static_cast<float>(n.alphaMean) * grey.array() + static_cast<float>(n.betaMean)).matrix();
+        const Eigen::VectorXf lum = (static_cast<float>(n.alphaMean) * grey_[k].array() + static_cast<float>(n.betaMean)).matrix();
         const Eigen::VectorXf yc = nc.y.transpose() * (lum - nc.yMean);
         c.lutRow = n.lut.nearest(yc);
         c.iCoefficients = n.lut.i().row(c.lutRow).transpose();
@@ -166,24 +169,39 @@ std::vector<NodeColour> Reconstructor::chooseColours(const std::vector<Eigen::Ve
     return out;
 }
 
+std::vector<NodeColour> Reconstructor::chooseColours(const std::vector<Eigen::VectorXd>& params)
+{
+    synthesiseAll(params);
+    return coloursOfSynthesised();
+}
+
 void Reconstructor::compose(const std::vector<Eigen::VectorXd>& params, const std::vector<NodeColour>& colours,
                             FaceRender& out)
 {
+    synthesiseAll(params);
+    composeSynthesised(colours, out);
+}
+
+void Reconstructor::render(const std::vector<Eigen::VectorXd>& params, FaceRender& out)
+{
+    synthesiseAll(params);
+    composeSynthesised(coloursOfSynthesised(), out);
+}
+
+void Reconstructor::composeSynthesised(const std::vector<NodeColour>& colours, FaceRender& out)
+{
     const auto& nodes = model_->nodes;
-    if (params.size() != nodes.size() || colours.size() != nodes.size())
-        throw InvalidArgument("the reconstructor needs parameters and colours for every node.");
+    if (colours.size() != nodes.size())
+        throw InvalidArgument("the reconstructor needs colours for every node.");
     const model::NodeModel& root = nodes[0];
     shape::Shape2d finalShape = root.pdm.meanShape();
     std::vector<shape::Shape2d> displacement(nodes.size());
 
     for (int k : order_) {
         const model::NodeModel& n = nodes[static_cast<size_t>(k)];
-        const Eigen::VectorXd c = paramsOrZero(n, params[static_cast<size_t>(k)]);
-        Eigen::VectorXf grey;
-        shape::Shape2d sh;
-        synthesise(k, c, grey, &sh);
-        displacement[static_cast<size_t>(k)] = sh - n.pdm.meanShape();
-        const NodeColour& col = colours[static_cast<size_t>(k)];
+        const Eigen::VectorXf& grey = grey_[static_cast<size_t>(k)];
+        displacement[static_cast<size_t>(k)] = shape_[static_cast<size_t>(k)] - n.pdm.meanShape();
+    const NodeColour& col = colours[static_cast<size_t>(k)];
         const NodeCache& nc = cache_[static_cast<size_t>(k)];
         const Eigen::VectorXf y = (static_cast<float>(col.alpha) * grey.array() + static_cast<float>(col.beta)).matrix();
         Eigen::VectorXf i = nc.iMean, q = nc.qMean;
@@ -242,9 +260,5 @@ void Reconstructor::compose(const std::vector<Eigen::VectorXd>& params, const st
     }
 }
 
-void Reconstructor::render(const std::vector<Eigen::VectorXd>& params, FaceRender& out)
-{
-    compose(params, chooseColours(params), out);
-}
 
 }  // namespace hf::render

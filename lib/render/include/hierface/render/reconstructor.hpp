@@ -73,9 +73,9 @@ public:
     // Requires params.size() == nodes and each non-empty size == the node's
     // modes (else hf::InvalidArgument). Non-finite values are the caller's
     // to clamp (hierrecon warns).
-    std::vector<NodeColour> chooseColours(const std::vector<Eigen::VectorXd>& params) const;
+    std::vector<NodeColour> chooseColours(const std::vector<Eigen::VectorXd>& params);
     void compose(const std::vector<Eigen::VectorXd>& params, const std::vector<NodeColour>& colours, FaceRender& out);
-    // chooseColours + compose.
+    // chooseColours + compose, synthesising each node once.
     void render(const std::vector<Eigen::VectorXd>& params, FaceRender& out);
 
 private:
@@ -86,8 +86,12 @@ private:
         Eigen::VectorXf greyMean, yMean, iMean, qMean;
         Eigen::VectorXf yLimit, iLimit, qLimit;   // parent clamps (root only)
     };
-    // Normalised grey and model-frame shape of node k for parameters c.
-    void synthesise(int k, const Eigen::VectorXd& c, Eigen::VectorXf& grey, shape::Shape2d* shape) const;
+    // Every node's normalised grey and model-frame shape for `params`
+    // (validated) into grey_ / shape_; the colour choice and the merge
+    // both work from them.
+    void synthesiseAll(const std::vector<Eigen::VectorXd>& params);
+    std::vector<NodeColour> coloursOfSynthesised() const;
+    void composeSynthesised(const std::vector<NodeColour>& colours, FaceRender& out);
     std::shared_ptr<const model::SpeakerModel> model_;
     ReconstructOptions options_;
     cv::Size canvas_;
@@ -98,6 +102,8 @@ private:
     std::vector<int> ownerRow_;             // that node's row of the point
     std::vector<shape::Shape2d> placement_; // per node: its points in the root's frame
     std::vector<NodeCache> cache_;
+    std::vector<Eigen::VectorXf> grey_;
+    std::vector<shape::Shape2d> shape_;
     cv::Mat merged_, patch_, bgr_, canvasBgr_, canvasMask_, ones_;
 };
 
