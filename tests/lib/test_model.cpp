@@ -3,6 +3,7 @@
 // block-merged vs direct texture PCA, file round trip and damaged files.
 #include "hierface/core/error.hpp"
 #include "hierface/io/model_file.hpp"
+#include "hierface/model/colour_lut.hpp"
 #include "hierface/model/model_builder.hpp"
 #include "hierface/shape/procrustes.hpp"
 #include "hierface/synthetic/grid_speech.hpp"
@@ -16,7 +17,9 @@
 #include <cmath>
 #include <filesystem>
 #include <fstream>
+#include <limits>
 #include <memory>
+#include <random>
 
 namespace hf::model {
 namespace {
@@ -40,6 +43,30 @@ const SpeakerModel& model2()
         return buildSpeakerModel(corpus().training, f, smallBlocks("model2"));
     }();
     return m;
+}
+
+// The partial-distance search must return the brute-force nearest row for
+// PCA-like coefficients (decaying variance), with or without a hint, and
+// for a query that equals a row.
+TEST(ColourLutSearch, AgreesWithBruteForce)
+{
+    std::mt19937 rng(5);
+    std::normal_distribution<float> gauss;
+    const int rows = 3000, modes = 37;  // 37: the last block is partial
+    Eigen::MatrixXf y(rows, modes);
+    for (int j = 0; j < modes; ++j)
+        for (int r = 0; r < rows; ++r) y(r, j) = gauss(rng) * 100.0f / static_cast<float>(1 + j);
+    const ColourLut lut(y, Eigen::MatrixXf::Zero(rows, 2), Eigen::MatrixXf::Zero(rows, 2), Eigen::VectorXf::Ones(rows),
+                        Eigen::VectorXf::Zero(rows));
+    for (int t = 0; t < 300; ++t) {
+        Eigen::VectorXf v(modes);
+        for (int j = 0; j < modes; ++j) v(j) = gauss(rng) * 100.0f / static_cast<float>(1 + j);
+        if (t % 50 == 0) v = y.row(t).transpose();
+        Eigen::Index expected = 0;
+        (y.rowwise() - v.transpose()).rowwise().squaredNorm().minCoeff(&expected);
+        EXPECT_EQ(lut.nearest(v), expected) << "query " << t;
+        EXPECT_EQ(lut.nearest(v, (t * 7) % rows), expected) << "query " << t << " with a hint";
+    }
 }
 
 TEST(ModelBuild, Model2HasItsNodesAndTables)

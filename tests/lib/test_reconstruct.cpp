@@ -1,6 +1,8 @@
 // Tests for lib/render's reconstruction (METHOD.md §11) on a model 1 built
 // from synthetic clips: mean render, reconstruction of an analysed frame,
-// shape precedence/anchors, the inverse-s.d. filter, bad parameters.
+// shape precedence/anchors, the inverse-s.d. filter, bad parameters, that
+// reusing the last frame's work changes nothing, and that the parent
+// approximation reduces seams.
 #include "hierface/core/error.hpp"
 #include "hierface/render/reconstructor.hpp"
 #include "hierface/render/temporal_filter.hpp"
@@ -12,6 +14,7 @@
 #include <gtest/gtest.h>
 #include <opencv2/imgproc.hpp>
 
+#include <algorithm>
 #include <cmath>
 
 namespace hf::render {
@@ -113,6 +116,120 @@ TEST(Reconstruct, AnchorsKeepTheMeanAndBrowsWinOverEyes)
     FaceRender eyeOnly;
     r.render(params, eyeOnly);
     for (int p = 36; p <= 41; ++p) EXPECT_LT((eyeOnly.shape.row(p) - mean.shape.row(p)).norm(), 1e-9) << p;
+}
+
+// Parameters of the animated nodes analysed from a synthetic frame.
+std::vector<Eigen::VectorXd> analysedParams(const model::SpeakerModel& m, int clip, int frame, cv::Mat* bgrOut = nullptr,
+                                            shape::Shape2d* extOut = nullptr)
+{
+    const auto& corpus = test::syntheticCorpus();
+    const auto& c = corpus.clips[static_cast<size_t>(clip)];
+    cv::Mat bgr;
+    corpus.speaker->renderFrame(c, frame, bgr);
+    const shape::Shape2d ext = model::extendedShape(c.frames[static_cast<size_t>(frame)].landmarks);
+    std::vector<Eigen::VectorXd> params(m.nodes.size());
+    for (size_t n = 0; n < params.size(); ++n)
+        if (m.nodes[n].animated) params[n] = m.nodes[n].analyse(bgr, ext).c;
+    if (bgrOut) *bgrOut = bgr;
+    if (extOut) *extOut = ext;
+    return params;
+}
+
+// A reconstructor reuses each node's work while its parameters repeat; a
+// stale reuse would show as a difference from a fresh reconstructor.
+TEST(Reconstruct, ReusingTheLastFrameChangesNothing)
+{
+    const auto m = model1();
+    const auto a = analysedParams(*m, 0, 20), b = analysedParams(*m, 2, 55);
+    auto mixed = a;  // mouth from b, the rest from a
+    const int mouth = m->find("mouth");
+    mixed[static_cast<size_t>(mouth)] = b[static_cast<size_t>(mouth)];
+    Reconstructor running(m);
+    FaceRender out, fresh;
+    const std::vector<Eigen::VectorXd>* sequence[] = {&a, &b, &b, &mixed, &a};
+    for (const auto* p : sequence) {
+        running.render(*p, out);
+        Reconstructor once(m);
+        once.render(*p, fresh);
+        EXPECT_EQ(cv::norm(out.rgba, fresh.rgba, cv::NORM_INF), 0.0);
+        EXPECT_EQ((out.extended - fresh.extended).cwiseAbs().maxCoeff(), 0.0);
+    }
+    // Same parameters, different (caller-filtered) colours: the texture follows the colours.
+    auto colours = running.chooseColours(a);
+    running.compose(a, colours, out);
+    for (auto& c : colours) c.beta += 20.0;
+    FaceRender brighter;
+    running.compose(a, colours, brighter);
+    std::vector<cv::Mat> c0, c1;
+    cv::split(out.rgba, c0);
+    cv::split(brighter.rgba, c1);
+    EXPECT_GT(cv::mean(c1[1], c1[3])[0], cv::mean(c0[1], c0[3])[0] + 5.0);
+}
+
+// Seam error: how far the render's gradients are from the true frame's
+// along the borders where children are pasted onto their parents, both
+// sampled into the root's shape-free frame. Plain merging leaves steps
+// there (a child's real lighting next to its parent's mean); the parent
+// approximation should bring them closer to the truth.
+double seamError(const Reconstructor& r, const FaceRender& render, const cv::Mat& truth, const shape::Shape2d& truthShape)
+{
+    const model::SpeakerModel& m = r.model();
+    const model::NodeModel& root = m.nodes[0];
+    cv::Mat band(root.frameSize, CV_8UC1, cv::Scalar(0));
+    for (size_t k = 1; k < m.nodes.size(); ++k) {
+        const model::NodeModel& n = m.nodes[k];
+        std::vector<int> rows;
+        for (int p : n.points)
+            rows.push_back(static_cast<int>(std::find(root.points.begin(), root.points.end(), p) - root.points.begin()));
+        cv::Mat painted(root.frameSize, CV_8UC1, cv::Scalar(0));
+        n.warp->render(cv::Mat(n.frameSize, CV_8UC1, cv::Scalar(255)), model::selectPoints(root.reference, rows), painted);
+        cv::Mat in, out;
+        cv::erode(painted, in, cv::Mat());
+        cv::dilate(painted, out, cv::Mat());
+        band |= out - in;
+    }
+    cv::Mat inner;
+    cv::erode(root.warp->mask(), inner, cv::Mat(), cv::Point(-1, -1), 2);  // not the root's own outline
+    band &= inner;
+    cv::Mat bgr;
+    cv::cvtColor(render.rgba, bgr, cv::COLOR_RGBA2BGR);
+    const auto gradients = [&](const cv::Mat& image, const shape::Shape2d& shape, cv::Mat& gx, cv::Mat& gy) {
+        cv::Mat grey;
+        cv::cvtColor(root.warp->sample(image, shape), grey, cv::COLOR_BGR2GRAY);
+        grey.convertTo(grey, CV_32F);
+        cv::Sobel(grey, gx, CV_32F, 1, 0);
+        cv::Sobel(grey, gy, CV_32F, 0, 1);
+    };
+    cv::Mat rx, ry, tx, ty;
+    gradients(bgr, render.extended, rx, ry);
+    gradients(truth, truthShape, tx, ty);
+    const cv::Mat err = cv::abs(rx - tx) + cv::abs(ry - ty);
+    return cv::mean(err, band)[0];
+}
+
+TEST(Reconstruct, ParentApproximationReducesSeams)
+{
+    const auto m = model1();
+    ReconstructOptions plainOptions;
+    plainOptions.parentApproximation = false;
+    Reconstructor withParent(m), plain(m, plainOptions);
+    double sumParent = 0, sumPlain = 0;
+    int frames = 0;
+    for (int clip = 0; clip < 4; ++clip)
+        for (int frame : {12, 40, 63}) {
+            cv::Mat truth;
+            shape::Shape2d truthShape;
+            const auto params = analysedParams(*m, clip, frame, &truth, &truthShape);
+            FaceRender a, b;
+            withParent.render(params, a);
+            plain.render(params, b);
+            sumParent += seamError(withParent, a, truth, truthShape);
+            sumPlain += seamError(plain, b, truth, truthShape);
+            ++frames;
+        }
+    std::printf("seam error (mean |grad render - grad truth| on child borders): parent approximation %.2f, plain %.2f\n",
+                sumParent / frames, sumPlain / frames);
+    EXPECT_LT(sumParent, 0.9 * sumPlain);
 }
 
 TEST(Reconstruct, RefusesWrongParameterCounts)

@@ -18,24 +18,21 @@ Eigen::VectorXd paramsOrZero(const model::NodeModel& n, const Eigen::VectorXd& c
 }
 
 // Interleaves (Y, I, Q) per pixel, the layout of PiecewiseAffineWarp::gather.
-Eigen::VectorXf interleave(const Eigen::VectorXf& y, const Eigen::VectorXf& i, const Eigen::VectorXf& q)
+void interleave(const Eigen::VectorXf& y, const Eigen::VectorXf& i, const Eigen::VectorXf& q, Eigen::VectorXf& v)
 {
-    Eigen::VectorXf v(3 * y.size());
+    v.resize(3 * y.size());
     for (Eigen::Index k = 0; k < y.size(); ++k) {
         v(3 * k) = y(k);
         v(3 * k + 1) = i(k);
         v(3 * k + 2) = q(k);
     }
-    return v;
 }
 
-// x ← μ + P clamp(Pᵀ(x − μ)), the clamp at ±limit.
-void approximate(const Eigen::MatrixXf& basis, const Eigen::VectorXf& mean, const Eigen::VectorXf& limit, Eigen::VectorXf& x)
+bool sameColour(const NodeColour& a, const NodeColour& b)
 {
-    Eigen::VectorXf b = basis.transpose() * (x - mean);
-    b = b.cwiseMax(-limit).cwiseMin(limit);
-    x = mean;
-    x.noalias() += basis * b;
+    return a.lutRow == b.lutRow && a.alpha == b.alpha && a.beta == b.beta && a.iCoefficients.size() == b.iCoefficients.size() &&
+           a.qCoefficients.size() == b.qCoefficients.size() && a.iCoefficients == b.iCoefficients &&
+           a.qCoefficients == b.qCoefficients;
 }
 
 }  // namespace
@@ -114,9 +111,53 @@ Reconstructor::Reconstructor(std::shared_ptr<const model::SpeakerModel> model, c
         c.yLimit = limit(n.y);
         c.iLimit = limit(n.i);
         c.qLimit = limit(n.q);
+        // In double, then rounded: ḡ and μ_Y are large next to the modes.
+        const Eigen::MatrixXd yt = n.y.basis().transpose();
+        c.yOfGreyMean = (yt * n.grey.mean()).cast<float>();
+        c.yOfOnes = yt.rowwise().sum().cast<float>();
+        c.yOfYMean = (yt * n.y.mean()).cast<float>();
+        // Nodes without input keep b_g = 0 and never need P_Yᵀ G.
+        if (n.animated) c.yOfGrey = (yt * n.grey.basis()).cast<float>();
     }
+    memo_.resize(nn);
+    grey_.resize(nn);
+    shape_.resize(nn);
     ones_ = cv::Mat(root.frameSize, CV_8UC1, cv::Scalar(0));
     ones_.setTo(255, root.warp->mask());
+    if (options.parentApproximation) buildParentProjection();
+}
+
+void Reconstructor::buildParentProjection()
+{
+    const auto& nodes = model_->nodes;
+    const model::NodeModel& root = nodes[0];
+    // Paint where each child's render writes (any patch values give the
+    // same pixel set: it depends on the meshes and masks only).
+    cv::Mat painted(root.frameSize, CV_32FC1, cv::Scalar(0));
+    for (size_t k = 1; k < nodes.size(); ++k) {
+        const cv::Mat one(nodes[k].frameSize, CV_32FC1, cv::Scalar(1));
+        nodes[k].warp->render(one, placement_[k], painted);
+    }
+    const cv::Mat& mask = root.warp->mask();
+    int index = 0;  // the mask pixels' raster order is the gather order
+    for (int y = 0; y < mask.rows; ++y)
+        for (int x = 0; x < mask.cols; ++x) {
+            if (!mask.at<std::uint8_t>(y, x)) continue;
+            if (painted.at<float>(y, x) > 0.5f) {
+                parent_.pixels.push_back(index);
+                parent_.where.emplace_back(x, y);
+            }
+            ++index;
+        }
+    const NodeCache& rc = cache_[0];
+    const auto rows = [&](const Eigen::MatrixXf& basis) {
+        Eigen::MatrixXf r(static_cast<Eigen::Index>(parent_.pixels.size()), basis.cols());
+        for (size_t j = 0; j < parent_.pixels.size(); ++j) r.row(static_cast<Eigen::Index>(j)) = basis.row(parent_.pixels[j]);
+        return r;
+    };
+    parent_.y = rows(rc.y);
+    parent_.i = rows(rc.i);
+    parent_.q = rows(rc.q);
 }
 
 void Reconstructor::synthesiseAll(const std::vector<Eigen::VectorXd>& params)
@@ -125,46 +166,71 @@ void Reconstructor::synthesiseAll(const std::vector<Eigen::VectorXd>& params)
     if (params.size() != nodes.size())
         throw InvalidArgument("the reconstructor got parameters for " + std::to_string(params.size()) + " nodes, the model has " +
                               std::to_string(nodes.size()) + ".");
-    grey_.resize(nodes.size());
-    shape_.resize(nodes.size());
     for (size_t k = 0; k < nodes.size(); ++k) {
         const model::NodeModel& n = nodes[k];
         if (params[k].size() && params[k].size() != n.appearance.modes())
             throw InvalidArgument("node " + n.name + " takes " + std::to_string(n.appearance.modes()) + " parameters, got " +
                                   std::to_string(params[k].size()) + ".");
+    }
+    for (size_t k = 0; k < nodes.size(); ++k) {
+        const model::NodeModel& n = nodes[k];
+        NodeMemo& m = memo_[k];
+        const Eigen::VectorXd c = paramsOrZero(n, params[k]);
+        if (m.synthesised && m.params == c) continue;
+        m.params = c;
+        m.synthesised = true;
+        m.coloured = m.textured = false;
         Eigen::VectorXd bx, bg;
-        n.appearance.fromParams(paramsOrZero(n, params[k]), bx, bg);
+        n.appearance.fromParams(c, bx, bg);
         const NodeCache& nc = cache_[k];
+        m.greyCoefficients = bg.cast<float>();
         grey_[k] = nc.greyMean;
-        grey_[k].noalias() += nc.grey * bg.cast<float>();
+        grey_[k].noalias() += nc.grey * m.greyCoefficients;
         shape_[k] = shape::unflatten(n.pdm.mean() + n.pdm.pca().basis() * bx);
     }
 }
 
-std::vector<NodeColour> Reconstructor::coloursOfSynthesised() const
+std::vector<NodeColour> Reconstructor::coloursOfSynthesised()
 {
     const auto& nodes = model_->nodes;
     std::vector<NodeColour> out(nodes.size());
     for (size_t k = 0; k < nodes.size(); ++k) {
         const model::NodeModel& n = nodes[k];
+        NodeMemo& m = memo_[k];
+        if (m.coloured) {
+            out[k] = m.colour;
+            continue;
+        }
         NodeColour& c = out[k];
         c.alpha = n.alphaMean;
         c.beta = n.betaMean;
         if (n.lut.empty()) {
             c.iCoefficients = Eigen::VectorXf::Zero(n.i.modes());
             c.qCoefficients = Eigen::VectorXf::Zero(n.q.modes());
-            continue;
+        } else {
+            NodeCache& nc = cache_[k];
+            // Y coefficients of the luminance de-normalised with the
+            // training means (see NodeCache).
+            Eigen::VectorXf yc = nc.yOfGreyMean;
+            if (!m.greyCoefficients.isZero(0.0)) {
+                if (nc.yOfGrey.size() == 0) {
+                    const Eigen::MatrixXd yt = n.y.basis().transpose();
+                    nc.yOfGrey = (yt * n.grey.basis()).cast<float>();
+                }
+                yc.noalias() += nc.yOfGrey * m.greyCoefficients;
+            }
+            yc = static_cast<float>(n.alphaMean) * yc + static_cast<float>(n.betaMean) * nc.yOfOnes - nc.yOfYMean;
+            c.lutRow = n.lut.nearest(yc, m.lutHint);
+            m.lutHint = c.lutRow;
+            c.iCoefficients = n.lut.i().row(c.lutRow).transpose();
+            c.qCoefficients = n.lut.q().row(c.lutRow).transpose();
+            if (options_.photometric == Photometric::LutRow) {
+                c.alpha = n.lut.alpha()(c.lutRow);
+                c.beta = n.lut.beta()(c.lutRow);
+            }
         }
-        const NodeCache& nc = cache_[k];
-        const Eigen::VectorXf lum = (static_cast<float>(n.alphaMean) * grey_[k].array() + static_cast<float>(n.betaMean)).matrix();
-        const Eigen::VectorXf yc = nc.y.transpose() * (lum - nc.yMean);
-        c.lutRow = n.lut.nearest(yc);
-        c.iCoefficients = n.lut.i().row(c.lutRow).transpose();
-        c.qCoefficients = n.lut.q().row(c.lutRow).transpose();
-        if (options_.photometric == Photometric::LutRow) {
-            c.alpha = n.lut.alpha()(c.lutRow);
-            c.beta = n.lut.beta()(c.lutRow);
-        }
+        m.colour = c;
+        m.coloured = true;
     }
     return out;
 }
@@ -198,39 +264,30 @@ void Reconstructor::composeSynthesised(const std::vector<NodeColour>& colours, F
     std::vector<shape::Shape2d> displacement(nodes.size());
 
     for (int k : order_) {
-        const model::NodeModel& n = nodes[static_cast<size_t>(k)];
-        const Eigen::VectorXf& grey = grey_[static_cast<size_t>(k)];
-        displacement[static_cast<size_t>(k)] = shape_[static_cast<size_t>(k)] - n.pdm.meanShape();
-    const NodeColour& col = colours[static_cast<size_t>(k)];
-        const NodeCache& nc = cache_[static_cast<size_t>(k)];
-        const Eigen::VectorXf y = (static_cast<float>(col.alpha) * grey.array() + static_cast<float>(col.beta)).matrix();
-        Eigen::VectorXf i = nc.iMean, q = nc.qMean;
-        i.noalias() += nc.i * col.iCoefficients;
-        q.noalias() += nc.q * col.qCoefficients;
-        const Eigen::VectorXf v = interleave(y, i, q);
+        const size_t ks = static_cast<size_t>(k);
+        const model::NodeModel& n = nodes[ks];
+        displacement[ks] = shape_[ks] - n.pdm.meanShape();
+        const NodeColour& col = colours[ks];
+        NodeMemo& m = memo_[ks];
+        if (!m.textured || !sameColour(m.yiqColour, col)) {
+            const NodeCache& nc = cache_[ks];
+            const Eigen::VectorXf y = (static_cast<float>(col.alpha) * grey_[ks].array() + static_cast<float>(col.beta)).matrix();
+            Eigen::VectorXf i = nc.iMean, q = nc.qMean;
+            i.noalias() += nc.i * col.iCoefficients;
+            q.noalias() += nc.q * col.qCoefficients;
+            interleave(y, i, q, m.yiq);
+            m.yiqColour = col;
+            m.textured = true;
+            if (k == 0) parent_.valid = false;
+        }
         if (k == 0) {
-            merged_ = n.warp->scatter(v, CV_32FC3);
+            merged_ = n.warp->scatter(m.yiq, CV_32FC3);
         } else {
-            patch_ = n.warp->scatter(v, CV_32FC3);
-            n.warp->render(patch_, placement_[static_cast<size_t>(k)], merged_);
+            patch_ = n.warp->scatter(m.yiq, CV_32FC3);
+            n.warp->render(patch_, placement_[ks], merged_);
         }
     }
-
-    if (options_.parentApproximation) {
-        const Eigen::VectorXf v = root.warp->gather(merged_);
-        const Eigen::Index np = root.pixels();
-        Eigen::VectorXf y(np), i(np), q(np);
-        for (Eigen::Index k = 0; k < np; ++k) {
-            y(k) = v(3 * k);
-            i(k) = v(3 * k + 1);
-            q(k) = v(3 * k + 2);
-        }
-        const NodeCache& rc = cache_[0];
-        approximate(rc.y, rc.yMean, rc.yLimit, y);
-        approximate(rc.i, rc.iMean, rc.iLimit, i);
-        approximate(rc.q, rc.qMean, rc.qLimit, q);
-        merged_ = root.warp->scatter(interleave(y, i, q), CV_32FC3);
-    }
+    if (options_.parentApproximation) approximateThroughParent();
 
     for (size_t r = 0; r < root.points.size(); ++r) {
         const int k = owner_[r];
@@ -260,5 +317,45 @@ void Reconstructor::composeSynthesised(const std::vector<NodeColour>& colours, F
     }
 }
 
+void Reconstructor::approximateThroughParent()
+{
+    const model::NodeModel& root = model_->nodes[0];
+    const NodeCache& rc = cache_[0];
+    const Eigen::VectorXf& x0 = memo_[0].yiq;  // the root's own texture, interleaved
+    const Eigen::Index np = root.pixels();
+    using Strided = Eigen::Map<const Eigen::VectorXf, 0, Eigen::InnerStride<3>>;
+    if (!parent_.valid) {
+        parent_.rootY = rc.y.transpose() * (Strided(x0.data(), np) - rc.yMean);
+        parent_.rootI = rc.i.transpose() * (Strided(x0.data() + 1, np) - rc.iMean);
+        parent_.rootQ = rc.q.transpose() * (Strided(x0.data() + 2, np) - rc.qMean);
+        parent_.valid = true;
+    }
+    // d_S: what the children changed.
+    const Eigen::Index ns = static_cast<Eigen::Index>(parent_.pixels.size());
+    deltaY_.resize(ns);
+    deltaI_.resize(ns);
+    deltaQ_.resize(ns);
+    for (Eigen::Index j = 0; j < ns; ++j) {
+        const cv::Vec3f& px = merged_.at<cv::Vec3f>(parent_.where[static_cast<size_t>(j)]);
+        const Eigen::Index r = 3 * parent_.pixels[static_cast<size_t>(j)];
+        deltaY_(j) = px[0] - x0(r);
+        deltaI_(j) = px[1] - x0(r + 1);
+        deltaQ_(j) = px[2] - x0(r + 2);
+    }
+    const auto reconstruct = [&](const Eigen::MatrixXf& subset, const Eigen::VectorXf& rootCoefficients,
+                                 const Eigen::VectorXf& d, const Eigen::MatrixXf& basis, const Eigen::VectorXf& mean,
+                                 const Eigen::VectorXf& limit, Eigen::VectorXf& b, Eigen::VectorXf& x) {
+        b = rootCoefficients;
+        b.noalias() += subset.transpose() * d;
+        b = b.cwiseMax(-limit).cwiseMin(limit);
+        x = mean;
+        x.noalias() += basis * b;
+    };
+    reconstruct(parent_.y, parent_.rootY, deltaY_, rc.y, rc.yMean, rc.yLimit, coefY_, texY_);
+    reconstruct(parent_.i, parent_.rootI, deltaI_, rc.i, rc.iMean, rc.iLimit, coefI_, texI_);
+    reconstruct(parent_.q, parent_.rootQ, deltaQ_, rc.q, rc.qMean, rc.qLimit, coefQ_, texQ_);
+    interleave(texY_, texI_, texQ_, yiq_);
+    merged_ = root.warp->scatter(yiq_, CV_32FC3);
+}
 
 }  // namespace hf::render

@@ -18,6 +18,10 @@ class ModelReader;
 
 namespace hf::model {
 
+// Y coefficients row-major: the nearest search reads each row's leading
+// (high-variance) modes first and abandons the row early.
+using LutMatrix = Eigen::Matrix<float, Eigen::Dynamic, Eigen::Dynamic, Eigen::RowMajor>;
+
 class ColourLut {
 public:
     ColourLut() = default;
@@ -27,23 +31,28 @@ public:
 
     int rows() const { return static_cast<int>(y_.rows()); }
     bool empty() const { return y_.rows() == 0; }
-    const Eigen::MatrixXf& y() const { return y_; }   // rows × modes(Y PCA)
+    const LutMatrix& y() const { return y_; }          // rows × modes(Y PCA)
     const Eigen::MatrixXf& i() const { return i_; }   // rows × modes(I PCA)
     const Eigen::MatrixXf& q() const { return q_; }   // rows × modes(Q PCA)
     const Eigen::VectorXf& alpha() const { return alpha_; }
     const Eigen::VectorXf& beta() const { return beta_; }
 
-    // Row whose Y coefficients are nearest (Euclidean) to `yCoefficients`.
+    // Row whose Y coefficients are nearest (Euclidean) to `yCoefficients`
+    // (exact: a partial-distance search, each row abandoned once its running
+    // sum over the leading modes exceeds the best so far; PCA coefficients
+    // put most of the distance in the first modes). `hint` (e.g. the
+    // previous frame's row; -1 none) only seeds the bound and never changes
+    // the answer except between exactly equidistant rows.
     // Requires yCoefficients.size() == y().cols() and !empty().
-    int nearest(const Eigen::Ref<const Eigen::VectorXf>& yCoefficients) const;
+    int nearest(const Eigen::Ref<const Eigen::VectorXf>& yCoefficients, int hint = -1) const;
 
     void save(io::ModelWriter& writer, const std::string& group) const;
     static ColourLut load(const io::ModelReader& reader, const std::string& group);
 
 private:
-    Eigen::MatrixXf y_, i_, q_;
+    LutMatrix y_;
+    Eigen::MatrixXf i_, q_;
     Eigen::VectorXf alpha_, beta_;
-    Eigen::VectorXf ySquaredNorms_;  // for the nearest search: ‖a−b‖² = ‖a‖² − 2a·b + ‖b‖²
 };
 
 }  // namespace hf::model

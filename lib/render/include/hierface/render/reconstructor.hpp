@@ -19,6 +19,11 @@
 //    (eq 9.7).
 // Nodes without input render their mean (c = 0).
 //
+// Speed: a node whose parameters (and colour) repeat from the last frame —
+// always so for nodes without input, like model 2's root — reuses its
+// synthesis, colour and texture; the parent approximation then projects
+// only the pixels the children changed (exact, see ParentProjection).
+//
 // The per-frame colour choice (step 1) is separate from composing (2–5) so
 // offline callers can smooth the colour trajectories over time
 // (inverse-s.d. filter, temporal_filter.hpp) between the two.
@@ -80,18 +85,49 @@ public:
 
 private:
     // Single-precision copies of the texture models used per frame (the
-    // products through 400-mode bases dominate the cost).
+    // products through 400-mode bases dominate the cost), and the algebra
+    // that lets the colour search skip the Y basis: the Y coefficients of
+    // α(ḡ + G b_g) + β are α(YG b_g + Yḡ) + β Y1 − Yμ_Y with Y = P_Yᵀ.
     struct NodeCache {
         Eigen::MatrixXf grey, y, i, q;            // bases
         Eigen::VectorXf greyMean, yMean, iMean, qMean;
+        Eigen::MatrixXf yOfGrey;                  // P_Yᵀ G
+        Eigen::VectorXf yOfGreyMean, yOfOnes, yOfYMean;  // P_Yᵀḡ, P_Yᵀ1, P_Yᵀμ_Y
         Eigen::VectorXf yLimit, iLimit, qLimit;   // parent clamps (root only)
+    };
+    // What the last frame computed for a node, reused while its parameters
+    // (and colour) repeat — always true of nodes without input (c = 0),
+    // like the root of model 2.
+    struct NodeMemo {
+        Eigen::VectorXd params;      // last c (zeros for "no input")
+        bool synthesised = false;    // grey_/shape_/greyCoefficients valid for params
+        Eigen::VectorXf greyCoefficients;  // b_g of params
+        bool coloured = false;       // colour valid for params
+        NodeColour colour;
+        bool textured = false;       // yiq valid for params and yiqColour
+        NodeColour yiqColour;
+        Eigen::VectorXf yiq;         // interleaved Y, I, Q of the node's shape-free patch
+        int lutHint = -1;            // last LUT row (seeds the search)
+    };
+    // The parent approximation needs Pᵀ(x − μ) for the merged texture x.
+    // Children only change the root pixels they are pasted on (the set S),
+    // so x = x_root + d with d = 0 off S: Pᵀ(x − μ) = Pᵀ(x_root − μ) +
+    // P_Sᵀ d_S, the first term kept while the root's own texture repeats.
+    struct ParentProjection {
+        std::vector<int> pixels;               // S, as indices of the root's mask pixels
+        std::vector<cv::Point> where;          // their frame positions
+        Eigen::MatrixXf y, i, q;               // the root bases' rows at S
+        Eigen::VectorXf rootY, rootI, rootQ;   // Pᵀ(x_root − μ), valid while the root's yiq is
+        bool valid = false;
     };
     // Every node's normalised grey and model-frame shape for `params`
     // (validated) into grey_ / shape_; the colour choice and the merge
     // both work from them.
     void synthesiseAll(const std::vector<Eigen::VectorXd>& params);
-    std::vector<NodeColour> coloursOfSynthesised() const;
+    std::vector<NodeColour> coloursOfSynthesised();
     void composeSynthesised(const std::vector<NodeColour>& colours, FaceRender& out);
+    void buildParentProjection();
+    void approximateThroughParent();
     std::shared_ptr<const model::SpeakerModel> model_;
     ReconstructOptions options_;
     cv::Size canvas_;
@@ -102,8 +138,12 @@ private:
     std::vector<int> ownerRow_;             // that node's row of the point
     std::vector<shape::Shape2d> placement_; // per node: its points in the root's frame
     std::vector<NodeCache> cache_;
+    std::vector<NodeMemo> memo_;
+    ParentProjection parent_;
     std::vector<Eigen::VectorXf> grey_;
     std::vector<shape::Shape2d> shape_;
+    // Parent approximation scratch: coefficients, d_S, the result.
+    Eigen::VectorXf coefY_, coefI_, coefQ_, deltaY_, deltaI_, deltaQ_, texY_, texI_, texQ_, yiq_;
     cv::Mat merged_, patch_, bgr_, canvasBgr_, canvasMask_, ones_;
 };
 
