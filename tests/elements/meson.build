@@ -33,3 +33,15 @@ if valgrind.found() and 'mfcc' in element_test_exes
            element_test_exes['mfcc']],
     env: test_env, timeout: 600, suite: 'valgrind', depends: [hierface_plugin])
 endif
+
+# hierrecon under valgrind on a few fast tests (≈1 min: loading the model
+# dominates, ≈10 s per harness; the ten-minute timing tests are left out).
+if valgrind.found() and 'hierrecon' in element_test_exes
+  test('valgrind/hierrecon', valgrind,
+    args: ['--error-exitcode=1', '--leak-check=full', '--errors-for-leak-kinds=definite',
+           '--suppressions=/usr/share/glib-2.0/valgrind/glib.supp',
+           '--suppressions=' + meson.current_source_dir() / 'valgrind.supp',
+           element_test_exes['hierrecon'],
+           '--gtest_filter=*NonFinite*:*BadKeyframe*:*EosFlushes*'],
+    env: test_env, timeout: 600, suite: 'valgrind', depends: [hierface_plugin])
+endif

@@ -1,5 +1,5 @@
 # Launch-line tests: each pipelines/*.sh has a twin here run to EOS.
-foreach p : ['launch_lines']
+foreach p : ['launch_lines', 'render_lines']
   src = p + '.cpp'
   if fs.exists(src)
     exe = executable('test_pipeline_' + p, src,
