@@ -45,3 +45,20 @@ if valgrind.found() and 'hierrecon' in element_test_exes
            '--gtest_filter=*NonFinite*:*BadKeyframe*:*EosFlushes*'],
     env: test_env, timeout: 600, suite: 'valgrind', depends: [hierface_plugin])
 endif
+
+# keyframesrc and bgcompose under valgrind, on the tests that run their
+# streaming paths (start/stop, seeks, errors; formats, face EOS).
+valgrind_filters = {
+  'keyframesrc': '*BufferCount*:*Seek*:*BadFiles*',
+  'bgcompose': '*FaceEosHoldAndStop*:*CapsAndBitIdenticalPassThrough/4:*FaceCompositedWhereExpected/1',
+}
+foreach e, filter : valgrind_filters
+  if valgrind.found() and e in element_test_exes
+    test('valgrind/' + e, valgrind,
+      args: ['--error-exitcode=1', '--leak-check=full', '--errors-for-leak-kinds=definite',
+             '--suppressions=/usr/share/glib-2.0/valgrind/glib.supp',
+             '--suppressions=' + meson.current_source_dir() / 'valgrind.supp',
+             element_test_exes[e], '--gtest_filter=' + filter],
+      env: test_env, timeout: 900, suite: 'valgrind', depends: [hierface_plugin])
+  endif
+endforeach
