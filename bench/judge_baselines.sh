@@ -21,29 +21,11 @@ work=${3:-$(mktemp -d "${TMPDIR:-/tmp}/judge-baselines.XXXXXX")}
 tool=$build/tools/hierface
 [ -x "$tool" ] || { echo "judge_baselines: $tool is not built." >&2; exit 1; }
 [ -f "$grid/splits/test.txt" ] || { echo "judge_baselines: $grid/splits/test.txt not found." >&2; exit 1; }
-mkdir -p "$work/reencode"
 
 ids=$(grep -v '^[[:space:]]*\(#\|$\)' "$grid/splits/test.txt")
-first=$(echo "$ids" | head -n 1)
 
-# Demux with ignore-scr so the re-encode holds the same 75 contiguous
-# frames the media reader decodes (PLATFORM.md, GRID timestamps).
-: >"$work/reencode.txt"
-: >"$work/other.txt"
-prev=
-for id in $ids; do
-    out=$work/reencode/$id.mp4
-    if [ ! -s "$out" ]; then
-        gst-launch-1.0 -q filesrc location="$grid/video/$id.mpg" ! mpegpsdemux ignore-scr=true ! mpegvideoparse ! \
-            avdec_mpeg2video ! videoconvert ! x264enc pass=qual quantizer=23 speed-preset=medium ! mp4mux ! \
-            filesink location="$out.tmp" >/dev/null
-        mv "$out.tmp" "$out"
-    fi
-    echo "$grid/video/$id.mpg $out" >>"$work/reencode.txt"
-    [ -n "$prev" ] && echo "$grid/video/$prev.mpg $grid/video/$id.mpg" >>"$work/other.txt"
-    prev=$id
-done
-echo "$grid/video/$prev.mpg $grid/video/$first.mpg" >>"$work/other.txt"
+. "$here/bench/baseline_pairs.sh"
+baseline_pairs "$grid" "$work" "$ids" "$work/reencode.txt" "$work/other.txt"
 
 summarise() {
     python3 - "$1" "$2" "$3" "$4" <<'PY'

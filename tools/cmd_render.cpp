@@ -1,0 +1,238 @@
+// `hierface render --model M --keyframes FILE -o out.mp4`: a keyframed
+// expression video (thesis §10). The keyframe player's 50 Hz parameter
+// frames are sampled at the output frame times (linear in between), every
+// frame is reconstructed (lib/render Reconstructor) and either laid over a
+// neutral grey or, with --background CLIP, put into the clip's frames with
+// the Compositor (its landmarks from the cache), with the clip's audio.
+#include "cli.hpp"
+#include "commands.hpp"
+#include "video_output.hpp"
+
+#include "hierface/core/error.hpp"
+#include "hierface/core/progress.hpp"
+#include "hierface/gst/media_reader.hpp"
+#include "hierface/render/compositor.hpp"
+#include "hierface/render/reconstructor.hpp"
+#include "hierface/synth/keyframe_player.hpp"
+#include "hierface/synth/keyframes.hpp"
+#include "hierface/track/landmark_tracker.hpp"
+
+#include <opencv2/imgproc.hpp>
+
+#include <algorithm>
+#include <chrono>
+#include <cmath>
+#include <cstdio>
+
+namespace hf::cli {
+
+namespace {
+
+constexpr int kNeutralGrey = 128;
+
+// RGBA face (reconstructor canvas) over a grey BGR frame of `size`, scaled
+// to fit and centred; the alpha edge is the mesh's own anti-aliasing.
+void overNeutral(const cv::Mat& rgba, cv::Size size, cv::Mat& scaled, cv::Mat& out)
+{
+    const double s = std::min(static_cast<double>(size.width) / rgba.cols, static_cast<double>(size.height) / rgba.rows);
+    const cv::Size fit(std::max(1, static_cast<int>(std::lround(rgba.cols * s))),
+                       std::max(1, static_cast<int>(std::lround(rgba.rows * s))));
+    if (fit == rgba.size()) scaled = rgba;
+    else cv::resize(rgba, scaled, fit, 0, 0, s > 1 ? cv::INTER_CUBIC : cv::INTER_AREA);
+    out.create(size, CV_8UC3);
+    out.setTo(cv::Scalar::all(kNeutralGrey));
+    const int x0 = (size.width - fit.width) / 2, y0 = (size.height - fit.height) / 2;
+    for (int y = 0; y < fit.height; ++y) {
+        const cv::Vec4b* src = scaled.ptr<cv::Vec4b>(y);
+        cv::Vec3b* dst = out.ptr<cv::Vec3b>(y + y0) + x0;
+        for (int x = 0; x < fit.width; ++x) {
+            const int a = src[x][3];
+            for (int c = 0; c < 3; ++c) {  // RGBA source, BGR destination
+                const int v = src[x][2 - c];
+                dst[x][c] = static_cast<uchar>((v * a + dst[x][c] * (255 - a) + 127) / 255);
+            }
+        }
+    }
+}
+
+}  // namespace
+
+int runRender(int argc, char** argv)
+{
+    ArgParser p("render", "--model MODEL [--keyframes FILE] [--blink] -o OUT.mp4 [--duration S] [--fps N] "
+                          "[--size WxH | --background CLIP]",
+                "Renders a keyframed expression video: the keyframe file's keys and presets (and --blink's\n"
+                "automatic blinking) are played at 50 Hz, sampled at the output frame times with linear\n"
+                "interpolation, reconstructed from the model and laid over neutral grey at the canvas size\n"
+                "(or --size, scaled to fit). With --background CLIP the face is put into the clip's frames\n"
+                "instead (fitted to its landmarks, background warped, feathered) and the clip's audio is muxed.\n"
+                "The MP4 is H.264 at constant quantiser --quality (default 18, at least as good as x264 crf 18)\n"
+                "with AAC audio.");
+    p.option("model", "MODEL", "speaker model with an appearance part (hierface build)");
+    p.option("keyframes", "FILE", "keyframe file (docs/file-formats.md, 'Keyframe files')");
+    p.flag("blink", "blink automatically (eye_l and eye_r), on top of the keyframes");
+    p.option("seed", "N", "seed of the automatic blink schedule", "0");
+    p.option("duration", "S", "seconds to render (default: the last key + 1 s, or the background clip's length)");
+    p.option("fps", "N", "output frame rate (the background clip's rate with --background)", "25");
+    p.option("size", "WxH", "output size (even sides); default the reconstructor's canvas, rounded up to even");
+    p.option("background", "CLIP", "composite onto this clip's frames (and take its audio)");
+    p.option("landmarks", "DIR", "--background's landmarks from DIR/<id>.landmarks (default: the track cache, else dlib)");
+    p.option("predictor", "FILE", "dlib 68-point shape predictor for a background without landmarks",
+             track::kDefaultPredictorPath);
+    p.option("quality", "Q", "x264 constant quantiser, 0-50, lower = better", std::to_string(kDefaultVideoQuantizer));
+    p.option("feather", "N", "--background: blend width at the face border, pixels",
+             std::to_string(render::CompositorOptions{}.feather));
+    p.flag("no-parent", "skip the parent approximation (METHOD.md §11)");
+    p.flag("unsharp", "apply the unsharp mask of thesis eq 9.7");
+    p.option("out", "FILE", "MP4 to write (atomically)");
+    p.positionals(0, 0);
+    if (!p.parse(argc, argv)) return 0;
+    if (!p.has("model")) throw UsageError("--model MODEL is required");
+    if (!p.has("out")) throw UsageError("-o OUT.mp4 is required");
+    if (!p.has("keyframes") && !p.has("blink")) throw UsageError("give --keyframes FILE, --blink or both");
+    if (p.has("size") && p.has("background")) throw UsageError("--size does not apply with --background (the clip's size is used)");
+    const int quality = p.getInt("quality");
+    if (quality < 0 || quality > 50) throw UsageError("--quality must be between 0 and 50");
+    const int feather = p.getInt("feather");
+    if (feather < 0) throw UsageError("--feather must be >= 0");
+    const int seed = p.getInt("seed");
+    if (seed < 0) throw UsageError("--seed must be >= 0");
+    double duration = -1;
+    if (p.has("duration")) {
+        duration = p.getDouble("duration");
+        if (!(duration > 0) || !std::isfinite(duration)) throw UsageError("--duration must be a positive number of seconds");
+    }
+    const int fpsOption = p.getInt("fps");
+    if (fpsOption < 1 || fpsOption > 120) throw UsageError("--fps must be between 1 and 120");
+    FrameRate rateOut{fpsOption, 1};
+    const std::string out = p.get("out");
+
+    const auto t0 = std::chrono::steady_clock::now();
+    const auto model = loadAppearanceModel(p.get("model"));
+    render::ReconstructOptions ro;
+    ro.parentApproximation = !p.has("no-parent");
+    ro.unsharp = p.has("unsharp");
+    render::Reconstructor recon(model, ro);
+
+    const std::vector<synth::KeyframeTarget> targets = synth::targetsFromModel(*model);
+    synth::Keyframes kf = p.has("keyframes") ? synth::loadKeyframes(p.get("keyframes"), targets)
+                                             : synth::Keyframes(targets);
+    if (p.has("blink")) {
+        synth::AutoBlinkOptions b = kf.autoBlink();
+        b.enabled = true;
+        b.seed = static_cast<std::uint64_t>(seed);
+        kf.setAutoBlink(b, "--blink");
+    }
+    for (const auto& w : kf.warnings()) std::fprintf(stderr, "warning: %s\n", w.c_str());
+
+    // Background clip: its frames, landmarks, rate and audio.
+    std::unique_ptr<gst::VideoReader> bgReader;
+    std::vector<Landmarks> bgLandmarks;
+    std::vector<float> audio;
+    int sampleRate = 0;
+    cv::Size size;
+    if (p.has("background")) {
+        const std::vector<ClipEntry> clips = resolveClips({p.get("background")});
+        const ClipEntry& clip = clips.front();
+        const gst::ClipInfo info = gst::probeClip(clip.videoPath);
+        if (!info.hasVideo) throw FormatError(withPath(clip.videoPath, "has no video stream to composite onto."));
+        if (info.fps > 0) {
+            rateOut = frameRateOf(info.fps);
+            if (p.has("fps") && std::lround(info.fps) != fpsOption)
+                throw UsageError("--fps " + std::to_string(fpsOption) + " differs from the background clip's rate");
+        }
+        bgLandmarks = clipLandmarks(clip, p.get("landmarks"), p.get("predictor"));
+        bgReader = std::make_unique<gst::VideoReader>(clip.videoPath);
+        size = cv::Size(info.width, info.height);
+        if (info.hasAudio) {
+            sampleRate = info.sampleRate;
+            audio = gst::readAudio(clip.videoPath, sampleRate);
+        }
+        if (duration < 0 && kf.lastKeyTime() <= 0) {
+            // The landmark file lists every frame; a container's own count can
+            // be far off (GRID's program streams announce 40 of 75).
+            const long n = !bgLandmarks.empty() ? static_cast<long>(bgLandmarks.size()) : bgReader->frameCount();
+            duration = static_cast<double>(n) / rateOut.value();
+        }
+    } else {
+        size = p.has("size") ? parseFrameSize(p.get("size"), "size")
+                             : cv::Size(recon.canvasSize().width + recon.canvasSize().width % 2,
+                                        recon.canvasSize().height + recon.canvasSize().height % 2);
+    }
+
+    synth::KeyframePlayerOptions po;
+    po.duration = duration;
+    synth::KeyframePlayer player(std::move(kf), po);
+    if (player.frameCount() < 0)
+        throw UsageError("nothing is keyed but blinking never ends: give --duration S");
+    const double seconds = player.durationSeconds();
+    const double fps = rateOut.value();
+    const long frames = static_cast<long>(std::ceil(seconds * fps - 1e-9));
+    if (frames < 1) throw UsageError("the animation is shorter than one output frame; give --duration S");
+
+    Mp4Output writer(out, size, rateOut, quality, std::move(audio), sampleRate);
+
+    std::vector<Eigen::VectorXd> params(model->nodes.size());
+    const std::vector<int>& outTargets = player.outputTargets();
+    const std::vector<int> dims = player.outputDims();
+    std::vector<float> a(static_cast<size_t>(player.dims())), b(a.size());
+    render::FaceRender face;
+    render::CompositorOptions co;
+    co.feather = feather;
+    render::Compositor compositor(co);
+    cv::Mat bg, frame, scaled;
+    double pts = 0;
+    long noFace = 0;
+    const double rate = static_cast<double>(po.rateNum) / po.rateDen;
+    ProgressBar bar("render", frames, "frames");
+    for (long i = 0; i < frames; ++i) {
+        // Player frame k covers [k/rate, (k+1)/rate): interpolate between
+        // the frames either side of this output frame's time.
+        const double k = static_cast<double>(i) / fps * rate;
+        const std::int64_t k0 = std::min<std::int64_t>(static_cast<std::int64_t>(std::floor(k)), player.frameCount() - 1);
+        const std::int64_t k1 = std::min<std::int64_t>(k0 + 1, player.frameCount() - 1);
+        const float w = static_cast<float>(std::clamp(k - static_cast<double>(k0), 0.0, 1.0));
+        player.frame(k0, a.data());
+        player.frame(k1, b.data());
+        int offset = 0;
+        for (size_t t = 0; t < outTargets.size(); ++t) {
+            Eigen::VectorXd& c = params[static_cast<size_t>(outTargets[t])];
+            c.resize(dims[t]);
+            for (int j = 0; j < dims[t]; ++j) {
+                const size_t idx = static_cast<size_t>(offset + j);
+                c(j) = (1.0f - w) * a[idx] + w * b[idx];
+            }
+            offset += dims[t];
+        }
+        recon.render(params, face);
+        if (bgReader) {
+            // A background shorter than the animation holds its last frame.
+            if (!bgReader->next(bg, pts) && bg.empty())
+                throw FormatError(withPath(p.get("background"), "has no frames to composite onto."));
+            const long f = std::min<long>(bgReader->framesRead() - 1, static_cast<long>(bgLandmarks.size()) - 1);
+            if (f >= 0 && bgLandmarks[static_cast<size_t>(f)].allFinite()) {
+                compositor.compose(bg, bgLandmarks[static_cast<size_t>(f)], face.rgba, face.shape, frame);
+                writer.write(frame);
+            } else {
+                ++noFace;
+                writer.write(bg);
+            }
+        } else {
+            overNeutral(face.rgba, size, scaled, frame);
+            writer.write(frame);
+        }
+        if ((i + 1) % 25 == 0 || i + 1 == frames) bar.update(i + 1);
+    }
+    writer.finish();
+    bar.finish();
+    const double wall = std::chrono::duration<double>(std::chrono::steady_clock::now() - t0).count();
+    std::printf("render: %ld frames (%.2f s at %.3g fps, %dx%d), %zu nodes animated", frames, frames / fps,
+                fps, size.width, size.height, outTargets.size());
+    if (bgReader)
+        std::printf(", background %s (%ld frames without a face copied, %lld warps skipped as folding)",
+                    p.get("background").c_str(), noFace, static_cast<long long>(compositor.foldedFrames()));
+    std::printf("; %.1f s (%.1f ms/frame) -> %s\n", wall, 1e3 * wall / frames, out.c_str());
+    return 0;
+}
+
+}  // namespace hf::cli

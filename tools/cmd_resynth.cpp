@@ -1,0 +1,397 @@
+// `hierface resynth --model M CLIP -o out.mp4`: the clip's own frames
+// analysed into appearance parameters (every node, NodeModel::analyse at the
+// frame's landmarks), re-rendered and put back into the same frames: the
+// upper bound of what re-dubbing with this model can look like.
+//
+// Two passes over the clip, so memory does not grow with its length:
+//   1. per frame: c of every node, then the colour choice (LUT row: I/Q
+//      coefficients and α, β per node); the colour trajectories are then
+//      smoothed with the inverse-s.d. filter (METHOD.md §9, §11) over each
+//      run of consecutive frames with a face;
+//   2. per frame: compose, Compositor onto the frame at its own landmarks,
+//      face-region PSNR against the original, encode (with the clip's audio).
+#include "cli.hpp"
+#include "commands.hpp"
+#include "plot.hpp"
+#include "video_output.hpp"
+
+#include "hierface/core/error.hpp"
+#include "hierface/core/progress.hpp"
+#include "hierface/gst/media_reader.hpp"
+#include "hierface/render/compositor.hpp"
+#include "hierface/render/reconstructor.hpp"
+#include "hierface/render/temporal_filter.hpp"
+#include "hierface/track/landmark_tracker.hpp"
+
+#include <opencv2/imgproc.hpp>
+
+#include <algorithm>
+#include <chrono>
+#include <cmath>
+#include <cstdio>
+#include <fstream>
+#include <limits>
+#include <memory>
+#include <utility>
+
+namespace hf::cli {
+
+namespace {
+
+constexpr double kPsnrCap = 99.0;  // dB, for a frame the render reproduced exactly
+constexpr int kStripFrames = 6;
+
+struct FrameParams {
+    bool face = false;
+    std::vector<Eigen::VectorXd> c;             // per node
+    std::vector<render::NodeColour> colours;    // per node
+};
+
+// The inverse-s.d. filter over one node's colour trajectory in frames
+// [begin, end): the I and Q coefficients of the chosen LUT rows and α, β,
+// each a column (METHOD.md §9 per parameter).
+void filterColours(std::vector<FrameParams>& f, size_t begin, size_t end, size_t node)
+{
+    const auto& first = f[begin].colours[node];
+    const Eigen::Index ni = first.iCoefficients.size(), nq = first.qCoefficients.size();
+    Eigen::MatrixXd t(static_cast<Eigen::Index>(end - begin), ni + nq + 2);
+    for (size_t r = begin; r < end; ++r) {
+        const auto& c = f[r].colours[node];
+        const Eigen::Index row = static_cast<Eigen::Index>(r - begin);
+        t.row(row).head(ni) = c.iCoefficients.cast<double>().transpose();
+        t.row(row).segment(ni, nq) = c.qCoefficients.cast<double>().transpose();
+        t(row, ni + nq) = c.alpha;
+        t(row, ni + nq + 1) = c.beta;
+    }
+    const Eigen::MatrixXd s = render::inverseSdFilter(t);
+    for (size_t r = begin; r < end; ++r) {
+        auto& c = f[r].colours[node];
+        const Eigen::Index row = static_cast<Eigen::Index>(r - begin);
+        c.iCoefficients = s.row(row).head(ni).transpose().cast<float>();
+        c.qCoefficients = s.row(row).segment(ni, nq).transpose().cast<float>();
+        c.alpha = s(row, ni + nq);
+        c.beta = s(row, ni + nq + 1);
+    }
+}
+
+// The pixels the face replaced: the render's alpha moved into the frame by
+// the fit's similarity, >= half (mask 255).
+void faceMask(const cv::Mat& faceRgba, const render::ComposeResult& r, cv::Size frame, cv::Mat& alpha, cv::Mat& mask)
+{
+    cv::extractChannel(faceRgba, alpha, 3);
+    const Eigen::Matrix2d l = r.transform.linear();
+    const cv::Matx23d m(l(0, 0), l(0, 1), r.transform.translation(0), l(1, 0), l(1, 1), r.transform.translation(1));
+    cv::warpAffine(alpha, mask, m, frame, cv::INTER_LINEAR, cv::BORDER_CONSTANT, 0);
+}
+
+// PSNR of b against a over the mask; NaN when the mask is empty.
+double maskedPsnr(const cv::Mat& a, const cv::Mat& b, const cv::Mat& mask)
+{
+    double sum = 0;
+    long n = 0;
+    for (int y = 0; y < a.rows; ++y) {
+        const uchar* w = mask.ptr<uchar>(y);
+        const cv::Vec3b* pa = a.ptr<cv::Vec3b>(y);
+        const cv::Vec3b* pb = b.ptr<cv::Vec3b>(y);
+        for (int x = 0; x < a.cols; ++x) {
+            if (w[x] < 128) continue;
+            for (int c = 0; c < 3; ++c) {
+                const double d = static_cast<double>(pa[x][c]) - pb[x][c];
+                sum += d * d;
+            }
+            ++n;
+        }
+    }
+    if (!n) return std::numeric_limits<double>::quiet_NaN();
+    const double mse = sum / (3.0 * n);
+    return mse > 0 ? std::min(kPsnrCap, 10.0 * std::log10(255.0 * 255.0 / mse)) : kPsnrCap;
+}
+
+// Mean and minimum of finite values (NaN, NaN when there are none).
+std::pair<double, double> meanAndMin(const std::vector<double>& v)
+{
+    if (v.empty()) return {std::numeric_limits<double>::quiet_NaN(), std::numeric_limits<double>::quiet_NaN()};
+    double sum = 0;
+    for (const double x : v) sum += x;
+    return {sum / static_cast<double>(v.size()), *std::min_element(v.begin(), v.end())};
+}
+
+// Another video of the same clip (a re-encode, a dub) measured over the
+// same face masks as the resynthesis, so baselines share its yardstick.
+struct Comparison {
+    std::string path;
+    std::unique_ptr<gst::VideoReader> reader;
+    cv::Mat frame;
+    std::vector<double> psnr;
+};
+
+std::vector<std::string> splitList(const std::string& text)
+{
+    std::vector<std::string> out;
+    size_t from = 0;
+    for (size_t comma; (comma = text.find(',', from)) != std::string::npos; from = comma + 1)
+        out.push_back(text.substr(from, comma - from));
+    out.push_back(text.substr(from));
+    out.erase(std::remove(out.begin(), out.end(), std::string()), out.end());
+    return out;
+}
+
+// Original row over resynthesised row, cropped to the faces' common box.
+cv::Mat beforeAfterStrip(const std::vector<cv::Mat>& before, const std::vector<cv::Mat>& after,
+                         const std::vector<Landmarks>& shapes)
+{
+    const cv::Size full = before.front().size();
+    cv::Rect box(0, 0, full.width, full.height);
+    double x0 = 1e18, y0 = 1e18, x1 = -1e18, y1 = -1e18;
+    for (const auto& s : shapes) {
+        if (!s.allFinite()) continue;
+        x0 = std::min(x0, s.col(0).minCoeff());
+        y0 = std::min(y0, s.col(1).minCoeff());
+        x1 = std::max(x1, s.col(0).maxCoeff());
+        y1 = std::max(y1, s.col(1).maxCoeff());
+    }
+    if (x1 > x0 && y1 > y0) {
+        // Room for the virtual forehead above the brows and a margin around.
+        const double w = x1 - x0, h = y1 - y0;
+        box = cv::Rect(cv::Point(static_cast<int>(x0 - 0.25 * w), static_cast<int>(y0 - 0.45 * h)),
+                       cv::Point(static_cast<int>(x1 + 0.25 * w), static_cast<int>(y1 + 0.15 * h))) &
+              box;
+    }
+    constexpr int kGap = 4;
+    const int n = static_cast<int>(before.size());
+    cv::Mat strip(2 * box.height + kGap, n * box.width + (n - 1) * kGap, CV_8UC3, cv::Scalar::all(255));
+    for (int k = 0; k < n; ++k) {
+        const int x = k * (box.width + kGap);
+        before[static_cast<size_t>(k)](box).copyTo(strip(cv::Rect(x, 0, box.width, box.height)));
+        after[static_cast<size_t>(k)](box).copyTo(strip(cv::Rect(x, box.height + kGap, box.width, box.height)));
+    }
+    return strip;
+}
+
+std::string jsonString(const std::string& s)
+{
+    std::string o = "\"";
+    for (const char ch : s) {
+        if (ch == '"' || ch == '\\') o += '\\';
+        if (static_cast<unsigned char>(ch) < 0x20) continue;
+        o += ch;
+    }
+    return o + "\"";
+}
+
+std::string jsonNumber(double v)
+{
+    if (!std::isfinite(v)) return "null";
+    char buf[32];
+    std::snprintf(buf, sizeof buf, "%.3f", v);
+    return buf;
+}
+
+}  // namespace
+
+int runResynth(int argc, char** argv)
+{
+    ArgParser p("resynth", "--model MODEL CLIP -o OUT.mp4 [--psnr FILE] [--strip FILE.png] [--no-parent] [--no-filter]",
+                "Re-renders a clip from its own appearance parameters: every frame is analysed at its landmarks\n"
+                "into every node's c, the colours (LUT row I/Q coefficients and alpha, beta per node) are chosen\n"
+                "per frame and smoothed over time with the inverse-s.d. filter (METHOD.md section 9), the face\n"
+                "is reconstructed and composited onto the same frame at its own landmarks: the upper bound of\n"
+                "re-dubbing quality with this model. Frames without a face are copied through. The MP4 is H.264\n"
+                "at constant quantiser --quality (default 18, at least as good as x264 crf 18) with the clip's\n"
+                "audio. Face PSNR: over the pixels the face replaced (render alpha >= 50 % after the fit), the\n"
+                "original frame against the composited one before encoding.");
+    p.option("model", "MODEL", "speaker model with an appearance part (hierface build)");
+    p.option("out", "FILE", "MP4 to write (atomically)");
+    p.option("landmarks", "DIR", "landmarks from DIR/<id>.landmarks (default: the track cache, else dlib)");
+    p.option("predictor", "FILE", "dlib 68-point shape predictor for a clip without landmarks", track::kDefaultPredictorPath);
+    p.option("quality", "Q", "x264 constant quantiser, 0-50, lower = better", std::to_string(kDefaultVideoQuantizer));
+    p.option("feather", "N", "blend width at the face border, pixels", std::to_string(render::CompositorOptions{}.feather));
+    p.option("photometric", "P",
+             "luminance de-normalisation: lut (the chosen LUT row's alpha, beta), mean (training means) or own "
+             "(the frame's own alpha, beta from the analysis)",
+             "lut");
+    p.flag("no-parent", "skip the parent approximation (METHOD.md section 11)");
+    p.flag("no-filter", "do not smooth the colour trajectories");
+    p.flag("unsharp", "apply the unsharp mask of thesis eq 9.7");
+    p.flag("mean-face", "render every node's mean (c = 0) instead of the analysed parameters: the baseline to beat");
+    p.option("psnr", "FILE", "append one JSON line for the clip (frames, face PSNR mean/min in dB) to FILE");
+    p.option("compare", "V[,V...]",
+             "also measure these videos of the same clip (e.g. a re-encode) against it over the same face masks");
+    p.option("strip", "FILE.png", "before/after strip: 6 evenly spaced frames, original row over resynthesised row");
+    p.positionals(1, 1);
+    if (!p.parse(argc, argv)) return 0;
+    if (!p.has("model")) throw UsageError("--model MODEL is required");
+    if (!p.has("out")) throw UsageError("-o OUT.mp4 is required");
+    const int quality = p.getInt("quality");
+    if (quality < 0 || quality > 50) throw UsageError("--quality must be between 0 and 50");
+    const int feather = p.getInt("feather");
+    if (feather < 0) throw UsageError("--feather must be >= 0");
+    const std::string photometric = p.get("photometric");
+    if (photometric != "lut" && photometric != "mean" && photometric != "own")
+        throw UsageError("--photometric must be lut, mean or own, not '" + photometric + "'");
+    const std::string out = p.get("out");
+
+    const auto t0 = std::chrono::steady_clock::now();
+    const std::vector<ClipEntry> clips = resolveClips(p.args());
+    const ClipEntry& clip = clips.front();
+    const gst::ClipInfo info = gst::probeClip(clip.videoPath);
+    if (!info.hasVideo) throw FormatError(withPath(clip.videoPath, "has no video stream to resynthesise."));
+    const FrameRate fps = frameRateOf(info.fps);
+    const auto model = loadAppearanceModel(p.get("model"));
+    render::ReconstructOptions ro;
+    ro.parentApproximation = !p.has("no-parent");
+    ro.unsharp = p.has("unsharp");
+    ro.photometric = photometric == "mean" ? render::Photometric::TrainingMean : render::Photometric::LutRow;
+    render::Reconstructor recon(model, ro);
+    const std::vector<Landmarks> landmarks = clipLandmarks(clip, p.get("landmarks"), p.get("predictor"));
+
+    std::vector<float> audio;
+    if (info.hasAudio) audio = gst::readAudio(clip.videoPath, info.sampleRate);
+    // Opened before the work so an unwritable output fails at once.
+    Mp4Output writer(out, cv::Size(info.width, info.height), fps, quality, std::move(audio), info.sampleRate);
+
+    // Pass 1: parameters and colours.
+    const size_t nodes = model->nodes.size();
+    std::vector<FrameParams> frames;
+    long unusable = 0;
+    {
+        gst::VideoReader reader(clip.videoPath);
+        cv::Mat bgr;
+        double pts = 0;
+        std::vector<double> ownAlpha(nodes), ownBeta(nodes);  // the frame's own photometric normalisation
+        // The landmark file knows the frame count; the container's guess can be
+        // far off (GRID's program streams).
+        ProgressBar bar("analyse", static_cast<long>(landmarks.size()), "frames");
+        while (reader.next(bgr, pts)) {
+            FrameParams f;
+            const size_t i = frames.size();
+            if (i < landmarks.size() && landmarks[i].allFinite()) {
+                try {
+                    const shape::Shape2d ext = model::extendedShape(landmarks[i]);
+                    f.c.resize(nodes);
+                    for (size_t k = 0; k < nodes; ++k) {
+                        const model::NodeAnalysis a = model->nodes[k].analyse(bgr, ext);
+                        f.c[k] = p.has("mean-face") ? Eigen::VectorXd() : a.c;
+                        ownAlpha[k] = a.alpha;
+                        ownBeta[k] = a.beta;
+                    }
+                    f.colours = recon.chooseColours(f.c);
+                    if (photometric == "own")
+                        for (size_t k = 0; k < nodes; ++k) {
+                            f.colours[k].alpha = ownAlpha[k];
+                            f.colours[k].beta = ownBeta[k];
+                        }
+                    f.face = true;
+                } catch (const DataError&) {
+                    f = FrameParams();  // the frame does not resemble the model: copied through
+                    ++unusable;
+                }
+            }
+            frames.push_back(std::move(f));
+            if (frames.size() % 25 == 0) bar.update(static_cast<long>(frames.size()));
+        }
+        bar.finish();
+        for (const auto& w : reader.warnings()) std::fprintf(stderr, "warning: %s\n", w.c_str());
+    }
+    if (frames.empty()) throw FormatError(withPath(clip.videoPath, "has no video frames."));
+    if (!p.has("no-filter")) {
+        for (size_t b = 0; b < frames.size();) {
+            if (!frames[b].face) {
+                ++b;
+                continue;
+            }
+            size_t e = b;
+            while (e < frames.size() && frames[e].face) ++e;
+            for (size_t k = 0; k < nodes; ++k) filterColours(frames, b, e, k);
+            b = e;
+        }
+    }
+
+    // Pass 2: compose, composite, measure, encode.
+    std::vector<size_t> stripAt;
+    for (int k = 0; k < kStripFrames; ++k)
+        stripAt.push_back(static_cast<size_t>(std::lround(k * (frames.size() - 1) / double(kStripFrames - 1))));
+    std::vector<cv::Mat> stripBefore, stripAfter;
+    std::vector<Landmarks> stripShapes;
+    render::CompositorOptions co;
+    co.feather = feather;
+    render::Compositor compositor(co);
+    render::FaceRender face;
+    std::vector<double> psnr;
+    std::vector<Comparison> compare;
+    for (const auto& path : splitList(p.get("compare"))) {
+        compare.push_back({path, std::make_unique<gst::VideoReader>(path), {}, {}});
+        if (compare.back().reader->width() != info.width || compare.back().reader->height() != info.height)
+            throw DataError(withPath(path, "is not the size of " + clip.videoPath + ", so it cannot be compared with it."));
+    }
+    long noFace = 0, read = 0;
+    {
+        gst::VideoReader reader(clip.videoPath);
+        cv::Mat bgr, composed, alpha, mask;
+        double pts = 0;
+        ProgressBar bar("resynth", static_cast<long>(frames.size()), "frames");
+        for (size_t i = 0; reader.next(bgr, pts); ++i) {
+            ++read;
+            const cv::Mat* outFrame = &bgr;
+            for (auto& c : compare)
+                if (!c.reader->next(c.frame, pts))
+                    throw DataError(withPath(c.path, "has fewer frames than " + clip.videoPath + "."));
+            if (i < frames.size() && frames[i].face) {
+                recon.compose(frames[i].c, frames[i].colours, face);
+                const render::ComposeResult r = compositor.compose(bgr, landmarks[i], face.rgba, face.shape, composed);
+                faceMask(face.rgba, r, bgr.size(), alpha, mask);
+                const double db = maskedPsnr(bgr, composed, mask);
+                if (std::isfinite(db)) {
+                    psnr.push_back(db);
+                    for (auto& c : compare) c.psnr.push_back(maskedPsnr(bgr, c.frame, mask));
+                }
+                outFrame = &composed;
+            } else {
+                ++noFace;
+            }
+            writer.write(*outFrame);
+            if (p.has("strip") && std::find(stripAt.begin(), stripAt.end(), i) != stripAt.end()) {
+                stripBefore.push_back(bgr.clone());
+                stripAfter.push_back(outFrame->clone());
+                stripShapes.push_back(i < landmarks.size() ? landmarks[i] : Landmarks::Constant(NAN));
+            }
+            if ((i + 1) % 25 == 0) bar.update(static_cast<long>(i + 1));
+        }
+        bar.finish();
+    }
+    if (static_cast<size_t>(read) != frames.size())
+        throw FormatError(withPath(clip.videoPath, "gave " + std::to_string(frames.size()) + " frames on the first read and " +
+                                                       std::to_string(read) + " on the second."));
+    writer.finish();
+    if (p.has("strip") && !stripBefore.empty()) plot::writePng(p.get("strip"), beforeAfterStrip(stripBefore, stripAfter, stripShapes));
+
+    const auto [mean, minimum] = meanAndMin(psnr);
+    std::string compared;
+    for (const auto& c : compare) {
+        const auto [m, lo] = meanAndMin(c.psnr);
+        compared += std::string(compared.empty() ? "" : ",") + "{\"video\":" + jsonString(c.path) +
+                    ",\"psnr_mean\":" + jsonNumber(m) + ",\"psnr_min\":" + jsonNumber(lo) + "}";
+        std::printf("compare: %s: face PSNR mean %s dB, min %s dB over the same masks\n", c.path.c_str(),
+                    jsonNumber(m).c_str(), jsonNumber(lo).c_str());
+    }
+    const double wall = std::chrono::duration<double>(std::chrono::steady_clock::now() - t0).count();
+    if (p.has("psnr")) {
+        const std::string line = std::string("{\"clip\":") + jsonString(clip.videoPath) + ",\"output\":" + jsonString(out) +
+                                 ",\"frames\":" + std::to_string(frames.size()) + ",\"face_frames\":" +
+                                 std::to_string(psnr.size()) + ",\"no_face\":" + std::to_string(noFace) +
+                                 ",\"psnr_mean\":" + jsonNumber(mean) + ",\"psnr_min\":" + jsonNumber(minimum) +
+                                 ",\"parent\":" + (ro.parentApproximation ? "true" : "false") + ",\"filter\":" +
+                                 (p.has("no-filter") ? "false" : "true") + ",\"photometric\":" + jsonString(photometric) +
+                                 ",\"mean_face\":" + (p.has("mean-face") ? "true" : "false") + ",\"seconds\":" +
+                                 jsonNumber(wall) + (compare.empty() ? "" : ",\"compare\":[" + compared + "]") + "}\n";
+        std::ofstream f(p.get("psnr"), std::ios::app);
+        if (!(f << line) || !f.flush()) throw IoError(withPath(p.get("psnr"), "cannot append the PSNR line."));
+    }
+    std::printf("resynth: %s: %zu frames (%ld without a usable face copied through, %ld of them not like the model; "
+                "%lld background warps skipped as folding); face PSNR mean %s dB, min %s dB; %.1f s (%.1f ms/frame) -> %s\n",
+                clip.videoPath.c_str(), frames.size(), noFace, unusable, static_cast<long long>(compositor.foldedFrames()),
+                jsonNumber(mean).c_str(), jsonNumber(minimum).c_str(), wall, 1e3 * wall / frames.size(), out.c_str());
+    return 0;
+}
+
+}  // namespace hf::cli
