@@ -1,5 +1,6 @@
-# The hierrecon element: GObject glue (gsthierrecon.cpp) over
-# hf::render::Reconstructor (lib/render), with the output timing and
+# The hierrecon element over hf::render::Reconstructor (lib/render): GObject
+# glue (gsthierrecon.cpp), negotiation/rendering/pad functions
+# (hierrecon_stream.cpp), and in plain C++ the output timing and
 # interpolation (recon_timeline.cpp) and the parameter cleaning, mapping and
-# keyframe addition (recon_params.cpp) in plain C++.
-plugin_sources += files('gsthierrecon.cpp', 'recon_timeline.cpp', 'recon_params.cpp')
+# keyframe addition (recon_params.cpp).
+plugin_sources += files('gsthierrecon.cpp', 'hierrecon_stream.cpp', 'recon_timeline.cpp', 'recon_params.cpp')

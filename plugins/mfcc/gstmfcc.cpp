@@ -37,6 +37,7 @@
  */
 #include "gstmfcc-private.h"
 #include "hierface/core/error.hpp"
+#include "hierface/gst/caps_query.h"
 #include "hierface/gst/features_caps.h"
 
 #include <gst/audio/audio.h>
@@ -179,21 +180,6 @@ static gboolean gst_mfcc_sink_event(GstPad* pad, GstObject* parent, GstEvent* ev
     return gst_pad_event_default(pad, parent, event);
 }
 
-// Answers a CAPS query with `caps` (consumed) intersected with its filter.
-static gboolean answer_caps(GstQuery* query, GstCaps* caps)
-{
-    GstCaps* filter;
-    gst_query_parse_caps(query, &filter);
-    if (filter) {
-        GstCaps* c = gst_caps_intersect_full(filter, caps, GST_CAPS_INTERSECT_FIRST);
-        gst_caps_unref(caps);
-        caps = c;
-    }
-    gst_query_set_caps_result(query, caps);
-    gst_caps_unref(caps);
-    return TRUE;
-}
-
 static gboolean gst_mfcc_sink_query(GstPad* pad, GstObject* parent, GstQuery* query)
 {
     auto* self = GST_MFCC(parent);
@@ -203,7 +189,7 @@ static gboolean gst_mfcc_sink_query(GstPad* pad, GstObject* parent, GstQuery* qu
             caps = gst_caps_make_writable(caps);
             gst_caps_set_simple(caps, "rate", G_TYPE_INT, model->mfccOptions().sampleRate, nullptr);
         }
-        return answer_caps(query, caps);
+        return hf_answer_caps_query(query, caps);
     }
     if (GST_QUERY_TYPE(query) == GST_QUERY_ALLOCATION) return FALSE;  // our output is not audio
     return gst_pad_query_default(pad, parent, query);
@@ -215,7 +201,7 @@ static gboolean gst_mfcc_src_query(GstPad* pad, GstObject* parent, GstQuery* que
     MfccPrivate* p = self->priv;
     if (GST_QUERY_TYPE(query) == GST_QUERY_CAPS) {
         GstCaps* caps = gst_pad_get_current_caps(pad);
-        return answer_caps(query, caps ? caps : gst_pad_get_pad_template_caps(pad));
+        return hf_answer_caps_query(query, caps ? caps : gst_pad_get_pad_template_caps(pad));
     }
     if (GST_QUERY_TYPE(query) == GST_QUERY_LATENCY) {
         if (!gst_pad_peer_query(self->sinkpad, query)) return FALSE;

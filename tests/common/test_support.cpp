@@ -3,15 +3,30 @@
 #include "hierface/core/paths.hpp"
 
 #include <sys/wait.h>
+#include <unistd.h>
 
 #include <cstdlib>
 #include <filesystem>
+#include <vector>
 
 namespace fsys = std::filesystem;
 
 namespace hf::test {
 
 namespace {
+
+// Removes this process's scratch folders when it exits normally (a crashed
+// test leaves its folder for inspection).
+struct ScratchCleanup {
+    std::vector<fsys::path> dirs;
+    ~ScratchCleanup()
+    {
+        for (const auto& d : dirs) {
+            std::error_code ec;
+            fsys::remove_all(d, ec);
+        }
+    }
+};
 std::string env(const char* name)
 {
     const char* v = std::getenv(name);
@@ -50,9 +65,13 @@ std::string scratchDir(const std::string& name)
 {
     std::string base = env("HIERFACE_BUILD_ROOT");
     if (base.empty()) base = fsys::temp_directory_path().string();
-    const fsys::path dir = fsys::path(base) / "tests" / "scratch" / name;
+    // One folder per process: meson runs tests in parallel, and a test
+    // executable can run twice at once (its plain and valgrind runs).
+    const fsys::path dir = fsys::path(base) / "tests" / "scratch" / (name + "." + std::to_string(::getpid()));
     fsys::remove_all(dir);
     fsys::create_directories(dir);
+    static ScratchCleanup cleanup;
+    cleanup.dirs.push_back(dir);
     return dir.string();
 }
 

@@ -1,0 +1,87 @@
+// Private state of the hierrecon element shared by gsthierrecon.cpp (GObject
+// glue: properties, states, loading the model) and hierrecon_stream.cpp
+// (negotiation, rendering, pad functions). Not installed.
+#pragma once
+
+#include "gsthierrecon.h"
+#include "recon_params.hpp"
+#include "recon_timeline.hpp"
+
+#include "hierface/gst/params_caps.h"
+#include "hierface/model/speaker_model.hpp"
+#include "hierface/render/reconstructor.hpp"
+#include "hierface/synth/keyframes.hpp"
+
+#include <gst/video/video.h>
+
+#include <atomic>
+#include <memory>
+#include <mutex>
+#include <string>
+#include <vector>
+
+GST_DEBUG_CATEGORY_EXTERN(hier_recon_debug);
+
+constexpr gint64 kHierReconDefaultSeed = -1;
+constexpr double kHierReconClampSd = 3.0;  // Table 10.1 limits
+constexpr int kHierReconDefaultFps = 25;
+
+struct HierReconSettings {
+    std::string model, keyframes;
+    bool blink = false;
+    gint64 seed = kHierReconDefaultSeed;
+    hf::render::ReconstructOptions recon;  // unsharp, parentApproximation
+    int width = 0, height = 0;
+};
+
+struct HierReconPrivate {
+    std::mutex lock;    // guards `settings` only
+    HierReconSettings settings;  // property values, read on READY→PAUSED
+
+    // Built on READY→PAUSED, freed on PAUSED→READY; used by the streaming
+    // thread in between (pad functions), so no lock.
+    std::shared_ptr<const hf::model::SpeakerModel> model;
+    std::string modelId;
+    std::unique_ptr<hf::render::Reconstructor> recon;
+    std::unique_ptr<hf::gst::ReconParams> params;
+    std::unique_ptr<hf::synth::Keyframes> keyframes;  // null: no animation
+    std::vector<bool> animated;                       // per model node: driven by `keyframes`
+    cv::Size outSize;
+    GstCaps* srcCaps = nullptr;  // what the src pad can produce; object lock (read by queries)
+
+    // Stream state (streaming thread).
+    hf::gst::ParamsFormat format;
+    bool haveFormat = false;
+    GstClockTime paramsFrame = GST_SECOND / 50;  // one parameter frame (the latency)
+    GstClockTime nextPts = 0;                    // for parameter buffers without a PTS
+    bool negotiated = false;
+    GstVideoInfo info;
+    GstSegment segment;
+    hf::gst::ReconTimeline timeline;
+    bool discont = true;
+    bool warnedNonFinite = false, loggedClamp = false;
+
+    // Per-frame scratch, reused (no allocation per frame once sizes settle).
+    Eigen::VectorXf in, values;
+    std::vector<Eigen::VectorXd> animation, c, lastC;
+    hf::render::FaceRender face;
+    GstBuffer* last = nullptr;  // the last rendered buffer: repeated when c is unchanged
+
+    std::atomic<guint64> nonFinite{0}, clamped{0};  // read by the property getters
+};
+
+struct _GstHierRecon {
+    GstElement parent;
+    GstPad* sinkpad;
+    GstPad* srcpad;
+    HierReconPrivate* priv;
+};
+
+// Stream state back to "nothing received" (READY→PAUSED, PAUSED→READY).
+void hier_recon_reset_stream(HierReconPrivate* p);
+
+// Pad functions (hierrecon_stream.cpp).
+GstFlowReturn hier_recon_chain(GstPad* pad, GstObject* parent, GstBuffer* buf);
+gboolean hier_recon_sink_event(GstPad* pad, GstObject* parent, GstEvent* event);
+gboolean hier_recon_sink_query(GstPad* pad, GstObject* parent, GstQuery* query);
+gboolean hier_recon_src_query(GstPad* pad, GstObject* parent, GstQuery* query);
