@@ -63,12 +63,14 @@ echo "== hierarchical model (model 2) from the training clips, and its mode imag
 "$hf" modes "$OUT/speaker.hface" -o "$OUT/modes"
 
 echo "== resynthesis of the test clips (the upper bound of re-dubbing) and the lip-sync judge"
+# With the thesis tracker's landmarks: on the synthetic speaker dlib loses
+# the mouth for a few frames of wide opening (31 px off), DSM stays < 8 px.
 mkdir -p "$OUT/resynth"
 : > "$OUT/resynth/psnr.jsonl"
 : > "$OUT/resynth/pairs.txt"
 for clip in "${test_clips[@]}"; do
   id=$(basename "${clip%.*}")
-  "$hf" resynth --model "$OUT/speaker.hface" "$clip" --landmarks "$OUT/landmarks" \
+  "$hf" resynth --model "$OUT/speaker.hface" "$clip" --landmarks "$OUT/landmarks-dsm" \
     -o "$OUT/resynth/$id.mp4" --psnr "$OUT/resynth/psnr.jsonl" --strip "$OUT/resynth/$id-strip.png"
   echo "$clip $OUT/resynth/$id.mp4" >> "$OUT/resynth/pairs.txt"
 done
@@ -79,6 +81,6 @@ echo "== expressions: model 1 (eyes and brows) and keyframes through gst-launch 
 "$hf" build "$corpus" --clips "$train_list" --layout model1 -o "$OUT/speaker-m1.hface"
 bash pipelines/expressions.sh "$OUT/speaker-m1.hface" data/keyframes/expressions.json "$OUT/expressions.mp4"
 "$hf" render --model "$OUT/speaker-m1.hface" --blink --seed 7 --background "${test_clips[0]}" \
-  --landmarks "$OUT/landmarks" -o "$OUT/blinking.mp4"
+  --landmarks "$OUT/landmarks-dsm" -o "$OUT/blinking.mp4"
 echo "== done: results in $OUT (overlay videos in $OUT/landmarks-dsm/overlay, modes in $OUT/modes/index.html,"
 echo "   resynthesised clips and before/after strips in $OUT/resynth, expression videos $OUT/expressions.mp4, $OUT/blinking.mp4)"
