@@ -42,9 +42,12 @@ void hier_recon_reset_stream(HierReconPrivate* p)
 
 // ---- negotiation --------------------------------------------------------
 
-// Fixes the output caps with downstream (any rate it accepts, 25/1 when it
-// leaves the rate open) and sends them.
-static gboolean negotiate_output(GstHierRecon* self)
+// Fixes the output caps with downstream (any rate it accepts, the nearest
+// to preferN/preferD) and sends them. `renegotiating`: the stream is
+// running, so the timeline continues at the new rate from the next frame's
+// time instead of restarting.
+static gboolean negotiate_output(GstHierRecon* self, int preferN = kHierReconDefaultFps, int preferD = 1,
+                                 bool renegotiating = false)
 {
     HierReconPrivate* p = self->priv;
     GST_OBJECT_LOCK(self);
@@ -62,7 +65,7 @@ static gboolean negotiate_output(GstHierRecon* self)
     }
     caps = gst_caps_truncate(caps);
     caps = gst_caps_make_writable(caps);
-    gst_structure_fixate_field_nearest_fraction(gst_caps_get_structure(caps, 0), "framerate", kHierReconDefaultFps, 1);
+    gst_structure_fixate_field_nearest_fraction(gst_caps_get_structure(caps, 0), "framerate", preferN, preferD);
     caps = gst_caps_fixate(caps);
     GstVideoInfo info;
     if (!gst_video_info_from_caps(&info, caps) || GST_VIDEO_INFO_FPS_N(&info) <= 0) {
@@ -79,11 +82,31 @@ static gboolean negotiate_output(GstHierRecon* self)
         return FALSE;
     }
     p->info = info;
-    p->timeline.setRate(GST_VIDEO_INFO_FPS_N(&info), GST_VIDEO_INFO_FPS_D(&info));
-    p->timeline.reset(p->segment.start, GST_CLOCK_TIME_IS_VALID(p->segment.stop) ? p->segment.stop
-                                                                                  : hf::gst::ReconTimeline::kNone);
+    if (renegotiating) {
+        p->timeline.changeRate(GST_VIDEO_INFO_FPS_N(&info), GST_VIDEO_INFO_FPS_D(&info));
+        gst_clear_buffer(&p->last);  // its duration and size belong to the old caps
+    } else {
+        p->timeline.setRate(GST_VIDEO_INFO_FPS_N(&info), GST_VIDEO_INFO_FPS_D(&info));
+        p->timeline.reset(p->segment.start, GST_CLOCK_TIME_IS_VALID(p->segment.stop) ? p->segment.stop
+                                                                                      : hf::gst::ReconTimeline::kNone);
+    }
     p->negotiated = true;
     return TRUE;
+}
+
+// Downstream asked to renegotiate (a RECONFIGURE event, e.g. a capsfilter
+// changed): keeps the current caps when they are still accepted, else
+// moves to the accepted rate nearest the current one.
+static gboolean renegotiate_if_asked(GstHierRecon* self)
+{
+    HierReconPrivate* p = self->priv;
+    if (!p->negotiated || !gst_pad_check_reconfigure(self->srcpad)) return TRUE;
+    GstCaps* current = gst_pad_get_current_caps(self->srcpad);
+    const bool keep = current && gst_pad_peer_query_accept_caps(self->srcpad, current);
+    if (current) gst_caps_unref(current);
+    if (keep) return TRUE;
+    GST_INFO_OBJECT(self, "downstream asked for other caps: renegotiating");
+    return negotiate_output(self, GST_VIDEO_INFO_FPS_N(&p->info), GST_VIDEO_INFO_FPS_D(&p->info), true);
 }
 
 static GstFlowReturn produce(GstHierRecon* self, bool draining);
@@ -205,6 +228,7 @@ static GstFlowReturn produce(GstHierRecon* self, bool draining)
     HierReconPrivate* p = self->priv;
     if (!p->negotiated) return GST_FLOW_OK;
     hf::gst::ReconTimeline::OutputFrame f;
+    if (!renegotiate_if_asked(self)) return GST_FLOW_NOT_NEGOTIATED;
     while (p->timeline.next(draining, f, p->values)) {
         const GstFlowReturn ret = push_frame(self, f);
         if (ret != GST_FLOW_OK) return ret;

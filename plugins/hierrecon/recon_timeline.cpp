@@ -17,6 +17,17 @@ void ReconTimeline::setRate(int fpsN, int fpsD)
     reset(start_, stop_);
 }
 
+void ReconTimeline::changeRate(int fpsN, int fpsD)
+{
+    if (fpsN <= 0 || fpsD <= 0)
+        throw InvalidArgument("The output frame rate " + std::to_string(fpsN) + "/" + std::to_string(fpsD) +
+                              " is not a positive fraction.");
+    start_ = frameTime(k_);
+    k_ = 0;
+    fpsN_ = fpsN;
+    fpsD_ = fpsD;
+}
+
 void ReconTimeline::reset(std::uint64_t start, std::uint64_t stop)
 {
     start_ = start;

@@ -44,6 +44,11 @@ public:
     int rateNum() const { return fpsN_; }
     int rateDen() const { return fpsD_; }
 
+    // Renegotiated rate mid-stream: keeps the parameter frames and goes on
+    // from the next frame's time, which becomes frame 0 at the new rate.
+    // Requires fpsN > 0 and fpsD > 0 (else hf::InvalidArgument).
+    void changeRate(int fpsN, int fpsD);
+
     // A new segment: output frames restart at k = 0 from `start`; none at or
     // after `stop` (kNone: unbounded). Drops the parameter frames.
     void reset(std::uint64_t start, std::uint64_t stop = kNone);

@@ -1,5 +1,5 @@
 // The hierrecon element under GstHarness: output caps (canvas size, width/
-// height, downstream's rate), refused parameter layouts, timestamps over ten
+// height, downstream's rate and its change mid-stream), refused parameter layouts, timestamps over ten
 // minutes at 25, 30 and 30000/1001 fps, interpolation and bit-equality with
 // hf::render::Reconstructor, NaN/clamping, GAP, keyframes added to the
 // stream, bad files, the landmarks meta, the EOS tail and flushing.
@@ -320,6 +320,48 @@ GstFlowReturn pushWithCaps(Recon& t, GstCaps* caps, int floats)
     gst_segment_init(&seg, GST_FORMAT_TIME);
     gst_harness_push_event(t.h, gst_event_new_segment(&seg));
     return t.push(0, std::vector<float>(size_t(floats), 0.0f));
+}
+
+// Downstream changes its mind mid-stream (new sink caps + RECONFIGURE): the
+// element moves to the new rate from the next frame's time, without a gap
+// or a repeated timestamp; while the current caps stay acceptable a
+// RECONFIGURE changes nothing.
+TEST(HierRecon, RenegotiatesTheRateWhenDownstreamAsks)
+{
+    REQUIRE_MODEL();
+    const auto f = format({"mouth"});
+    const std::vector<float> zero(size_t(f.dims()), 0.0f);
+    Recon t("", "video/x-raw,framerate=25/1");
+    t.start(f);
+    for (int i = 0; i < 50; ++i) t.push(frameTime(guint64(i), 50, 1), zero);  // 0 .. 0.98 s
+    auto first = t.pullAll();
+    ASSERT_EQ(first.size(), 25u);  // t_k <= 0.98 s at 25 fps
+    // Still acceptable: nothing changes.
+    gst_harness_push_upstream_event(t.h, gst_event_new_reconfigure());
+    for (int i = 50; i < 75; ++i) t.push(frameTime(guint64(i), 50, 1), zero);  // .. 1.48 s
+    auto more = t.pullAll();
+    ASSERT_EQ(more.size(), 13u);  // 1.00 .. 1.48 s
+    for (size_t k = 0; k < more.size(); ++k) EXPECT_EQ(GST_BUFFER_PTS(more[k]), frameTime(25 + k, 25, 1));
+    // Now 50 fps.
+    gst_harness_set_sink_caps_str(t.h, "video/x-raw,framerate=50/1");
+    gst_harness_push_upstream_event(t.h, gst_event_new_reconfigure());
+    for (int i = 75; i < 100; ++i) t.push(frameTime(guint64(i), 50, 1), zero);  // .. 1.98 s
+    t.eos();
+    auto after = t.pullAll();
+    GstCaps* caps = gst_pad_get_current_caps(t.h->sinkpad);
+    GstVideoInfo info;
+    ASSERT_TRUE(caps && gst_video_info_from_caps(&info, caps));
+    gst_caps_unref(caps);
+    EXPECT_EQ(info.fps_n, 50);
+    // The next frame was due at 1.52 s: from there every 20 ms up to the end (2.0 s).
+    ASSERT_EQ(after.size(), 24u);
+    for (size_t k = 0; k < after.size(); ++k) {
+        EXPECT_EQ(GST_BUFFER_PTS(after[k]), frameTime(38, 25, 1) + frameTime(k, 50, 1)) << k;
+        EXPECT_EQ(GST_BUFFER_DURATION(after[k]), GST_SECOND / 50) << k;
+    }
+    unrefAll(first);
+    unrefAll(more);
+    unrefAll(after);
 }
 
 TEST(HierRecon, MismatchedParametersAreNotNegotiatedWithANamedError)
