@@ -6,6 +6,7 @@
 // 25 fps). DIR/index.html links the plots.
 #include "cli.hpp"
 #include "commands.hpp"
+#include "model_input.hpp"
 #include "plot.hpp"
 
 #include "hierface/core/error.hpp"
@@ -214,25 +215,12 @@ int runAnalyse(int argc, char** argv)
     const double blinkSd = p.getDouble("blink-sd");
     if (!(blinkSd > 0 && blinkSd < 10)) throw UsageError("--blink-sd must be between 0 and 10");
 
-    const io::ModelReader reader(path);
-    if (!reader.has("/nodes"))
-        throw FormatError(withPath(path, "the model has no appearance part (/nodes); run `hierface build` first."));
-    const model::SpeakerModel m = model::SpeakerModel::load(reader);
+    const auto model = loadAppearanceModel(path);
+    const model::SpeakerModel& m = *model;
     const auto& corpus = m.corpus;
     const double fps = corpus.fps > 0 ? corpus.fps : 25.0;
 
-    std::vector<const model::NodeModel*> nodes;
-    if (p.has("node")) {
-        const int k = m.find(p.get("node"));
-        if (k < 0) {
-            std::string names;
-            for (const auto& n : m.nodes) names += (names.empty() ? "" : ", ") + n.name;
-            throw InvalidArgument(withPath(path, "no node '" + p.get("node") + "' in the model (its nodes: " + names + ")."));
-        }
-        nodes.push_back(&m.nodes[static_cast<size_t>(k)]);
-    } else {
-        for (const auto& n : m.nodes) nodes.push_back(&n);
-    }
+    const std::vector<const model::NodeModel*> nodes = selectNodes(m, p.has("node") ? p.get("node") : "", path);
     std::vector<int> chosen;
     if (p.has("clips")) {
         for (const auto& id : splitList(p.get("clips"))) {

@@ -5,6 +5,7 @@
 // changes both show. DIR/index.html lists the nodes with their modes.
 #include "cli.hpp"
 #include "commands.hpp"
+#include "model_input.hpp"
 #include "plot.hpp"
 
 #include "hierface/core/error.hpp"
@@ -234,22 +235,9 @@ int runModes(int argc, char** argv)
     if (scale < 1 || scale > 8) throw UsageError("--scale must be between 1 and 8");
     const std::vector<double> steps = parseSteps(p.get("steps"));
 
-    const io::ModelReader reader(path);
-    if (!reader.has("/nodes"))
-        throw FormatError(withPath(path, "the model has no appearance part (/nodes); run `hierface build` first."));
-    const model::SpeakerModel m = model::SpeakerModel::load(reader);
-    std::vector<const model::NodeModel*> nodes;
-    if (p.has("node")) {
-        const int k = m.find(p.get("node"));
-        if (k < 0) {
-            std::string names;
-            for (const auto& n : m.nodes) names += (names.empty() ? "" : ", ") + n.name;
-            throw InvalidArgument(withPath(path, "no node '" + p.get("node") + "' in the model (its nodes: " + names + ")."));
-        }
-        nodes.push_back(&m.nodes[static_cast<size_t>(k)]);
-    } else {
-        for (const auto& n : m.nodes) nodes.push_back(&n);
-    }
+    const auto model = loadAppearanceModel(path);
+    const model::SpeakerModel& m = *model;
+    const std::vector<const model::NodeModel*> nodes = selectNodes(m, p.has("node") ? p.get("node") : "", path);
     plot::prepareOutputDir(dir);
 
     std::ostringstream html;

@@ -6,6 +6,7 @@
 // the Compositor (its landmarks from the cache), with the clip's audio.
 #include "cli.hpp"
 #include "commands.hpp"
+#include "model_input.hpp"
 #include "video_output.hpp"
 
 #include "hierface/core/error.hpp"
@@ -115,14 +116,8 @@ int runRender(int argc, char** argv)
     render::Reconstructor recon(model, ro);
 
     const std::vector<synth::KeyframeTarget> targets = synth::targetsFromModel(*model);
-    synth::Keyframes kf = p.has("keyframes") ? synth::loadKeyframes(p.get("keyframes"), targets)
-                                             : synth::Keyframes(targets);
-    if (p.has("blink")) {
-        synth::AutoBlinkOptions b = kf.autoBlink();
-        b.enabled = true;
-        b.seed = static_cast<std::uint64_t>(seed);
-        kf.setAutoBlink(b, "--blink");
-    }
+    synth::Keyframes kf = synth::openKeyframes(p.has("keyframes") ? p.get("keyframes") : "", targets, {}, p.has("blink"),
+                                               p.has("blink") ? seed : -1, "--blink");
     for (const auto& w : kf.warnings()) std::fprintf(stderr, "warning: %s\n", w.c_str());
 
     // Background clip: its frames, landmarks, rate and audio.

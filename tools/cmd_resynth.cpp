@@ -13,6 +13,7 @@
 #include "cli.hpp"
 #include "commands.hpp"
 #include "plot.hpp"
+#include "model_input.hpp"
 #include "video_output.hpp"
 
 #include "hierface/core/error.hpp"

@@ -1,6 +1,6 @@
 # The `hierface` command line: main.cpp dispatches to one cmd_<name>.cpp
 # per subcommand; every command is a thin layer over lib/ and plugins/common.
-tool_sources = files('main.cpp', 'cli.cpp', 'audio_input.cpp', 'feature_output.cpp', 'landmark_cache.cpp', 'plot.cpp',
+tool_sources = files('main.cpp', 'cli.cpp', 'audio_input.cpp', 'feature_output.cpp', 'landmark_cache.cpp', 'model_input.cpp', 'plot.cpp',
   'video_output.cpp')
 tool_cpp_args = []
 foreach c : ['features', 'speech', 'synthetic', 'track', 'build', 'inspect', 'modes', 'analyse',

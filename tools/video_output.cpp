@@ -17,16 +17,6 @@ namespace fsys = std::filesystem;
 
 namespace hf::cli {
 
-std::shared_ptr<const model::SpeakerModel> loadAppearanceModel(const std::string& path)
-{
-    std::error_code ec;
-    if (!fsys::exists(path, ec)) throw IoError(withPath(path, "no such model file."));
-    const io::ModelReader reader(path);
-    if (!reader.has("/nodes"))
-        throw FormatError(withPath(path, "the model has no appearance part (/nodes); run `hierface build` first."));
-    return std::make_shared<const model::SpeakerModel>(model::SpeakerModel::load(reader));
-}
-
 std::vector<Landmarks> clipLandmarks(const ClipEntry& clip, const std::string& dir, const std::string& predictor)
 {
     LandmarkTrack track;

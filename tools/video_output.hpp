@@ -1,5 +1,5 @@
-// What `hierface render` and `hierface resynth` share: the model they draw
-// with, one clip's landmarks per frame, and the MP4 they write (video in
+// What `hierface render` and `hierface resynth` share: one clip's landmarks
+// per frame, and the MP4 they write (video in
 // step with the clip's audio, at a quality that survives viewing).
 //
 // Thread safety: free functions and a writer helper used by one thread.
@@ -21,11 +21,6 @@ namespace hf::cli {
 // x264's constant quantiser used by default: 18 is at least as good as
 // crf 18 (crf lets complex frames go above its nominal quantiser).
 constexpr int kDefaultVideoQuantizer = 18;
-
-// Loads the appearance part of a model file. Throws hf::IoError when the
-// file is missing or unreadable and hf::FormatError when it is not a
-// hierface model or has no /nodes (not built yet).
-std::shared_ptr<const model::SpeakerModel> loadAppearanceModel(const std::string& path);
 
 // The landmarks of every frame of `clip` (NaN rows = no face): from
 // DIR/<id>.landmarks when `dir` is given (hf::IoError when absent), else the

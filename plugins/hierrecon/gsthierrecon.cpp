@@ -110,15 +110,8 @@ static gboolean gst_hier_recon_start(GstHierRecon* self)
         namespace syn = hf::synth;
         p->keyframes.reset();
         if (!s.keyframes.empty() || s.blink || s.seed >= 0) {
-            auto targets = syn::targetsFromModel(*p->model);
-            syn::Keyframes kf = s.keyframes.empty() ? syn::Keyframes(std::move(targets))
-                                                    : syn::loadKeyframes(s.keyframes, std::move(targets));
-            if (s.blink || s.seed >= 0) {
-                syn::AutoBlinkOptions b = kf.autoBlink();
-                b.enabled = b.enabled || s.blink;
-                if (s.seed >= 0) b.seed = std::uint64_t(s.seed);
-                kf.setAutoBlink(b, "blink property");
-            }
+            syn::Keyframes kf =
+                syn::openKeyframes(s.keyframes, syn::targetsFromModel(*p->model), {}, s.blink, s.seed, "blink property");
             warnings = kf.warnings();
             const std::vector<int> driven = kf.animatedTargets();
             if (!driven.empty()) {

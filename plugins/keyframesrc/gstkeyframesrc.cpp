@@ -142,14 +142,7 @@ static std::unique_ptr<hf::synth::KeyframePlayer> build_player(const Settings& s
     }
     syn::KeyframeOptions ko;
     ko.ignoreMissingNodes = s.ignoreMissing;
-    syn::Keyframes kf = s.keyframes.empty() ? syn::Keyframes(std::move(targets), ko)
-                                            : syn::loadKeyframes(s.keyframes, std::move(targets), ko);
-    if (s.blink || s.seed >= 0) {
-        syn::AutoBlinkOptions b = kf.autoBlink();
-        b.enabled = b.enabled || s.blink;
-        if (s.seed >= 0) b.seed = std::uint64_t(s.seed);
-        kf.setAutoBlink(b, "blink property");
-    }
+    syn::Keyframes kf = syn::openKeyframes(s.keyframes, std::move(targets), ko, s.blink, s.seed, "blink property");
     warnings = kf.warnings();
     syn::KeyframePlayerOptions po;
     po.nodes = splitNodes(s.nodes);

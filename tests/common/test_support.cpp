@@ -98,4 +98,24 @@ ToolResult runTool(const std::string& args, const std::string& dir)
     return r;
 }
 
+ToolModel buildToolModel(const std::string& name, const std::string& layout, int clips)
+{
+    ToolModel m;
+    m.dir = scratchDir(name);
+    ToolResult r = runTool("synthetic " + m.dir + "/corpus --clips " + std::to_string(clips), m.dir);
+    if (r.status != 0) {
+        m.error = "hierface synthetic failed: " + r.err;
+        return m;
+    }
+    r = runTool("build " + m.dir + "/corpus -o " + m.dir + "/m.hface --layout " + layout + " --landmarks " + m.dir +
+                    "/corpus/truth",
+                m.dir);
+    if (r.status != 0) {
+        m.error = "hierface build failed: " + r.err;
+        return m;
+    }
+    m.path = m.dir + "/m.hface";
+    return m;
+}
+
 }  // namespace hf::test

@@ -29,6 +29,15 @@ struct ToolResult {
 };
 ToolResult runTool(const std::string& args, const std::string& dir);
 
+// A small speaker model made as a user would: `hierface synthetic` (`clips`
+// clips) then `hierface build --layout LAYOUT` on the corpus's ground-truth
+// landmarks, in scratchDir(name). `path` is the model, or `error` says which
+// step failed (with its stderr).
+struct ToolModel {
+    std::string dir, path, error;
+};
+ToolModel buildToolModel(const std::string& name, const std::string& layout, int clips = 3);
+
 }  // namespace hf::test
 
 // Skips the test when the GRID corpus is absent, except under CI=true where

@@ -44,20 +44,10 @@ const Model& model()
 {
     static const Model m = [] {
         Model r;
-        const std::string dir = hf::test::scratchDir("keyframesrc-model");
-        auto res = hf::test::runTool("synthetic " + dir + "/corpus --clips 3", dir);
-        if (res.status != 0) {
-            r.error = "hierface synthetic failed: " + res.err;
-            return r;
-        }
-        res = hf::test::runTool("build " + dir + "/corpus -o " + dir + "/m.hface --layout model1 --landmarks " + dir +
-                                    "/corpus/truth",
-                                dir);
-        if (res.status != 0) {
-            r.error = "hierface build failed: " + res.err;
-            return r;
-        }
-        r.path = dir + "/m.hface";
+        const hf::test::ToolModel built = hf::test::buildToolModel("keyframesrc-model", "model1");
+        r.error = built.error;
+        if (!r.error.empty()) return r;
+        r.path = built.path;
         const hf::io::ModelReader reader(r.path);
         r.id = reader.modelId();
         r.targets = hf::synth::targetsFromModel(hf::model::SpeakerModel::load(reader));

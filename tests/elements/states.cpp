@@ -84,9 +84,11 @@ TEST_P(StateCycle, UpAndDownTwice)
         }
         // Down through the states below the one reached (setting a state
         // above it would be another upward step).
-        for (GstState s : down)
-            if (s < reached || s == GST_STATE_NULL)
+        for (GstState s : down) {
+            if (s < reached || s == GST_STATE_NULL) {
                 EXPECT_NE(gst_element_set_state(pipe, s), GST_STATE_CHANGE_FAILURE) << GetParam();
+            }
+        }
         gst_bus_set_flushing(bus, TRUE);
         gst_bus_set_flushing(bus, FALSE);
     }

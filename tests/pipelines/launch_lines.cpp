@@ -2,6 +2,7 @@
 // (as gst-plugins-good's pipelines/simple-launch-lines.c), on a synthetic
 // clip made on the fly and, when present, on GRID.
 #include "hierface/gst/media_reader.hpp"
+#include "launch_runner.hpp"
 #include "test_support.hpp"
 
 #include <gst/gst.h>
@@ -13,54 +14,13 @@
 
 namespace {
 
+using hf::test::runCounting;
+
 class GstEnv : public ::testing::Environment {
 public:
     void SetUp() override { hf::gst::ensureInit(); }
 };
 const auto* const kEnv = ::testing::AddGlobalTestEnvironment(new GstEnv);
-
-// Runs `line` to EOS (30 s timeout) and returns the buffers that reached
-// the element named "out", or -1 on error/timeout.
-long runCounting(const std::string& line)
-{
-    GError* err = nullptr;
-    GstElement* pipe = gst_parse_launch(line.c_str(), &err);
-    if (!pipe) {
-        ADD_FAILURE() << (err ? err->message : "parse error") << ": " << line;
-        g_clear_error(&err);
-        return -1;
-    }
-    long count = 0;
-    GstElement* out = gst_bin_get_by_name(GST_BIN(pipe), "out");
-    GstPad* pad = gst_element_get_static_pad(out, "sink");
-    gst_pad_add_probe(pad, GST_PAD_PROBE_TYPE_BUFFER,
-        [](GstPad*, GstPadProbeInfo*, gpointer n) {
-            ++*static_cast<long*>(n);
-            return GST_PAD_PROBE_OK;
-        },
-        &count, nullptr);
-    gst_object_unref(pad);
-    gst_object_unref(out);
-    gst_element_set_state(pipe, GST_STATE_PLAYING);
-    GstBus* bus = gst_element_get_bus(pipe);
-    GstMessage* m = gst_bus_timed_pop_filtered(bus, 30 * GST_SECOND, GstMessageType(GST_MESSAGE_EOS | GST_MESSAGE_ERROR));
-    long result = count;
-    if (!m) {
-        ADD_FAILURE() << "no EOS within 30 s: " << line;
-        result = -1;
-    } else if (GST_MESSAGE_TYPE(m) == GST_MESSAGE_ERROR) {
-        GError* e = nullptr;
-        gst_message_parse_error(m, &e, nullptr);
-        ADD_FAILURE() << e->message << ": " << line;
-        g_error_free(e);
-        result = -1;
-    }
-    if (m) gst_message_unref(m);
-    gst_object_unref(bus);
-    gst_element_set_state(pipe, GST_STATE_NULL);
-    gst_object_unref(pipe);
-    return result;
-}
 
 // The launch line of pipelines/features.sh with its sink named "out".
 std::string featuresLine(const std::string& clip, const std::string& mfccProps = "")

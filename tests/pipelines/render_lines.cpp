@@ -4,6 +4,7 @@
 // present, else a synthetic clip. The model is a small model 1 built from a
 // synthetic corpus with the `hierface` tool (ground-truth landmarks).
 #include "hierface/gst/media_reader.hpp"
+#include "launch_runner.hpp"
 #include "test_support.hpp"
 
 #include <gst/gst.h>
@@ -20,26 +21,10 @@ public:
 };
 const auto* const kEnv = ::testing::AddGlobalTestEnvironment(new GstEnv);
 
-struct Fixture {
-    std::string dir, model, error;
-};
-
-const Fixture& fixture()
+// The model and its corpus (dir/corpus), made once.
+const hf::test::ToolModel& fixture()
 {
-    static const Fixture f = [] {
-        Fixture r;
-        r.dir = hf::test::scratchDir("render-lines");
-        auto res = hf::test::runTool("synthetic " + r.dir + "/corpus --clips 3", r.dir);
-        if (res.status == 0)
-            res = hf::test::runTool("build " + r.dir + "/corpus -o " + r.dir + "/m.hface --layout model1 --landmarks " + r.dir +
-                                        "/corpus/truth",
-                                    r.dir);
-        if (res.status != 0)
-            r.error = "making the test model failed: " + res.err;
-        else
-            r.model = r.dir + "/m.hface";
-        return r;
-    }();
+    static const hf::test::ToolModel f = hf::test::buildToolModel("render-lines", "model1");
     return f;
 }
 
@@ -49,46 +34,9 @@ std::string sourceRoot()
     return root ? root : ".";
 }
 
-// Buffers that reached the element named "out" (-1 on error / no EOS in 120 s).
 long runCounting(const std::string& line)
 {
-    GError* err = nullptr;
-    GstElement* pipe = gst_parse_launch(line.c_str(), &err);
-    if (!pipe) {
-        ADD_FAILURE() << (err ? err->message : "parse error") << ": " << line;
-        g_clear_error(&err);
-        return -1;
-    }
-    long count = 0;
-    GstElement* out = gst_bin_get_by_name(GST_BIN(pipe), "out");
-    GstPad* pad = gst_element_get_static_pad(out, "sink");
-    gst_pad_add_probe(pad, GST_PAD_PROBE_TYPE_BUFFER,
-        [](GstPad*, GstPadProbeInfo*, gpointer n) {
-            ++*static_cast<long*>(n);
-            return GST_PAD_PROBE_OK;
-        },
-        &count, nullptr);
-    gst_object_unref(pad);
-    gst_object_unref(out);
-    gst_element_set_state(pipe, GST_STATE_PLAYING);
-    GstBus* bus = gst_element_get_bus(pipe);
-    GstMessage* m = gst_bus_timed_pop_filtered(bus, 120 * GST_SECOND, GstMessageType(GST_MESSAGE_EOS | GST_MESSAGE_ERROR));
-    long result = count;
-    if (!m) {
-        ADD_FAILURE() << "no EOS within 120 s: " << line;
-        result = -1;
-    } else if (GST_MESSAGE_TYPE(m) == GST_MESSAGE_ERROR) {
-        GError* e = nullptr;
-        gst_message_parse_error(m, &e, nullptr);
-        ADD_FAILURE() << e->message << ": " << line;
-        g_error_free(e);
-        result = -1;
-    }
-    if (m) gst_message_unref(m);
-    gst_object_unref(bus);
-    gst_element_set_state(pipe, GST_STATE_NULL);
-    gst_object_unref(pipe);
-    return result;
+    return hf::test::runCounting(line, 120);
 }
 
 std::string expressions()
@@ -98,11 +46,11 @@ std::string expressions()
 
 TEST(RenderLine, KeyframesToFaceVideo)
 {
-    const Fixture& f = fixture();
+    const hf::test::ToolModel& f = fixture();
     ASSERT_TRUE(f.error.empty()) << f.error;
     // 3 s of keyframes at 50 Hz rendered at 25 and 30 fps.
-    const std::string src = "keyframesrc model=" + f.model + " keyframes=" + expressions() + " blink=true duration=3 ! hierrecon model=" +
-                            f.model;
+    const std::string src = "keyframesrc model=" + f.path + " keyframes=" + expressions() + " blink=true duration=3 ! hierrecon model=" +
+                            f.path;
     EXPECT_EQ(runCounting(src + " ! video/x-raw,framerate=25/1 ! videoconvert ! fakesink name=out"), 75);
     EXPECT_EQ(runCounting(src + " ! video/x-raw,framerate=30/1 ! videoconvert ! fakesink name=out"), 90);
 }
@@ -110,11 +58,11 @@ TEST(RenderLine, KeyframesToFaceVideo)
 TEST(RenderLine, ExpressionsScriptWritesAPlayableVideo)
 {
     if (std::system("command -v gst-launch-1.0 >/dev/null 2>&1") != 0) GTEST_SKIP() << "gst-launch-1.0 missing";
-    const Fixture& f = fixture();
+    const hf::test::ToolModel& f = fixture();
     ASSERT_TRUE(f.error.empty()) << f.error;
     const std::string out = f.dir + "/expressions.mp4";
     std::filesystem::remove(out);
-    const std::string cmd = sourceRoot() + "/pipelines/expressions.sh " + f.model + " " + expressions() + " " + out + " >/dev/null";
+    const std::string cmd = sourceRoot() + "/pipelines/expressions.sh " + f.path + " " + expressions() + " " + out + " >/dev/null";
     ASSERT_EQ(std::system(cmd.c_str()), 0) << cmd;
     hf::gst::VideoReader reader(out);
     cv::Mat frame;
@@ -138,7 +86,7 @@ long composeOnto(const std::string& clip, const std::string& model, const std::s
 
 TEST(RenderLine, FaceOntoSyntheticFootage)
 {
-    const Fixture& f = fixture();
+    const hf::test::ToolModel& f = fixture();
     ASSERT_TRUE(f.error.empty()) << f.error;
     std::string clip;
     for (const auto& e : std::filesystem::directory_iterator(f.dir + "/corpus/video")) clip = e.path().string();
@@ -149,17 +97,17 @@ TEST(RenderLine, FaceOntoSyntheticFootage)
     double pts = 0;
     long frames = 0;
     while (reader.next(frame, pts)) ++frames;
-    EXPECT_EQ(composeOnto(clip, f.model, "landmark-file=" + truth), frames);
+    EXPECT_EQ(composeOnto(clip, f.path, "landmark-file=" + truth), frames);
 }
 
 TEST(RenderLine, FaceOntoGridFootage)
 {
     HF_REQUIRE_GRID();
-    const Fixture& f = fixture();
+    const hf::test::ToolModel& f = fixture();
     ASSERT_TRUE(f.error.empty()) << f.error;
     const std::string clip = hf::test::gridDir() + "/video/bbaf2n.mpg";
     if (!std::filesystem::exists(clip)) GTEST_SKIP() << clip << " not in this GRID copy";
-    EXPECT_EQ(composeOnto(clip, f.model, "method=dlib"), 75);
+    EXPECT_EQ(composeOnto(clip, f.path, "method=dlib"), 75);
 }
 
 }  // namespace

@@ -307,4 +307,17 @@ Keyframes loadKeyframes(const std::string& path, std::vector<KeyframeTarget> tar
     return parseKeyframes(ss.str(), path, std::move(targets), options);
 }
 
+Keyframes openKeyframes(const std::string& path, std::vector<KeyframeTarget> targets, const KeyframeOptions& options,
+                        bool blink, std::int64_t seed, const std::string& origin)
+{
+    Keyframes kf = path.empty() ? Keyframes(std::move(targets), options) : loadKeyframes(path, std::move(targets), options);
+    if (blink || seed >= 0) {
+        AutoBlinkOptions b = kf.autoBlink();
+        b.enabled = b.enabled || blink;
+        if (seed >= 0) b.seed = static_cast<std::uint64_t>(seed);
+        kf.setAutoBlink(b, origin);
+    }
+    return kf;
+}
+
 }  // namespace hf::synth

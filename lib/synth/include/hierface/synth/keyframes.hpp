@@ -40,6 +40,7 @@
 
 #include <Eigen/Core>
 
+#include <cstdint>
 #include <string>
 #include <vector>
 
@@ -150,5 +151,12 @@ Keyframes parseKeyframes(const std::string& text, const std::string& name, std::
 // Reads a file (hf::IoError when unreadable), then as parseKeyframes.
 Keyframes loadKeyframes(const std::string& path, std::vector<KeyframeTarget> targets,
                         const KeyframeOptions& options = {});
+// The keyframes of `path` (empty: no file, nothing keyed) with blinking
+// overridden as an element property or command-line option does: `blink`
+// turns automatic blinking on (a file's own auto-blink stays on either way)
+// and `seed` >= 0 replaces its seed; `origin` names the override in
+// messages. Errors as loadKeyframes.
+Keyframes openKeyframes(const std::string& path, std::vector<KeyframeTarget> targets, const KeyframeOptions& options,
+                        bool blink, std::int64_t seed, const std::string& origin);
 
 }  // namespace hf::synth

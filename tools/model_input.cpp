@@ -1,0 +1,38 @@
+#include "model_input.hpp"
+
+#include "hierface/core/error.hpp"
+#include "hierface/io/model_file.hpp"
+
+#include <filesystem>
+
+namespace hf::cli {
+
+std::shared_ptr<const model::SpeakerModel> loadAppearanceModel(const std::string& path)
+{
+    std::error_code ec;
+    if (!std::filesystem::exists(path, ec)) throw IoError(withPath(path, "no such model file."));
+    const io::ModelReader reader(path);
+    if (!reader.has("/nodes"))
+        throw FormatError(withPath(path, "the model has no appearance part (/nodes); run `hierface build` first."));
+    return std::make_shared<const model::SpeakerModel>(model::SpeakerModel::load(reader));
+}
+
+std::vector<const model::NodeModel*> selectNodes(const model::SpeakerModel& m, const std::string& name,
+                                                 const std::string& path)
+{
+    std::vector<const model::NodeModel*> nodes;
+    if (name.empty()) {
+        for (const auto& n : m.nodes) nodes.push_back(&n);
+        return nodes;
+    }
+    const int k = m.find(name);
+    if (k < 0) {
+        std::string names;
+        for (const auto& n : m.nodes) names += (names.empty() ? "" : ", ") + n.name;
+        throw InvalidArgument(withPath(path, "no node '" + name + "' in the model (its nodes: " + names + ")."));
+    }
+    nodes.push_back(&m.nodes[static_cast<size_t>(k)]);
+    return nodes;
+}
+
+}  // namespace hf::cli

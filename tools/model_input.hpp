@@ -1,0 +1,23 @@
+// Opening a speaker model's appearance part for the commands that draw or
+// analyse with it (render, resynth, modes, analyse), with the same errors.
+#pragma once
+
+#include "hierface/model/speaker_model.hpp"
+
+#include <memory>
+#include <string>
+#include <vector>
+
+namespace hf::cli {
+
+// Loads the appearance part of a model file. Throws hf::IoError when the
+// file is missing or unreadable and hf::FormatError when it is not a
+// hierface model or has no /nodes (not built yet).
+std::shared_ptr<const model::SpeakerModel> loadAppearanceModel(const std::string& path);
+
+// The node named `name`, or every node when `name` is empty. Throws
+// hf::InvalidArgument naming the model's nodes when there is no such node.
+std::vector<const model::NodeModel*> selectNodes(const model::SpeakerModel& m, const std::string& name,
+                                                 const std::string& path);
+
+}  // namespace hf::cli
