@@ -28,7 +28,7 @@ if not get_option('simd').disabled()
 endif
 
 # Third-party headers are "system" so their own warnings (Eigen + g++ 12
-# -Wmaybe-uninitialized, see PLATFORM.md) do not drown ours.
+# -Wmaybe-uninitialized, see docs/platform.md) do not drown ours.
 eigen_dep = dependency('eigen3', version: '>= 3.4', include_type: 'system')
 opencv_dep = dependency('opencv4', version: '>= 4.5', include_type: 'system')
 sndfile_dep = dependency('sndfile')
@@ -43,13 +43,12 @@ hierface_data_dir = get_option('prefix') / get_option('datadir') / 'hierface'
 
 # The core library. Each lib/<module>/meson.build appends its sources and
 # include directory; the library itself is assembled below, with no
-# GStreamer or GLib dependency (ARCHITECTURE.md principle 1).
+# GStreamer or GLib dependency (docs/architecture.md principle 1).
 hf_lib_sources = []
 hf_lib_incdirs = []
-foreach m : ['core', 'stats', 'io', 'audio', 'synthetic', 'shape', 'track', 'texture', 'model', 'eval', 'synth', 'render']
-  if fs.exists('lib' / m / 'meson.build')
-    subdir('lib' / m)
-  endif
+foreach m : ['core', 'stats', 'io', 'audio', 'shape', 'track', 'texture', 'model', 'eval', 'animation',
+             'render']
+  subdir('lib' / m)
 endforeach
 
 hf_lib_deps = [eigen_dep, opencv_dep, sndfile_dep, hdf5_dep, dlib_dep, threads_dep, json_dep]
@@ -61,6 +60,11 @@ libhierface = library('hierface', hf_lib_sources,
 hierface_dep = declare_dependency(link_with: libhierface,
   include_directories: hf_lib_incdirs,
   dependencies: [eigen_dep, opencv_dep])
+
+# The synthetic speaker (test and demo data: rendered face + espeak-ng speech)
+# is not part of the installed core: its own library, linked by the command
+# line, the tests and the benchmarks.
+subdir('lib/synthetic')
 
 # Enforce principle 1: no lib/ source may include a GStreamer or GLib header.
 foreach dep : hf_lib_deps

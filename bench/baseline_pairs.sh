@@ -15,7 +15,7 @@ baseline_pairs() {
         _out=$_work/reencode/$_id.mp4
         if [ ! -s "$_out" ]; then
             # ignore-scr: the re-encode holds the same contiguous frames the
-            # media reader decodes (PLATFORM.md, GRID timestamps).
+            # media reader decodes (docs/platform.md, GRID timestamps).
             gst-launch-1.0 -q filesrc location="$_grid/video/$_id.mpg" ! mpegpsdemux ignore-scr=true ! mpegvideoparse ! \
                 avdec_mpeg2video ! videoconvert ! x264enc pass=qual quantizer=23 speed-preset=medium ! mp4mux ! \
                 filesink location="$_out.tmp" >/dev/null

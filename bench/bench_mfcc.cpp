@@ -1,4 +1,4 @@
-// MFCC throughput in × real time (METHOD.md §7 analysis at 16 kHz), plus
+// MFCC throughput in × real time (docs/method.md §7 analysis at 16 kHz), plus
 // the FFT alone against OpenCV's cv::dft, which lib/audio could use instead.
 //
 //   meson setup --buildtype=release build-release && ninja -C build-release bench/bench_mfcc

@@ -1,6 +1,6 @@
 // DSM tracker vs dlib on the real GRID corpus (speaker s1).
 //
-// Bootstrap as in METHOD.md §1: dlib labels frames spread over training
+// Bootstrap as in docs/method.md §1: dlib labels frames spread over training
 // clips, the DSM models are trained on those labels, and both methods then
 // run on other clips. dlib is the reference for accuracy (it is what the
 // DSM tracker was trained on, so "distance to dlib" is agreement, not
@@ -204,10 +204,6 @@ int main(int argc, char** argv)
     std::vector<std::pair<int, int>> settings;
     for (int a = 3; a + 1 < argc; a += 2) settings.emplace_back(std::atoi(argv[a]), std::atoi(argv[a + 1]));
     if (settings.empty()) settings = {{11, 3}, {21, 3}};
-    if (!hf::track::dsmAvailable()) {
-        std::fprintf(stderr, "This build has no DSM tracker.\n");
-        return 1;
-    }
     hf::gst::ensureInit();
 
     const std::vector<std::string> train = readIds(grid + "/splits/train.txt");

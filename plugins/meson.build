@@ -17,7 +17,7 @@ hierface_gst_dep = declare_dependency(link_with: hierface_gst,
 plugin_sources = files('plugin.cpp')
 plugin_cpp_args = ['-DPACKAGE="hierface"', '-DVERSION="' + meson.project_version() + '"']
 foreach e : ['clipsrc', 'mfcc', 'landmarktrack', 'keyframesrc', 'hierrecon', 'bgcompose']
-  if not get_option(e).disabled() and fs.exists(e / 'meson.build')
+  if not get_option(e).disabled()
     subdir(e)
     plugin_cpp_args += '-DHF_HAVE_' + e.to_upper()
   endif

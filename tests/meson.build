@@ -17,10 +17,10 @@ test_env.set('HIERFACE_TOOL', meson.project_build_root() / 'tools' / 'hierface')
 test_env.set('CK_DEFAULT_TIMEOUT', '120')
 
 test_common = static_library('hf-test-common', 'common/test_support.cpp', 'common/synthetic_frames.cpp',
-  dependencies: [hierface_dep, gtest_dep])
+  dependencies: [hierface_synthetic_dep, gtest_dep])
 test_common_dep = declare_dependency(link_with: test_common,
   include_directories: include_directories('common'),
-  dependencies: [hierface_dep, gtest_dep])
+  dependencies: [hierface_synthetic_dep, gtest_dep])
 
 subdir('lib')
 subdir('elements')

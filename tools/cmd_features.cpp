@@ -18,7 +18,7 @@ int runFeatures(int argc, char** argv)
     const audio::MfccOptions defaults;
     ArgParser p("features", "AUDIO [-o FILE] [options]",
                 "Computes speech features of AUDIO (a WAV/FLAC/... file or any clip with sound) at 50 Hz:\n"
-                "20 ms Hamming windows, mel filterbank, log, DCT (METHOD.md §7). Writes CSV with a header\n"
+                "20 ms Hamming windows, mel filterbank, log, DCT (docs/method.md §7). Writes CSV with a header\n"
                 "row and one row per frame, or .npy when FILE ends in .npy; without -o, CSV to stdout.\n"
                 "With --model, outputs the model's speech-PCA features using the model's own analysis\n"
                 "options (the other analysis options are then ignored).");

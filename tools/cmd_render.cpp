@@ -14,8 +14,8 @@
 #include "hierface/gst/media_reader.hpp"
 #include "hierface/render/compositor.hpp"
 #include "hierface/render/reconstructor.hpp"
-#include "hierface/synth/keyframe_player.hpp"
-#include "hierface/synth/keyframes.hpp"
+#include "hierface/animation/keyframe_player.hpp"
+#include "hierface/animation/keyframes.hpp"
 #include "hierface/track/landmark_tracker.hpp"
 
 #include <opencv2/imgproc.hpp>
@@ -83,7 +83,7 @@ int runRender(int argc, char** argv)
     p.option("quality", "Q", "x264 constant quantiser, 0-50, lower = better", std::to_string(kDefaultVideoQuantizer));
     p.option("feather", "N", "--background: blend width at the face border, pixels",
              std::to_string(render::CompositorOptions{}.feather));
-    p.flag("no-parent", "skip the parent approximation (METHOD.md §11)");
+    p.flag("no-parent", "skip the parent approximation (docs/method.md §11)");
     p.flag("unsharp", "apply the unsharp mask of thesis eq 9.7");
     p.option("out", "FILE", "MP4 to write (atomically)");
     p.positionals(0, 0);
@@ -115,8 +115,8 @@ int runRender(int argc, char** argv)
     ro.unsharp = p.has("unsharp");
     render::Reconstructor recon(model, ro);
 
-    const std::vector<synth::KeyframeTarget> targets = synth::targetsFromModel(*model);
-    synth::Keyframes kf = synth::openKeyframes(p.has("keyframes") ? p.get("keyframes") : "", targets, {}, p.has("blink"),
+    const std::vector<animation::KeyframeTarget> targets = animation::targetsFromModel(*model);
+    animation::Keyframes kf = animation::openKeyframes(p.has("keyframes") ? p.get("keyframes") : "", targets, {}, p.has("blink"),
                                                p.has("blink") ? seed : -1, "--blink");
     for (const auto& w : kf.warnings()) std::fprintf(stderr, "warning: %s\n", w.c_str());
 
@@ -155,9 +155,9 @@ int runRender(int argc, char** argv)
                                         recon.canvasSize().height + recon.canvasSize().height % 2);
     }
 
-    synth::KeyframePlayerOptions po;
+    animation::KeyframePlayerOptions po;
     po.duration = duration;
-    synth::KeyframePlayer player(std::move(kf), po);
+    animation::KeyframePlayer player(std::move(kf), po);
     if (player.frameCount() < 0)
         throw UsageError("nothing is keyed but blinking never ends: give --duration S");
     const double seconds = player.durationSeconds();

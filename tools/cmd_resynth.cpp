@@ -6,7 +6,7 @@
 // Two passes over the clip, so memory does not grow with its length:
 //   1. per frame: c of every node, then the colour choice (LUT row: I/Q
 //      coefficients and α, β per node); the colour trajectories are then
-//      smoothed with the inverse-s.d. filter (METHOD.md §9, §11) over each
+//      smoothed with the inverse-s.d. filter (docs/method.md §9, §11) over each
 //      run of consecutive frames with a face;
 //   2. per frame: compose, Compositor onto the frame at its own landmarks,
 //      face-region PSNR against the original, encode (with the clip's audio).
@@ -50,7 +50,7 @@ struct FrameParams {
 
 // The inverse-s.d. filter over one node's colour trajectory in frames
 // [begin, end): the I and Q coefficients of the chosen LUT rows and α, β,
-// each a column (METHOD.md §9 per parameter).
+// each a column (docs/method.md §9 per parameter).
 void filterColours(std::vector<FrameParams>& f, size_t begin, size_t end, size_t node)
 {
     const auto& first = f[begin].colours[node];
@@ -195,7 +195,7 @@ int runResynth(int argc, char** argv)
     ArgParser p("resynth", "--model MODEL CLIP -o OUT.mp4 [--psnr FILE] [--strip FILE.png] [--no-parent] [--no-filter]",
                 "Re-renders a clip from its own appearance parameters: every frame is analysed at its landmarks\n"
                 "into every node's c, the colours (LUT row I/Q coefficients and alpha, beta per node) are chosen\n"
-                "per frame and smoothed over time with the inverse-s.d. filter (METHOD.md section 9), the face\n"
+                "per frame and smoothed over time with the inverse-s.d. filter (docs/method.md section 9), the face\n"
                 "is reconstructed and composited onto the same frame at its own landmarks: the upper bound of\n"
                 "re-dubbing quality with this model. Frames without a face are copied through. The MP4 is H.264\n"
                 "at constant quantiser --quality (default 18, at least as good as x264 crf 18) with the clip's\n"
@@ -211,7 +211,7 @@ int runResynth(int argc, char** argv)
              "luminance de-normalisation: lut (the chosen LUT row's alpha, beta), mean (training means) or own "
              "(the frame's own alpha, beta from the analysis)",
              "lut");
-    p.flag("no-parent", "skip the parent approximation (METHOD.md section 11)");
+    p.flag("no-parent", "skip the parent approximation (docs/method.md section 11)");
     p.flag("no-filter", "do not smooth the colour trajectories");
     p.flag("unsharp", "apply the unsharp mask of thesis eq 9.7");
     p.flag("mean-face", "render every node's mean (c = 0) instead of the analysed parameters: the baseline to beat");

@@ -1,4 +1,4 @@
-// hierface speech CORPUS|CLIP... -o MODEL: fits the speech PCA of METHOD.md
+// hierface speech CORPUS|CLIP... -o MODEL: fits the speech PCA of docs/method.md
 // §7 (one model for the whole hierarchy) and stores it as /speech of a
 // speaker model, creating the model or updating the group in place.
 #include "audio_input.hpp"

@@ -17,39 +17,17 @@ struct Command {
 };
 
 const Command kCommands[] = {
-#ifdef HF_HAVE_CMD_FEATURES
     {"features", "compute MFCC / speech-PCA features of an audio file or clip", hf::cli::runFeatures},
-#endif
-#ifdef HF_HAVE_CMD_SPEECH
     {"speech", "fit the speech model (MFCC + speech PCA) of a corpus into a model file", hf::cli::runSpeech},
-#endif
-#ifdef HF_HAVE_CMD_TRACK
     {"track", "find the 68 landmarks in every frame of clips (cached landmark files)", hf::cli::runTrack},
-#endif
-#ifdef HF_HAVE_CMD_BUILD
     {"build", "train the hierarchical appearance model of a corpus into a model file", hf::cli::runBuild},
-#endif
-#ifdef HF_HAVE_CMD_INSPECT
     {"inspect", "print a model file: layout, dimensions, energies, corpus, groups", hf::cli::runInspect},
-#endif
-#ifdef HF_HAVE_CMD_MODES
     {"modes", "write images of every node's first modes at -3..+3 s.d. and an index.html", hf::cli::runModes},
-#endif
-#ifdef HF_HAVE_CMD_ANALYSE
     {"analyse", "plot appearance-parameter trajectories over the training clips (PNG)", hf::cli::runAnalyse},
-#endif
-#ifdef HF_HAVE_CMD_RENDER
     {"render", "render a keyframed expression video from a model", hf::cli::runRender},
-#endif
-#ifdef HF_HAVE_CMD_RESYNTH
     {"resynth", "re-render a clip from its own appearance parameters (upper bound of re-dubbing)", hf::cli::runResynth},
-#endif
-#ifdef HF_HAVE_CMD_JUDGE
     {"judge", "lip-sync judge: mouth-opening correlation, lag and landmark distance of two videos", hf::cli::runJudge},
-#endif
-#ifdef HF_HAVE_CMD_SYNTHETIC
     {"synthetic", "generate a synthetic speaker corpus with exact landmarks", hf::cli::runSynthetic},
-#endif
 };
 
 void printOverview()

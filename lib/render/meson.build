@@ -1,9 +1,10 @@
-# Rendering: background addition (compositor*); reconstruction sources join
-# the same list. Each file is compiled once it exists.
+# Rendering: reconstruction (§11), background addition (§12, compositor*)
+# and the inverse-s.d. temporal filter.
 hf_lib_incdirs += include_directories('include')
-foreach f : ['compositor.cpp', 'compositor_warp.cpp', 'compositor_paste.cpp', 'reconstructor.cpp',
-          'temporal_filter.cpp']
-  if fs.exists('src' / f)
-    hf_lib_sources += files('src' / f)
-  endif
-endforeach
+hf_lib_sources += files(
+  'src/compositor.cpp',
+  'src/compositor_warp.cpp',
+  'src/compositor_paste.cpp',
+  'src/reconstructor.cpp',
+  'src/temporal_filter.cpp',
+)

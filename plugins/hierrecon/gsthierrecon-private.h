@@ -7,10 +7,10 @@
 #include "recon_params.hpp"
 #include "recon_timeline.hpp"
 
-#include "hierface/gst/params_caps.h"
+#include "hierface/gst/params_caps.hpp"
 #include "hierface/model/speaker_model.hpp"
 #include "hierface/render/reconstructor.hpp"
-#include "hierface/synth/keyframes.hpp"
+#include "hierface/animation/keyframes.hpp"
 
 #include <gst/video/video.h>
 
@@ -44,7 +44,7 @@ struct HierReconPrivate {
     std::string modelId;
     std::unique_ptr<hf::render::Reconstructor> recon;
     std::unique_ptr<hf::gst::ReconParams> params;
-    std::unique_ptr<hf::synth::Keyframes> keyframes;  // null: no animation
+    std::unique_ptr<hf::animation::Keyframes> keyframes;  // null: no animation
     std::vector<bool> animated;                       // per model node: driven by `keyframes`
     cv::Size outSize;
     GstCaps* srcCaps = nullptr;  // what the src pad can produce; object lock (read by queries)

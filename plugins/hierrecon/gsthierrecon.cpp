@@ -4,7 +4,7 @@
  *
  * Renders the face of a speaker model (thesis §9.1–9.3,
  * hf::render::Reconstructor) from appearance parameters
- * (`application/x-hierface-params`, params_caps.h: 50 Hz from keyframesrc or
+ * (`application/x-hierface-params`, params_caps.hpp: 50 Hz from keyframesrc or
  * hmcmsynth) as RGBA video: alpha is the face mask (with the virtual
  * forehead), and every buffer carries an #HfLandmarksMeta with the 68 points
  * in output pixels (confidence 1, scheme "ibug68", method "synthetic"), so

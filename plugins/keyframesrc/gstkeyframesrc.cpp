@@ -5,7 +5,7 @@
  * Plays a keyframe file (docs/file-formats.md, "Keyframe files": keys per
  * node and mode in s.d., presets such as blink or brow-raise, automatic
  * blinking) as appearance parameters of the model's nodes, one 20 ms frame
- * per buffer (`application/x-hierface-params`, see params_caps.h). Values
+ * per buffer (`application/x-hierface-params`, see params_caps.hpp). Values
  * are the keyframes' s.d. times each mode's standard deviation in `model`;
  * presets pick their mode and sign from the model's mode meanings.
  *
@@ -28,10 +28,10 @@
 #include "gstkeyframesrc.h"
 
 #include "hierface/core/error.hpp"
-#include "hierface/gst/params_caps.h"
+#include "hierface/gst/params_caps.hpp"
 #include "hierface/io/model_file.hpp"
 #include "hierface/model/speaker_model.hpp"
-#include "hierface/synth/keyframe_player.hpp"
+#include "hierface/animation/keyframe_player.hpp"
 
 #include <cmath>
 #include <memory>
@@ -81,7 +81,7 @@ struct KeyframeSrcPrivate {
     Settings settings;  // property values, read on READY→PAUSED
 
     // Streaming state: built in start(), used by create/do_seek (stream lock) and freed in stop().
-    std::unique_ptr<hf::synth::KeyframePlayer> player;
+    std::unique_ptr<hf::animation::KeyframePlayer> player;
     hf::gst::ParamsFormat format;
     GstCaps* caps = nullptr;  // the fixed output caps; guarded by the object lock (read in get_caps)
     gint64 frame = 0;  // next frame to produce
@@ -130,10 +130,10 @@ static void gst_keyframe_src_get_property(GObject* object, guint id, GValue* val
 }
 
 // Loads the model and the keyframes into a player; throws hf::Error.
-static std::unique_ptr<hf::synth::KeyframePlayer> build_player(const Settings& s, std::string& modelId,
+static std::unique_ptr<hf::animation::KeyframePlayer> build_player(const Settings& s, std::string& modelId,
                                                                std::vector<std::string>& warnings)
 {
-    namespace syn = hf::synth;
+    namespace syn = hf::animation;
     std::vector<syn::KeyframeTarget> targets;
     {
         const hf::io::ModelReader reader(s.model);

@@ -1,3 +1,3 @@
 # The keyframesrc element: GObject glue (GstBaseSrc) over
-# hf::synth::KeyframePlayer; the model supplies node s.d. and meanings.
+# hf::animation::KeyframePlayer; the model supplies node s.d. and meanings.
 plugin_sources += files('gstkeyframesrc.cpp')

@@ -3,7 +3,7 @@
  * @title: mfcc
  *
  * Computes speech features of mono F32 audio, one 20 ms frame per output
- * buffer (`application/x-hierface-features`, see features_caps.h): MFCC
+ * buffer (`application/x-hierface-features`, see features_caps.hpp): MFCC
  * (hf::audio::Mfcc; optional Δ/ΔΔ) followed by cepstral mean normalisation,
  * or, with `model`, the speech-PCA coefficients of that model
  * (kind=speech-pca, model-id from the file; the model's own MFCC and CMN
@@ -38,7 +38,7 @@
 #include "gstmfcc-private.h"
 #include "hierface/core/error.hpp"
 #include "hierface/gst/caps_query.h"
-#include "hierface/gst/features_caps.h"
+#include "hierface/gst/features_caps.hpp"
 
 #include <gst/audio/audio.h>
 #include <gst/base/gstadapter.h>

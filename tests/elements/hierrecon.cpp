@@ -7,11 +7,11 @@
 // The model is a tiny model-1 model built once per run from a 3-clip
 // synthetic corpus with the `hierface` tool (ground-truth landmarks, no dlib).
 #include "hierface/gst/landmarks_meta.h"
-#include "hierface/gst/params_caps.h"
+#include "hierface/gst/params_caps.hpp"
 #include "hierface/io/model_file.hpp"
 #include "hierface/model/speaker_model.hpp"
 #include "hierface/render/reconstructor.hpp"
-#include "hierface/synth/keyframe_target.hpp"
+#include "hierface/animation/keyframe_target.hpp"
 #include "test_support.hpp"
 
 #include <gst/check/gstharness.h>
@@ -36,8 +36,8 @@ const auto* const kEnv = ::testing::AddGlobalTestEnvironment(new GstEnv);
 struct Model {
     std::string path, error, id;
     std::shared_ptr<const hf::model::SpeakerModel> model;
-    std::vector<hf::synth::KeyframeTarget> targets;
-    const hf::synth::KeyframeTarget& target(const std::string& n) const
+    std::vector<hf::animation::KeyframeTarget> targets;
+    const hf::animation::KeyframeTarget& target(const std::string& n) const
     {
         for (const auto& t : targets)
             if (t.name == n) return t;
@@ -56,7 +56,7 @@ const Model& model()
         const hf::io::ModelReader reader(r.path);
         r.id = reader.modelId();
         r.model = std::make_shared<const hf::model::SpeakerModel>(hf::model::SpeakerModel::load(reader));
-        r.targets = hf::synth::targetsFromModel(*r.model);
+        r.targets = hf::animation::targetsFromModel(*r.model);
         return r;
     }();
     return m;

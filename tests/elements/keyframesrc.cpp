@@ -6,10 +6,10 @@
 // The model is a tiny model-1 model built once per run from a 3-clip
 // synthetic corpus with the `hierface` tool (its ground-truth landmarks, no
 // dlib).
-#include "hierface/gst/params_caps.h"
+#include "hierface/gst/params_caps.hpp"
 #include "hierface/io/model_file.hpp"
 #include "hierface/model/speaker_model.hpp"
-#include "hierface/synth/keyframe_target.hpp"
+#include "hierface/animation/keyframe_target.hpp"
 #include "test_support.hpp"
 
 #include <gst/app/gstappsink.h>
@@ -31,8 +31,8 @@ const auto* const kEnv = ::testing::AddGlobalTestEnvironment(new GstEnv);
 
 struct Model {
     std::string path, error, id;
-    std::vector<hf::synth::KeyframeTarget> targets;
-    const hf::synth::KeyframeTarget& node(const std::string& n) const
+    std::vector<hf::animation::KeyframeTarget> targets;
+    const hf::animation::KeyframeTarget& node(const std::string& n) const
     {
         for (const auto& t : targets)
             if (t.name == n) return t;
@@ -50,7 +50,7 @@ const Model& model()
         r.path = built.path;
         const hf::io::ModelReader reader(r.path);
         r.id = reader.modelId();
-        r.targets = hf::synth::targetsFromModel(hf::model::SpeakerModel::load(reader));
+        r.targets = hf::animation::targetsFromModel(hf::model::SpeakerModel::load(reader));
         return r;
     }();
     return m;

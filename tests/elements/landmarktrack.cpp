@@ -342,7 +342,6 @@ TEST_F(LandmarkTrack, DsmWithoutTrackerModelFailsAtReadyToPaused)
 // synthetic labels of other frames of the same clip.
 TEST_F(LandmarkTrack, DsmMethodUsesTheModelsTracker)
 {
-    if (!hf::track::dsmAvailable()) GTEST_SKIP() << "this build has no DSM tracker";
     Speaker s;
     std::vector<cv::Mat> grays;
     std::vector<Landmarks> shapes;

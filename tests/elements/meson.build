@@ -2,16 +2,14 @@
 element_test_exes = {}
 foreach e : ['mfcc', 'clipsrc', 'states', 'landmarktrack', 'keyframesrc', 'hierrecon', 'bgcompose']
   src = e + '.cpp'
-  if fs.exists(src)
-    exe = executable('test_element_' + e, src,
-      dependencies: [test_common_dep, gst_dep, gstcheck_dep, gstaudio_dep, gstvideo_dep, gstapp_dep, hierface_gst_dep])
-    test('elements/' + e, exe, env: test_env, timeout: 600, suite: 'elements', depends: [hierface_plugin])
-    element_test_exes += {e: exe}
-  endif
+  exe = executable('test_element_' + e, src,
+    dependencies: [test_common_dep, gst_dep, gstcheck_dep, gstaudio_dep, gstvideo_dep, gstapp_dep, hierface_gst_dep])
+  test('elements/' + e, exe, env: test_env, timeout: 600, suite: 'elements', depends: [hierface_plugin])
+  element_test_exes += {e: exe}
 endforeach
 
 # landmarktrack under valgrind, on the tests that read landmark files (dlib
-# takes ≈16 s just to load its predictor under valgrind, PLATFORM.md).
+# takes ≈16 s just to load its predictor under valgrind, docs/platform.md).
 valgrind = find_program('valgrind', required: false)
 if valgrind.found() and 'landmarktrack' in element_test_exes
   test('valgrind/landmarktrack', valgrind,

@@ -3,7 +3,7 @@
 // input, flush/discont, speech-model output and model errors.
 #include "hierface/audio/mfcc.hpp"
 #include "hierface/audio/speech_pca.hpp"
-#include "hierface/gst/features_caps.h"
+#include "hierface/gst/features_caps.hpp"
 #include "hierface/io/model_file.hpp"
 #include "test_support.hpp"
 

@@ -1,9 +1,7 @@
 # One GoogleTest executable per lib module: tests/lib/test_<module>.cpp.
-foreach m : ['core', 'stats', 'io', 'audio', 'synthetic', 'shape', 'track', 'texture', 'headers', 'warp',
-     'model', 'eval', 'synth', 'render', 'reconstruct']
+foreach m : ['core', 'stats', 'io', 'audio', 'synthetic', 'shape', 'track', 'texture', 'warp',
+     'model', 'eval', 'animation', 'render', 'reconstruct']
   src = 'test_' + m + '.cpp'
-  if fs.exists(src)
-    exe = executable('test_' + m, src, dependencies: [test_common_dep])
-    test('lib/' + m, exe, env: test_env, timeout: 600, suite: 'lib')
-  endif
+  exe = executable('test_' + m, src, dependencies: [test_common_dep])
+  test('lib/' + m, exe, env: test_env, timeout: 600, suite: 'lib')
 endforeach

@@ -1,4 +1,4 @@
-// Tests for lib/render's reconstruction (METHOD.md §11) on a model 1 built
+// Tests for lib/render's reconstruction (docs/method.md §11) on a model 1 built
 // from synthetic clips: mean render, reconstruction of an analysed frame,
 // shape precedence/anchors, the inverse-s.d. filter, bad parameters, that
 // reusing the last frame's work changes nothing, and that the parent

@@ -174,7 +174,7 @@ TEST(JudgeGrid, ReencodeScoresHighOtherSentenceLow)
     const std::string clip = hf::test::gridDir() + "/video/bbaf2n.mpg";
     const std::string other = hf::test::gridDir() + "/video/swwv7s.mpg";
     const std::string reenc = dir + "/bbaf2n.mp4";
-    // ignore-scr: the same contiguous 75 frames our reader sees (PLATFORM.md).
+    // ignore-scr: the same contiguous 75 frames our reader sees (docs/platform.md).
     const std::string cmd = "gst-launch-1.0 -q filesrc location=" + clip +
                             " ! mpegpsdemux ignore-scr=true ! mpegvideoparse ! avdec_mpeg2video ! videoconvert ! "
                             "x264enc pass=qual quantizer=23 ! mp4mux ! filesink location=" + reenc + " >/dev/null 2>&1";

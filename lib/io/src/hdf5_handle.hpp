@@ -44,7 +44,7 @@ private:
 };
 
 // Turns HDF5's default error-stack printing off once per process; errors are
-// reported through our own exceptions instead (PLATFORM.md).
+// reported through our own exceptions instead (docs/platform.md).
 void silenceHdf5Errors();
 
 // Checks an identifier or status; throws hf::FormatError "<file>: <what>".

@@ -1,4 +1,4 @@
-// Training of every node of a layout (METHOD.md §2–§6), in stages:
+// Training of every node of a layout (docs/method.md §2–§6), in stages:
 //   1 shapes     frames with a face → extended 78-point shapes
 //   2 meshes     per node: preliminary PDM mean → shape-free frame + Delaunay mesh
 //   3 textures   one decoding pass: each node's shape-free BGR patch → spill file
@@ -479,7 +479,7 @@ SpeakerModel buildSpeakerModel(const std::vector<TrainingClip>& clips, FrameSour
         n.trainingParams = (q.basis().transpose() * (b.colwise() - q.mean())).transpose().cast<float>();
 
         // Mode meanings: the c mode best correlated with each feature the
-        // node can measure (METHOD.md §5).
+        // node can measure (docs/method.md §5).
         std::vector<int> landmarkPoints;
         for (int p : n.points)
             if (p < kNumLandmarks) landmarkPoints.push_back(p);

@@ -1,4 +1,4 @@
-// Eigenspace merging (Hall, Marshall & Martin 2000; METHOD.md §6).
+// Eigenspace merging (Hall, Marshall & Martin 2000; docs/method.md §6).
 //
 // With Φ = [U_X, ν] orthonormal and ν spanning what [U_Y, d] adds to U_X,
 // Φᵀ C Φ is computed from small products only:

@@ -1,5 +1,5 @@
 // One shape predictor per path per process: loading the 95 MB model takes
-// ≈0.6 s at -O2 (16 s under valgrind, PLATFORM.md), and the predictor is
+// ≈0.6 s at -O2 (16 s under valgrind, docs/platform.md), and the predictor is
 // read-only once loaded, so every landmarker shares it.
 #include "hierface/track/dlib_landmarker.hpp"
 

@@ -2,12 +2,9 @@
 #include "hierface/track/landmark_tracker.hpp"
 
 #include "hierface/core/error.hpp"
-#include "hierface_track_config.h"
 
-#if HF_HAVE_DSM
 #include "hierface/io/model_file.hpp"
 #include "hierface/track/dsm_tracker.hpp"
-#endif
 
 #include <opencv2/imgproc.hpp>
 
@@ -35,7 +32,6 @@ TrackMethod parseTrackMethod(const std::string& name)
     throw InvalidArgument("Unknown tracking method '" + name + "' (use dlib, dsm or hybrid).");
 }
 
-bool dsmAvailable() { return HF_HAVE_DSM != 0; }
 
 void TrackerOptions::validate() const
 {
@@ -77,15 +73,12 @@ FrameResult fromDlib(const DlibResult& d)
 struct LandmarkTracker::Impl {
     TrackerOptions opt;
     DlibLandmarker dlib;
-#if HF_HAVE_DSM
     std::optional<DsmTracker> dsm;
-#endif
     bool dsmFollowing = false;
     Landmarks previous;
 
     explicit Impl(const TrackerOptions& o) : opt(o), dlib(o.dlib) {}
 
-#if HF_HAVE_DSM
     FrameResult refine(const cv::Mat& gray, const Landmarks& start, const char* method)
     {
         const TrackResult t = dsm->track(gray, start);
@@ -132,7 +125,6 @@ struct LandmarkTracker::Impl {
         }
         return refine(gray, d.points, "hybrid");
     }
-#endif
 };
 
 LandmarkTracker::LandmarkTracker(const TrackerOptions& options)
@@ -143,27 +135,18 @@ LandmarkTracker::LandmarkTracker(const TrackerOptions& options)
         return;
     }
     if (options.modelPath.empty()) needModel(options.modelPath);
-#if HF_HAVE_DSM
     const io::ModelReader reader(options.modelPath);
     if (!reader.has("/tracker")) needModel(options.modelPath);
     DsmModel model = DsmModel::load(reader);
     impl_ = std::make_unique<Impl>(options);
     impl_->dsm.emplace(std::move(model));
-#else
-    needModel(options.modelPath);
-#endif
 }
 
 LandmarkTracker::LandmarkTracker(const TrackerOptions& options, const DsmModel& model)
 {
     options.validate();
     impl_ = std::make_unique<Impl>(options);
-#if HF_HAVE_DSM
     if (options.method != TrackMethod::Dlib) impl_->dsm.emplace(model);
-#else
-    (void)model;
-    if (options.method != TrackMethod::Dlib) needModel(options.modelPath);
-#endif
 }
 
 LandmarkTracker::~LandmarkTracker() = default;
@@ -176,9 +159,7 @@ void LandmarkTracker::reset()
 {
     impl_->dlib.reset();
     impl_->dsmFollowing = false;
-#if HF_HAVE_DSM
     if (impl_->dsm) impl_->dsm->reset();
-#endif
 }
 
 FrameResult LandmarkTracker::process(const cv::Mat& gray)
@@ -186,12 +167,8 @@ FrameResult LandmarkTracker::process(const cv::Mat& gray)
     if (gray.type() != CV_8UC1) throw InvalidArgument("The landmark tracker needs an 8-bit grey frame.");
     switch (impl_->opt.method) {
     case TrackMethod::Dlib: return fromDlib(impl_->dlib.process(gray));
-#if HF_HAVE_DSM
     case TrackMethod::Dsm: return impl_->trackDsm(gray);
     case TrackMethod::Hybrid: return impl_->trackHybrid(gray);
-#else
-    default: break;
-#endif
     }
     needModel(impl_->opt.modelPath);
 }

@@ -10,7 +10,7 @@
  *
  * - every mpegpsdemux inside the decoder gets `ignore-scr=true`: following
  *   the SCR of GRID .mpg files makes the video PTS jump mid-clip and loses
- *   ≈400 audio samples (PLATFORM.md);
+ *   ≈400 audio samples (docs/platform.md);
  * - buffer timestamps of each stream are checked for contiguity (next PTS
  *   = PTS + duration within half a buffer); the first jump of each stream
  *   posts a GST_ELEMENT_WARNING naming the file and both timestamps.

@@ -1,4 +1,4 @@
-#include "hierface/gst/params_caps.h"
+#include "hierface/gst/params_caps.hpp"
 
 #include <climits>
 #include <cstdint>

@@ -1,4 +1,4 @@
-#include "hierface/gst/features_caps.h"
+#include "hierface/gst/features_caps.hpp"
 
 #include <cstring>
 

@@ -1,4 +1,4 @@
-// Mel-frequency cepstral coefficients (METHOD.md §7) and cepstral mean
+// Mel-frequency cepstral coefficients (docs/method.md §7) and cepstral mean
 // normalisation, framed for streaming: the caller feeds exactly one frame
 // of samples at a time (the GStreamer element cuts them with a GstAdapter)
 // or a whole signal at once.

@@ -1,6 +1,6 @@
 // Band-limited sample-rate conversion of a whole signal by a polyphase
 // Kaiser-windowed sinc filter (used to bring any input to the 16 kHz of
-// the speech analysis, METHOD.md §7).
+// the speech analysis, docs/method.md §7).
 //
 // The rate ratio is reduced to L/M (output/input); output sample n sits at
 // input time n·M/L and is Σ_i x_i g(n·M/L - i), with g a sinc of cutoff

@@ -1,4 +1,4 @@
-// The speech model of METHOD.md §7: how speech features are computed (MFCC
+// The speech model of docs/method.md §7: how speech features are computed (MFCC
 // options and cepstral mean normalisation) together with the one PCA of
 // those features shared by the whole hierarchy, m = m̄ + M b_m.
 //

@@ -1,5 +1,5 @@
 // Combined shape + luminance appearance model of one node (thesis §4.1.3,
-// eq 4.8–4.14; METHOD.md §4):
+// eq 4.8–4.14; docs/method.md §4):
 //   b = [W_s b_x ; b_g],  W_s = r·I,  r² = totalVariance(GLM) / totalVariance(PDM),
 //   b = Q c  (PCA of b, zero mean),  c = Qᵀ b,
 //   b_x = W_s⁻¹ Q_x c,  b_g = Q_g c.

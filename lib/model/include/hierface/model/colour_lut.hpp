@@ -1,4 +1,4 @@
-// Colour look-up table of a node (thesis §9.1; METHOD.md §5, §11): one row
+// Colour look-up table of a node (thesis §9.1; docs/method.md §5, §11): one row
 // per training frame holding that frame's shape-free Y, I and Q vectors,
 // stored as coefficients of the node's Y, I and Q PCA models (raw pixels
 // would be ≈1 GB for a GRID speaker), with the frame's photometric α and β.

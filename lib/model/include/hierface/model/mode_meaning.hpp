@@ -1,4 +1,4 @@
-// What an appearance mode of a node does, found at build time (METHOD.md
+// What an appearance mode of a node does, found at build time (docs/method.md
 // §5): each mode's parameter over the training frames is correlated with a
 // measured feature (eyelid gap for eyes; for brows the distance from the
 // brow's mean point to the midpoint of the eye corners, which a blink does

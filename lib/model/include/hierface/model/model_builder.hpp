@@ -1,5 +1,5 @@
 // `hierface build`, the library part: trains every node of a layout from
-// clips and their landmark tracks (METHOD.md §2–§6).
+// clips and their landmark tracks (docs/method.md §2–§6).
 //
 // Memory: frames are decoded once; each node's shape-free BGR patches are
 // spilled to a scratch file (8-bit) and read back block by block, so the
@@ -42,7 +42,7 @@ struct TrainingClip {
 struct BuildOptions {
     std::string layout = "model2";     // builtin name or layout file
     double energy = 0.98;              // variance kept by every PCA
-    int blockSize = 1000;              // texture PCA block (METHOD.md §6)
+    int blockSize = 1000;              // texture PCA block (docs/method.md §6)
     int maxWorkingModes = 400;         // running-model cap between merges
     double workingEnergy = 0.9995;     // running-model truncation
     int threads = 2;                   // node-level parallelism

@@ -1,4 +1,4 @@
-// One node of the hierarchical model (thesis §3.1, §4.6–4.7; METHOD.md §5):
+// One node of the hierarchical model (thesis §3.1, §4.6–4.7; docs/method.md §5):
 // its point set, mesh and shape-free frame, and the six models
 //   PDM · appearance (shape part, luminance part) · Y PCA · I PCA · Q PCA
 // plus, per training frame, the colour LUT row and appearance parameters c.

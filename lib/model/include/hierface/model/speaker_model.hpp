@@ -1,4 +1,4 @@
-// The whole hierarchical model of one speaker (METHOD.md §5): the node
+// The whole hierarchical model of one speaker (docs/method.md §5): the node
 // layout, one NodeModel per node, and which training frames the per-frame
 // tables (LUT rows, training parameters) belong to. Stored in the model
 // container (lib/io) under /layout, /corpus and /nodes/<name>; /speech,

@@ -1,4 +1,4 @@
-// Background addition (thesis §9.4, METHOD.md §12): puts a synthetic face
+// Background addition (thesis §9.4, docs/method.md §12): puts a synthetic face
 // (RGBA image + its 68-point shape) into a background frame that carries its
 // own 68 tracked landmarks.
 //

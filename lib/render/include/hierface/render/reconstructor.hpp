@@ -1,5 +1,5 @@
 // Reconstruction of a face image from node parameters (thesis §9.1–9.3,
-// METHOD.md §11):
+// docs/method.md §11):
 //  1 per node: c → model-frame shape and normalised luminance; the colour
 //    look-up row nearest in Y-PCA space (luminance de-normalised with the
 //    training mean α, β for the search) gives I, Q and — by default — the

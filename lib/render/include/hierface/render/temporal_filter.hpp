@@ -1,4 +1,4 @@
-// The inverse-s.d. smoothing filter of thesis §8.3 / §9.1 (METHOD.md §9),
+// The inverse-s.d. smoothing filter of thesis §8.3 / §9.1 (docs/method.md §9),
 // for parameter and colour trajectories: where a parameter changes fast
 // (high local s.d.) it is smoothed little, where it is steady it is
 // smoothed more, which removes flicker without blunting real movements.

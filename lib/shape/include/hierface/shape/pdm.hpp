@@ -1,4 +1,4 @@
-// Point distribution model (thesis §4.1.1, METHOD.md §2): shapes aligned by
+// Point distribution model (thesis §4.1.1, docs/method.md §2): shapes aligned by
 // generalised Procrustes, then PCA of the flattened aligned shapes,
 //   x = x̄ + P b,   b = Pᵀ (x − x̄),
 // keeping the fewest modes that explain `energy` of the variance, with each

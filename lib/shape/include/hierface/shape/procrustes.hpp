@@ -1,4 +1,4 @@
-// Procrustes alignment of 2-D shapes (thesis §4.1.1, METHOD.md §2).
+// Procrustes alignment of 2-D shapes (thesis §4.1.1, docs/method.md §2).
 //
 // Thread safety: reentrant free functions.
 #pragma once
@@ -25,7 +25,7 @@ ProcrustesResult procrustes(const Shape2d& source, const Shape2d& target, bool w
 struct GeneralisedProcrustesOptions {
     // Also remove scale. Off by default: in the face hierarchy scale carries
     // real deformation (a brow raised against its anchor points), so shapes
-    // are aligned by translation and rotation only (METHOD.md §2).
+    // are aligned by translation and rotation only (docs/method.md §2).
     bool withScale = false;
     int maxIterations = 100;    // >= 1
     // Converged when the reference moves by at most this (RMS per point,

@@ -1,6 +1,6 @@
 // k-means clustering with k-means++ seeding (Arthur & Vassilvitskii 2007),
 // used to pick the k tracker start shapes from the training b_shape
-// (METHOD.md §1, step 3).
+// (docs/method.md §1, step 3).
 //
 // Data holds one SAMPLE PER COLUMN (D × N), as in pca.hpp.
 //

@@ -1,7 +1,7 @@
 // Downhill simplex minimisation (Nelder & Mead 1965, with the standard
 // coefficients reflection 1, expansion 2, contraction 1/2, shrink 1/2 and
 // the ordering rules of Lagarias et al. 1998). The DSM tracker minimises its
-// profile error with it many times per frame (METHOD.md §1, step 3).
+// profile error with it many times per frame (docs/method.md §1, step 3).
 //
 // Thread safety: a NelderMead object is not thread-safe (it owns the simplex
 // buffers it reuses between calls); use one per thread.

@@ -1,5 +1,5 @@
 // Principal component analysis, including the memory-efficient paths of
-// METHOD.md §6: Turk–Pentland for N < D and eigenspace merging (Hall,
+// docs/method.md §6: Turk–Pentland for N < D and eigenspace merging (Hall,
 // Marshall & Martin 2000) for building a model block by block.
 //
 // Conventions: data matrices hold one SAMPLE PER COLUMN (D × N). The

@@ -1,4 +1,4 @@
-// Virtual forehead points for the root node (METHOD.md §5).
+// Virtual forehead points for the root node (docs/method.md §5).
 //
 // iBUG-68's hull ends at the brows, so a raised brow would leave the face
 // mask. Each brow point 17..26 is copied and moved "up" (perpendicular to

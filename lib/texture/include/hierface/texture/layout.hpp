@@ -1,4 +1,4 @@
-// Node layouts of the hierarchical model (thesis §3.1, §4.6; METHOD.md §5):
+// Node layouts of the hierarchical model (thesis §3.1, §4.6; docs/method.md §5):
 // which iBUG-68 points each node models, its parent and its anchor points.
 //
 // Layouts are text files (data/layouts/model1.layout documents the format):
@@ -35,7 +35,7 @@ struct LayoutNode {
     bool animated = true;
     // In the shape merge a child's points normally override its parent's;
     // with this set the node's own displacement wins over its children's
-    // (brows over eyes, METHOD.md §11).
+    // (brows over eyes, docs/method.md §11).
     bool shapeOverChildren = false;
     int line = 0;                // line of the "node" directive
 };

@@ -1,5 +1,5 @@
 // Photometric normalisation of shape-free luminance vectors (thesis §4.1.2;
-// METHOD.md §3), which removes global brightness (offset β) and contrast
+// docs/method.md §3), which removes global brightness (offset β) and contrast
 // (scale α) before the grey-level PCA, keeping α and β so renders can be
 // returned to true luminance.
 //

@@ -1,4 +1,4 @@
-// RGB <-> YIQ colour conversion (thesis §4.7; METHOD.md §3).
+// RGB <-> YIQ colour conversion (thesis §4.7; docs/method.md §3).
 //
 // The forward matrix is the NTSC (FCC 1953) one, on R, G, B in 0..255:
 //   Y = 0.299 R + 0.587 G + 0.114 B

@@ -1,4 +1,4 @@
-// The dlib bootstrap (METHOD.md §1): dlib's frontal face detector finds the
+// The dlib bootstrap (docs/method.md §1): dlib's frontal face detector finds the
 // face, dlib's 68-point shape predictor places the iBUG-68 landmarks.
 //
 // Detection (≈7 ms at 360×288) runs every `detectInterval` frames and

@@ -1,4 +1,4 @@
-// The thesis tracker (METHOD.md §1, thesis §4.3/§4.5): a modified
+// The thesis tracker (docs/method.md §1, thesis §4.3/§4.5): a modified
 // downhill-simplex search per facial region over PDM shape parameters and
 // pose, scored by the residual of a global profile model of r×r patches,
 // started from the previous frame's solution and from k k-means shapes.

@@ -44,9 +44,6 @@ struct FrameResult {
     cv::Rect2d box;            // face box (the box dlib used, or the landmarks' bounds)
 };
 
-// True when this build includes the thesis (DSM) tracker.
-bool dsmAvailable();
-
 class LandmarkTracker {
 public:
     // Loads the predictor and, for dsm/hybrid, the DsmModel from

@@ -1,7 +1,7 @@
 // `clipsrc`: the one media reader of hierface, as a GstBin (filesrc +
 // decodebin) exposing sometimes pads "video" (video/x-raw) and "audio"
 // (audio/x-raw). It sets ignore-scr=true on every mpegpsdemux inside the
-// decoder (PLATFORM.md: GRID .mpg timestamps jump otherwise) and posts one
+// decoder (docs/platform.md: GRID .mpg timestamps jump otherwise) and posts one
 // GST_ELEMENT_WARNING per stream when buffer timestamps are not
 // contiguous. See clipsrc_bin.cpp for the element documentation.
 //

@@ -7,7 +7,7 @@
  * into the output frame; other copies keep the points as they are. This is
  * why landmarks travel in a meta of our own and not as parameters of the
  * GstVideoRegionOfInterestMeta, whose transform drops its parameters
- * (PLATFORM.md); the ROI "face" box is attached beside it for other
+ * (docs/platform.md); the ROI "face" box is attached beside it for other
  * elements.
  *
  * Usage (C or C++):

@@ -1,6 +1,6 @@
 // The C++ face of the media reader: every stage that reads clips (training,
 // tracking, evaluation, the CLI, tests) goes through clipsrc + appsink, so
-// all of them see the same frames and the same timestamps (PLATFORM.md,
+// all of them see the same frames and the same timestamps (docs/platform.md,
 // GRID .mpg timestamp trap).
 //
 // Errors: a missing or unreadable file throws hf::IoError; a file that is

@@ -1,11 +1,11 @@
-#include "hierface/synth/keyframes.hpp"
+#include "hierface/animation/keyframes.hpp"
 
 #include "hierface/core/error.hpp"
 
 #include <algorithm>
 #include <cmath>
 
-namespace hf::synth {
+namespace hf::animation {
 
 namespace {
 
@@ -314,4 +314,4 @@ Eigen::VectorXd Keyframes::evaluate(int target, double t)
     return c;
 }
 
-}  // namespace hf::synth
+}  // namespace hf::animation

@@ -26,7 +26,7 @@
 #include <string>
 #include <vector>
 
-namespace hf::synth {
+namespace hf::animation {
 
 enum class Preset {
     Blink, WinkLeft, WinkRight, EyesClosed,
@@ -64,4 +64,4 @@ struct PresetShape {
 // duration on blink/wink.
 PresetShape presetShape(const PresetEvent& e);
 
-}  // namespace hf::synth
+}  // namespace hf::animation

@@ -1,9 +1,9 @@
-// The only part of lib/synth's keyframes that knows the speaker model.
+// The only part of lib/animation's keyframes that knows the speaker model.
 #include "hierface/core/error.hpp"
 #include "hierface/model/speaker_model.hpp"
-#include "hierface/synth/keyframe_target.hpp"
+#include "hierface/animation/keyframe_target.hpp"
 
-namespace hf::synth {
+namespace hf::animation {
 
 std::vector<KeyframeTarget> targetsFromModel(const model::SpeakerModel& model)
 {
@@ -25,4 +25,4 @@ std::vector<KeyframeTarget> targetsFromModel(const model::SpeakerModel& model)
     return out;
 }
 
-}  // namespace hf::synth
+}  // namespace hf::animation

@@ -1,11 +1,11 @@
-#include "hierface/synth/blink_schedule.hpp"
+#include "hierface/animation/blink_schedule.hpp"
 
 #include "hierface/core/error.hpp"
 
 #include <algorithm>
 #include <cmath>
 
-namespace hf::synth {
+namespace hf::animation {
 
 namespace {
 
@@ -89,4 +89,4 @@ double BlinkSchedule::closure(double t)
     return 0.0;
 }
 
-}  // namespace hf::synth
+}  // namespace hf::animation

@@ -1,4 +1,4 @@
-// What a keyframe animation drives (thesis §10; METHOD.md §10): one entry
+// What a keyframe animation drives (thesis §10; docs/method.md §10): one entry
 // per model node, holding only what the animator needs — the node's name,
 // the length of its appearance parameters c, each mode's standard deviation
 // (the unit of keyframe values) and the meanings found at build time.
@@ -20,7 +20,7 @@ namespace hf::model {
 class SpeakerModel;
 }
 
-namespace hf::synth {
+namespace hf::animation {
 
 struct KeyframeTarget {
     std::string name;                       // node name from the layout ("eye_l", "mouth", ...)
@@ -44,4 +44,4 @@ std::vector<KeyframeTarget> targetsFromModel(const model::SpeakerModel& model);
 // out of range or its sign is not ±1.
 void validateTarget(const KeyframeTarget& target);
 
-}  // namespace hf::synth
+}  // namespace hf::animation

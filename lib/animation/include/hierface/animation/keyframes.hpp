@@ -1,4 +1,4 @@
-// Keyframe animation of sub-facial nodes (thesis §10; METHOD.md §10):
+// Keyframe animation of sub-facial nodes (thesis §10; docs/method.md §10):
 // keys (time s, value in s.d.) per node and mode, interpolated in between,
 // plus presets (keyframe_presets.hpp) and automatic blinking
 // (blink_schedule.hpp). Evaluating at time t gives every target's
@@ -34,9 +34,9 @@
 // blink schedule's cache); use one per thread.
 #pragma once
 
-#include "hierface/synth/blink_schedule.hpp"
-#include "hierface/synth/keyframe_presets.hpp"
-#include "hierface/synth/keyframe_target.hpp"
+#include "hierface/animation/blink_schedule.hpp"
+#include "hierface/animation/keyframe_presets.hpp"
+#include "hierface/animation/keyframe_target.hpp"
 
 #include <Eigen/Core>
 
@@ -44,7 +44,7 @@
 #include <string>
 #include <vector>
 
-namespace hf::synth {
+namespace hf::animation {
 
 enum class Interpolation { Linear, Smooth };
 const char* interpolationName(Interpolation i);             // "linear" | "smooth"
@@ -159,4 +159,4 @@ Keyframes loadKeyframes(const std::string& path, std::vector<KeyframeTarget> tar
 Keyframes openKeyframes(const std::string& path, std::vector<KeyframeTarget> targets, const KeyframeOptions& options,
                         bool blink, std::int64_t seed, const std::string& origin);
 
-}  // namespace hf::synth
+}  // namespace hf::animation

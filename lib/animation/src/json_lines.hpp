@@ -8,7 +8,7 @@
 #include <string>
 #include <unordered_map>
 
-namespace hf::synth::detail {
+namespace hf::animation::detail {
 
 class JsonLines {
 public:
@@ -32,4 +32,4 @@ private:
 // Line (1-based) of byte offset `pos` in `text`.
 int lineOfOffset(const std::string& text, size_t pos);
 
-}  // namespace hf::synth::detail
+}  // namespace hf::animation::detail

@@ -23,7 +23,7 @@
 #include <random>
 #include <vector>
 
-namespace hf::synth {
+namespace hf::animation {
 
 struct AutoBlinkOptions {
     bool enabled = false;
@@ -66,4 +66,4 @@ private:
     std::vector<double> starts_;
 };
 
-}  // namespace hf::synth
+}  // namespace hf::animation

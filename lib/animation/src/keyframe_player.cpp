@@ -1,11 +1,11 @@
-#include "hierface/synth/keyframe_player.hpp"
+#include "hierface/animation/keyframe_player.hpp"
 
 #include "hierface/core/error.hpp"
 
 #include <algorithm>
 #include <cmath>
 
-namespace hf::synth {
+namespace hf::animation {
 
 KeyframePlayer::KeyframePlayer(Keyframes keyframes, const KeyframePlayerOptions& options)
     : kf_(std::move(keyframes)), opt_(options)
@@ -80,4 +80,4 @@ void KeyframePlayer::frame(std::int64_t i, float* out)
     }
 }
 
-}  // namespace hf::synth
+}  // namespace hf::animation

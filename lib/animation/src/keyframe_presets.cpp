@@ -1,10 +1,10 @@
-#include "hierface/synth/keyframe_presets.hpp"
+#include "hierface/animation/keyframe_presets.hpp"
 
 #include "hierface/core/error.hpp"
 
 #include <cmath>
 
-namespace hf::synth {
+namespace hf::animation {
 
 namespace {
 
@@ -99,4 +99,4 @@ PresetShape presetShape(const PresetEvent& e)
     return s;
 }
 
-}  // namespace hf::synth
+}  // namespace hf::animation

@@ -9,7 +9,7 @@
 //   node-dims  (string)   comma list of each node's c length, same order,
 //                         e.g. "12,12,9,9"; each >= 1
 //   dims       (int)      floats per frame = the sum of node-dims
-//   rate       (fraction) frames per second; 50/1 (METHOD.md: synthesis
+//   rate       (fraction) frames per second; 50/1 (docs/method.md: synthesis
 //                         runs at 50 Hz)
 //   model-id   (string)   id of the .hface model the parameters belong to
 //

@@ -11,13 +11,13 @@
 // Thread safety: not reentrant (owns a Keyframes); one per thread.
 #pragma once
 
-#include "hierface/synth/keyframes.hpp"
+#include "hierface/animation/keyframes.hpp"
 
 #include <cstdint>
 #include <string>
 #include <vector>
 
-namespace hf::synth {
+namespace hf::animation {
 
 struct KeyframePlayerOptions {
     std::vector<std::string> nodes;  // empty: every animated node
@@ -58,4 +58,4 @@ private:
     std::vector<Eigen::VectorXd> c_;  // per target, reused per frame
 };
 
-}  // namespace hf::synth
+}  // namespace hf::animation

@@ -1,6 +1,6 @@
 // The JSON keyframe file (docs/file-formats.md, "Keyframe files") → Keyframes.
 #include "hierface/core/error.hpp"
-#include "hierface/synth/keyframes.hpp"
+#include "hierface/animation/keyframes.hpp"
 #include "json_lines.hpp"
 
 #include <nlohmann/json.hpp>
@@ -10,7 +10,7 @@
 #include <set>
 #include <sstream>
 
-namespace hf::synth {
+namespace hf::animation {
 
 namespace {
 
@@ -320,4 +320,4 @@ Keyframes openKeyframes(const std::string& path, std::vector<KeyframeTarget> tar
     return kf;
 }
 
-}  // namespace hf::synth
+}  // namespace hf::animation

@@ -1,10 +1,10 @@
-#include "hierface/synth/keyframe_target.hpp"
+#include "hierface/animation/keyframe_target.hpp"
 
 #include "hierface/core/error.hpp"
 
 #include <cmath>
 
-namespace hf::synth {
+namespace hf::animation {
 
 const model::ModeMeaning* KeyframeTarget::meaning(model::Feature f) const
 {
@@ -33,4 +33,4 @@ void validateTarget(const KeyframeTarget& t)
     }
 }
 
-}  // namespace hf::synth
+}  // namespace hf::animation

@@ -1,11 +1,11 @@
-// lib/synth keyframes: interpolation, presets (shape and sign from the
+// lib/animation keyframes: interpolation, presets (shape and sign from the
 // meanings), automatic blinking (determinism, interval statistics,
 // combination with keys), the JSON file (every error names FILE:LINE) and
 // the shipped example files.
 #include "hierface/core/error.hpp"
-#include "hierface/synth/blink_schedule.hpp"
-#include "hierface/synth/keyframe_player.hpp"
-#include "hierface/synth/keyframes.hpp"
+#include "hierface/animation/blink_schedule.hpp"
+#include "hierface/animation/keyframe_player.hpp"
+#include "hierface/animation/keyframes.hpp"
 
 #include <gtest/gtest.h>
 
@@ -17,7 +17,7 @@ namespace {
 
 using hf::model::Feature;
 using hf::model::ModeMeaning;
-using namespace hf::synth;
+using namespace hf::animation;
 
 KeyframeTarget target(const std::string& name, std::vector<double> sd, std::vector<ModeMeaning> meanings = {})
 {
