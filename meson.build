@@ -47,7 +47,7 @@ hierface_data_dir = get_option('prefix') / get_option('datadir') / 'hierface'
 hf_lib_sources = []
 hf_lib_incdirs = []
 foreach m : ['core', 'stats', 'io', 'audio', 'shape', 'track', 'texture', 'model', 'eval', 'animation',
-             'render']
+             'speech2face', 'render']
   subdir('lib' / m)
 endforeach
 

@@ -16,5 +16,7 @@ int runAnalyse(int argc, char** argv);
 int runJudge(int argc, char** argv);
 int runRender(int argc, char** argv);
 int runResynth(int argc, char** argv);
+int runSynth(int argc, char** argv);
+int runEval(int argc, char** argv);
 
 }  // namespace hf::cli

@@ -26,6 +26,8 @@ const Command kCommands[] = {
     {"analyse", "plot appearance-parameter trajectories over the training clips (PNG)", hf::cli::runAnalyse},
     {"render", "render a keyframed expression video from a model", hf::cli::runRender},
     {"resynth", "re-render a clip from its own appearance parameters (upper bound of re-dubbing)", hf::cli::runResynth},
+    {"synth", "train the speech-driven synthesis part (SAM, HMCM) of a model from its training clips", hf::cli::runSynth},
+    {"eval", "evaluate speech-driven synthesis on held-out sentences against baselines (HTML report)", hf::cli::runEval},
     {"judge", "lip-sync judge: mouth-opening correlation, lag and landmark distance of two videos", hf::cli::runJudge},
     {"synthetic", "generate a synthetic speaker corpus with exact landmarks", hf::cli::runSynthetic},
 };

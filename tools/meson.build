@@ -1,9 +1,9 @@
 # The `hierface` command line: main.cpp dispatches to one cmd_<name>.cpp
 # per subcommand; every command is a thin layer over lib/ and plugins/common.
 tool_sources = files('main.cpp', 'cli.cpp', 'audio_input.cpp', 'feature_output.cpp', 'landmark_cache.cpp', 'model_input.cpp', 'plot.cpp',
-  'video_output.cpp')
+  'synth_training.cpp', 'eval_report.cpp', 'video_output.cpp')
 foreach c : ['features', 'speech', 'synthetic', 'track', 'build', 'inspect', 'modes', 'analyse',
-          'judge', 'render', 'resynth']
+          'judge', 'render', 'resynth', 'synth', 'eval']
   tool_sources += files('cmd_' + c + '.cpp')
 endforeach
 hierface_tool = executable('hierface', tool_sources,

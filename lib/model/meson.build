@@ -8,6 +8,5 @@ hf_lib_sources += files(
   'src/node_model.cpp',
   'src/node_model_io.cpp',
   'src/patch_spill.cpp',
-  'src/pca_io.cpp',
   'src/speaker_model.cpp',
 )

@@ -693,3 +693,55 @@ TEST(SpeechModel, ForeignTruncatedAndMismatchedFilesThrow)
     }
     EXPECT_THROW(SpeechModel::load(hf::io::ModelReader(dir + "/good.hface")), hf::FormatError);
 }
+
+// Standardised speech PCA: every coefficient divided by its training s.d.
+// before the PCA, so no coefficient dominates by its units alone.
+TEST(SpeechModel, StandardisedPcaScalesEachCoefficientAndRoundTrips)
+{
+    auto feats = syntheticFeatures();
+    for (auto& f : feats) f.col(0) *= 100.0f;  // a c0 whose variance dwarfs the rest
+    const SpeechModel plain = SpeechModel::fit(feats, MfccOptions{}, CmnMode::Utterance, 0.98);
+    const SpeechModel std_ = SpeechModel::fit(feats, MfccOptions{}, CmnMode::Utterance, 0.98,
+                                              hf::audio::RunningCmn::kDefaultWindowFrames, true);
+    EXPECT_FALSE(plain.standardised());
+    ASSERT_TRUE(std_.standardised());
+    EXPECT_LT(plain.modes(), std_.modes());  // c0 alone no longer explains 98 %
+    // Standardised columns have unit variance: scale = 1 / s.d.
+    Eigen::MatrixXf all(0, feats[0].cols());
+    for (const auto& f : feats) {
+        Eigen::MatrixXf grown(all.rows() + f.rows(), f.cols());
+        grown << all, f;
+        all = grown;
+    }
+    std::vector<double> c0;
+    for (Eigen::Index r = 0; r < all.rows(); ++r)
+        if (all.row(r).allFinite()) c0.push_back(all(r, 0));
+    const Eigen::Map<const Eigen::VectorXd> v(c0.data(), static_cast<Eigen::Index>(c0.size()));
+    const double sd0 = std::sqrt((v.array() - v.mean()).square().mean());
+    EXPECT_NEAR(std_.scale()(0), 1.0 / sd0, 1e-9 / sd0);
+    // apply() and applyFrame() agree.
+    const Eigen::MatrixXd b = std_.apply(feats[0]);
+    std::vector<double> one(static_cast<size_t>(std_.modes()));
+    const Eigen::VectorXf row3 = feats[0].row(3).transpose();  // contiguous frame
+    std_.applyFrame(row3.data(), one.data());
+    for (int j = 0; j < std_.modes(); ++j) EXPECT_NEAR(one[static_cast<size_t>(j)], b(3, j), 1e-9);
+
+    const std::string dir = hf::test::scratchDir("speech_model_std");
+    {
+        auto w = hf::io::ModelWriter::create(dir + "/m.hface");
+        std_.save(w);
+        w.commit();
+    }
+    const SpeechModel back = SpeechModel::load(hf::io::ModelReader(dir + "/m.hface"));
+    EXPECT_EQ(back.scale(), std_.scale());
+    const Eigen::ArrayXXd a = back.apply(feats[1]).array(), b1 = std_.apply(feats[1]).array();
+    EXPECT_TRUE(((a == b1) || (a.isNaN() && b1.isNaN())).all());  // NaN rows stay NaN
+    // A version-1 file (no scale) still loads, unscaled.
+    {
+        auto w = hf::io::ModelWriter::create(dir + "/v1.hface");
+        plain.save(w);
+        w.setAttribute(kSpeechGroup, "version", std::int64_t(1));
+        w.commit();
+    }
+    EXPECT_FALSE(SpeechModel::load(hf::io::ModelReader(dir + "/v1.hface")).standardised());
+}

@@ -25,18 +25,27 @@ void checkDims(const MfccOptions& mfcc, const stats::PcaModel& pca)
 
 SpeechModel::SpeechModel(const MfccOptions& mfcc, CmnMode cmn, int cmnWindowFrames,
                          stats::PcaModel pca)
-    : mfcc_(mfcc), cmn_(cmn), cmnWindowFrames_(cmnWindowFrames), pca_(std::move(pca))
+    : SpeechModel(mfcc, cmn, cmnWindowFrames, Eigen::VectorXd::Ones(mfcc.outputDims()), std::move(pca))
+{
+}
+
+SpeechModel::SpeechModel(const MfccOptions& mfcc, CmnMode cmn, int cmnWindowFrames, Eigen::VectorXd scale,
+                         stats::PcaModel pca)
+    : mfcc_(mfcc), cmn_(cmn), cmnWindowFrames_(cmnWindowFrames), scale_(std::move(scale)), pca_(std::move(pca))
 {
     mfcc_.validate();
     if (cmnWindowFrames < 1)
         throw InvalidArgument("CMN window of " + std::to_string(cmnWindowFrames) +
                               " frames must be at least 1.");
     checkDims(mfcc_, pca_);
+    if (scale_.size() != pca_.dims() || !scale_.allFinite() || (scale_.array() <= 0.0).any())
+        throw InvalidArgument("The speech model's per-coefficient scale must hold " + std::to_string(pca_.dims()) +
+                              " positive finite values.");
 }
 
 SpeechModel SpeechModel::fit(const std::vector<Eigen::MatrixXf>& features,
                              const MfccOptions& mfcc, CmnMode cmn, double energy,
-                             int cmnWindowFrames)
+                             int cmnWindowFrames, bool standardise)
 {
     mfcc.validate();
     const int d = mfcc.outputDims();
@@ -60,9 +69,16 @@ SpeechModel SpeechModel::fit(const std::vector<Eigen::MatrixXf>& features,
             if (f.row(r).allFinite())
                 data.col(c++) = f.row(r).transpose().cast<double>();
 
+    Eigen::VectorXd scale = Eigen::VectorXd::Ones(d);
+    if (standardise) {
+        const Eigen::VectorXd mean = data.rowwise().mean();
+        const Eigen::VectorXd sd = ((data.colwise() - mean).rowwise().squaredNorm() / double(rows)).cwiseSqrt();
+        for (int i = 0; i < d; ++i) scale(i) = sd(i) > 1e-12 ? 1.0 / sd(i) : 1.0;
+        data = scale.asDiagonal() * data;
+    }
     stats::PcaOptions options;
     options.energy = energy;
-    return SpeechModel(mfcc, cmn, cmnWindowFrames, stats::fitPca(data, options));
+    return SpeechModel(mfcc, cmn, cmnWindowFrames, std::move(scale), stats::fitPca(data, options));
 }
 
 Eigen::MatrixXf SpeechModel::features(const std::vector<float>& samples) const
@@ -78,7 +94,7 @@ Eigen::MatrixXd SpeechModel::apply(const Eigen::MatrixXf& features) const
                               std::to_string(featureDims()) + ".");
     // (c - m̄)ᵀ M for all rows at once.
     Eigen::MatrixXd out =
-        (features.cast<double>().rowwise() - pca_.mean().transpose()) * pca_.basis();
+        ((features.cast<double>() * scale_.asDiagonal()).rowwise() - pca_.mean().transpose()) * pca_.basis();
     for (Eigen::Index r = 0; r < features.rows(); ++r)
         if (!features.row(r).allFinite())
             out.row(r).setConstant(std::numeric_limits<double>::quiet_NaN());
@@ -93,7 +109,7 @@ void SpeechModel::applyFrame(const float* feature, double* out) const
     for (int j = 0; j < k; ++j) {
         double acc = 0.0;
         for (int i = 0; i < d; ++i)
-            acc += basis(i, j) * (double(feature[i]) - mean(i));
+            acc += basis(i, j) * (double(feature[i]) * scale_(i) - mean(i));
         out[j] = acc;
     }
 }
@@ -105,6 +121,7 @@ void SpeechModel::save(io::ModelWriter& w) const
     w.writeVector(g + "/mean", pca_.mean());
     w.writeMatrix(g + "/basis", pca_.basis());
     w.writeVector(g + "/eigenvalues", pca_.eigenvalues());
+    w.writeVector(g + "/scale", scale_);
     w.setAttribute(g, "version", std::int64_t(kSpeechModelVersion));
     w.setAttribute(g, "totalVariance", pca_.totalVariance());
     w.setAttribute(g, "count", std::int64_t(pca_.count()));
@@ -158,8 +175,9 @@ SpeechModel SpeechModel::load(const io::ModelReader& r)
     };
 
     const std::int64_t version = integer("version");
-    if (version != kSpeechModelVersion)
-        throw fail("unknown speech model version " + std::to_string(version) + " (this build reads " +
+    // Version 1 had no per-coefficient scale (all ones).
+    if (version != 1 && version != kSpeechModelVersion)
+        throw fail("unknown speech model version " + std::to_string(version) + " (this build reads 1 to " +
                    std::to_string(kSpeechModelVersion) + ").");
 
     MfccOptions m;
@@ -205,7 +223,14 @@ SpeechModel SpeechModel::load(const io::ModelReader& r)
     if (!mean.allFinite() || !basis.allFinite() || !eig.allFinite() || !std::isfinite(total) ||
         count < 2)
         throw fail("holds non-finite values or a sample count below 2.");
-    return SpeechModel(m, cmn, window,
+    Eigen::VectorXd scale = Eigen::VectorXd::Ones(d);
+    if (version >= 2) {
+        if (!r.has(g + "/scale")) throw fail("dataset 'scale' is missing.");
+        scale = r.readVector(g + "/scale", d);
+        if (!scale.allFinite() || (scale.array() <= 0.0).any())
+            throw fail("dataset 'scale' holds values that are not positive and finite.");
+    }
+    return SpeechModel(m, cmn, window, std::move(scale),
                        stats::PcaModel(std::move(mean), std::move(basis), std::move(eig), total,
                                        count));
 }

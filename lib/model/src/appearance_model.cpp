@@ -1,6 +1,6 @@
 #include "hierface/model/appearance_model.hpp"
 
-#include "pca_io.hpp"
+#include "hierface/io/pca_io.hpp"
 
 #include "hierface/core/error.hpp"
 #include "hierface/io/model_file.hpp"
@@ -54,7 +54,7 @@ void AppearanceModel::fromParams(const Eigen::Ref<const Eigen::VectorXd>& c, Eig
 
 void AppearanceModel::save(io::ModelWriter& writer, const std::string& group) const
 {
-    detail::savePca(writer, group, combined_, false);
+    io::savePca(writer, group, combined_, false);
     writer.setAttribute(group, "shape_modes", static_cast<std::int64_t>(shapeModes_));
     writer.setAttribute(group, "grey_modes", static_cast<std::int64_t>(greyModes_));
     writer.setAttribute(group, "shape_weight", weight_);
@@ -62,7 +62,7 @@ void AppearanceModel::save(io::ModelWriter& writer, const std::string& group) co
 
 AppearanceModel AppearanceModel::load(const io::ModelReader& reader, const std::string& group)
 {
-    stats::PcaModel pca = detail::loadPca(reader, group);
+    stats::PcaModel pca = io::loadPca(reader, group);
     const auto sm = reader.intAttribute(group, "shape_modes");
     const auto gm = reader.intAttribute(group, "grey_modes");
     const double w = reader.doubleAttribute(group, "shape_weight");

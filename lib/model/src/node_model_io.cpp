@@ -3,7 +3,7 @@
 // (docs/file-formats.md).
 #include "hierface/model/node_model.hpp"
 
-#include "pca_io.hpp"
+#include "hierface/io/pca_io.hpp"
 
 #include "hierface/core/error.hpp"
 #include "hierface/io/model_file.hpp"
@@ -25,11 +25,11 @@ void NodeModel::save(io::ModelWriter& w, const std::string& g) const
     w.writeMatrix(g + "/reference", reference);
     w.writeVector(g + "/grey_reference", greyReference, true);
     pdm.save(w, g + "/pdm");
-    detail::savePca(w, g + "/grey", grey, true);
+    io::savePca(w, g + "/grey", grey, true);
     appearance.save(w, g + "/appearance");
-    detail::savePca(w, g + "/y", y, true);
-    detail::savePca(w, g + "/i", i, true);
-    detail::savePca(w, g + "/q", q, true);
+    io::savePca(w, g + "/y", y, true);
+    io::savePca(w, g + "/i", i, true);
+    io::savePca(w, g + "/q", q, true);
     if (!lut.empty()) lut.save(w, g + "/lut");
     if (trainingParams.size()) w.writeMatrix(g + "/training_params", trainingParams.cast<double>(), true);
     w.resetGroup(g + "/meanings");
@@ -68,14 +68,14 @@ NodeModel NodeModel::load(const io::ModelReader& r, const std::string& g)
     n.reference = r.readMatrix(g + "/reference", np, 2);
     n.pdm = shape::Pdm::load(r, g + "/pdm");
     if (n.pdm.points() != np) throw bad("the PDM and the point list disagree");
-    n.grey = detail::loadPca(r, g + "/grey");
+    n.grey = io::loadPca(r, g + "/grey");
     n.greyReference = r.readVector(g + "/grey_reference", n.grey.dims());
     n.appearance = AppearanceModel::load(r, g + "/appearance");
     if (n.appearance.shapeModes() != n.pdm.modes() || n.appearance.greyModes() != n.grey.modes())
         throw bad("the appearance model's shape/grey modes disagree with the PDM and grey-level model");
-    n.y = detail::loadPca(r, g + "/y");
-    n.i = detail::loadPca(r, g + "/i");
-    n.q = detail::loadPca(r, g + "/q");
+    n.y = io::loadPca(r, g + "/y");
+    n.i = io::loadPca(r, g + "/i");
+    n.q = io::loadPca(r, g + "/q");
     if (n.y.dims() != n.grey.dims() || n.i.dims() != n.grey.dims() || n.q.dims() != n.grey.dims())
         throw bad("the Y, I, Q and grey-level models cover different pixel counts");
     if (r.has(g + "/lut")) {

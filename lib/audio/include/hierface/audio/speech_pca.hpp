@@ -2,9 +2,16 @@
 // options and cepstral mean normalisation) together with the one PCA of
 // those features shared by the whole hierarchy, m = m̄ + M b_m.
 //
+// Optionally each coefficient is first divided by its training s.d.
+// ("standardised" PCA, on the correlation matrix): without it c0 (log
+// energy), whose variance dwarfs the others', takes most of the retained
+// modes and the model hears mostly loudness.
+//
 // It is stored in the model container (hf::io) as group "/speech":
-//   datasets  mean (D), basis (D × k), eigenvalues (k)
-//   attributes version (1), totalVariance, count, cmn ("none" | "utterance"
+//   datasets  mean (D), basis (D × k), eigenvalues (k), scale (D, version 2:
+//             the per-coefficient factor applied before the PCA; version 1
+//             files have none and mean 1)
+//   attributes version (2), totalVariance, count, cmn ("none" | "utterance"
 //              | "running"), cmnWindowFrames, and one per MfccOptions field
 //              (sampleRate, frameLengthMs, frameShiftMs, numFilters,
 //              numCeps, lowFreq, highFreq, preEmphasis, deltas,
@@ -29,7 +36,7 @@ class ModelReader;
 namespace hf::audio {
 
 constexpr const char* kSpeechGroup = "/speech";
-constexpr int kSpeechModelVersion = 1;
+constexpr int kSpeechModelVersion = 2;
 
 class SpeechModel {
 public:
@@ -37,19 +44,27 @@ public:
     // Requires valid options, pca.dims() == mfcc.outputDims() and
     // cmnWindowFrames >= 1 (hf::InvalidArgument otherwise).
     SpeechModel(const MfccOptions& mfcc, CmnMode cmn, int cmnWindowFrames, stats::PcaModel pca);
+    // The same with a per-coefficient factor applied before the PCA (D
+    // positive finite values, else hf::InvalidArgument).
+    SpeechModel(const MfccOptions& mfcc, CmnMode cmn, int cmnWindowFrames, Eigen::VectorXd scale,
+                stats::PcaModel pca);
 
     // PCA of the finite rows of all `features` (each frames × D, computed
     // with `mfcc` and `cmn`, e.g. by features()), keeping `energy` of the
-    // variance. Throws hf::InvalidArgument on a column-count mismatch and
-    // hf::DataError when fewer than two finite frames are given.
+    // variance; `standardise` divides each coefficient by its s.d. over
+    // those rows first. Throws hf::InvalidArgument on a column-count
+    // mismatch and hf::DataError when fewer than two finite frames are given.
     static SpeechModel fit(const std::vector<Eigen::MatrixXf>& features, const MfccOptions& mfcc,
                            CmnMode cmn, double energy = 0.98,
-                           int cmnWindowFrames = RunningCmn::kDefaultWindowFrames);
+                           int cmnWindowFrames = RunningCmn::kDefaultWindowFrames, bool standardise = false);
 
     const MfccOptions& mfccOptions() const { return mfcc_; }
     CmnMode cmnMode() const { return cmn_; }
     int cmnWindowFrames() const { return cmnWindowFrames_; }
     const stats::PcaModel& pca() const { return pca_; }
+    // Factor per coefficient before the PCA (ones unless standardised).
+    const Eigen::VectorXd& scale() const { return scale_; }
+    bool standardised() const { return (scale_.array() != 1.0).any(); }
     int featureDims() const { return pca_.dims(); }  // D
     int modes() const { return pca_.modes(); }       // k
 
@@ -57,7 +72,7 @@ public:
     // the model's CMN (utterance mean, or a RunningCmn fed frame by frame).
     Eigen::MatrixXf features(const std::vector<float>& samples) const;
 
-    // b_m = Mᵀ (c - m̄) per row: frames × D → frames × k. Rows with
+    // b_m = Mᵀ (s ∘ c - m̄) per row (s = scale()): frames × D → frames × k. Rows with
     // non-finite values come out NaN. Throws hf::InvalidArgument when the
     // column count is not D.
     Eigen::MatrixXd apply(const Eigen::MatrixXf& features) const;
@@ -75,6 +90,7 @@ private:
     MfccOptions mfcc_;
     CmnMode cmn_ = CmnMode::Utterance;
     int cmnWindowFrames_ = RunningCmn::kDefaultWindowFrames;
+    Eigen::VectorXd scale_;  // D
     stats::PcaModel pca_;
 };
 

@@ -9,12 +9,12 @@
 
 #include <string>
 
-namespace hf::model::detail {
+namespace hf::io {
 
-void savePca(io::ModelWriter& writer, const std::string& group, const stats::PcaModel& pca, bool asFloat32);
+void savePca(ModelWriter& writer, const std::string& group, const stats::PcaModel& pca, bool asFloat32);
 
 // Throws hf::FormatError naming the file and group when missing or
 // inconsistent (dimensions, eigenvalue order).
-stats::PcaModel loadPca(const io::ModelReader& reader, const std::string& group);
+stats::PcaModel loadPca(const ModelReader& reader, const std::string& group);
 
-}  // namespace hf::model::detail
+}  // namespace hf::io

@@ -1,10 +1,10 @@
-#include "pca_io.hpp"
+#include "hierface/io/pca_io.hpp"
 
 #include "hierface/core/error.hpp"
 
-namespace hf::model::detail {
+namespace hf::io {
 
-void savePca(io::ModelWriter& writer, const std::string& group, const stats::PcaModel& pca, bool asFloat32)
+void savePca(ModelWriter& writer, const std::string& group, const stats::PcaModel& pca, bool asFloat32)
 {
     writer.writeVector(group + "/mean", pca.mean(), asFloat32);
     writer.writeMatrix(group + "/basis", pca.basis(), asFloat32);
@@ -13,7 +13,7 @@ void savePca(io::ModelWriter& writer, const std::string& group, const stats::Pca
     writer.setAttribute(group, "count", static_cast<std::int64_t>(pca.count()));
 }
 
-stats::PcaModel loadPca(const io::ModelReader& reader, const std::string& group)
+stats::PcaModel loadPca(const ModelReader& reader, const std::string& group)
 {
     reader.require(group);
     Eigen::VectorXd mean = reader.readVector(group + "/mean");
@@ -29,4 +29,4 @@ stats::PcaModel loadPca(const io::ModelReader& reader, const std::string& group)
     }
 }
 
-}  // namespace hf::model::detail
+}  // namespace hf::io

@@ -1,0 +1,59 @@
+// Speech → appearance parameters for whole utterances (offline decoding):
+// the model's speech PCA, the speech context, SAM or HMCM, then the
+// post-filter. Long input is cut at silences into segments of at most
+// `maxSegmentFrames` (each decoded on its own), so memory stays bounded
+// however long the speech is.
+//
+// Thread safety: a Synthesiser is immutable; synthesise() is const and
+// reentrant.
+#pragma once
+
+#include "hierface/audio/speech_pca.hpp"
+#include "hierface/speech2face/synth_model.hpp"
+
+#include <Eigen/Core>
+
+#include <vector>
+
+namespace hf::speech2face {
+
+struct Segment {
+    int begin = 0, end = 0;  // frames [begin, end)
+};
+
+// Cuts T frames into segments of at most maxFrames, each cut placed in the
+// quietest 20 ms frame (lowest `energy`) of the last quarter of the span,
+// where a pause is most likely. energy: T values (e.g. c0); maxFrames >= 8.
+std::vector<Segment> segmentAtSilences(const Eigen::VectorXd& energy, int maxFrames);
+
+class Synthesiser {
+public:
+    // Keeps references: both must outlive the Synthesiser. Throws
+    // hf::InvalidArgument when `options` asks for a method the model lacks.
+    Synthesiser(const SynthModel& model, const audio::SpeechModel& speech, SynthesisOptions options);
+
+    const SynthesisOptions& options() const { return options_; }
+    int outputDims() const { return model_.outputDims(); }
+
+    // features: T × D speech features (MFCC after the model's CMN, as from
+    // SpeechModel::features or the mfcc element). Non-finite rows (GAP) are
+    // replaced by the nearest finite row; all-invalid input gives the mean
+    // mouth (c = 0). Returns T × outputDims().
+    Eigen::MatrixXd fromFeatures(const Eigen::MatrixXf& features) const;
+    // The same from b_m (T × speech-PCA modes); long input is cut at fixed
+    // positions (there is no energy to find pauses by).
+    Eigen::MatrixXd fromSpeechPca(const Eigen::MatrixXd& speech) const;
+
+    int maxSegmentFrames = 1500;  // 30 s at 50 Hz
+
+private:
+    Eigen::MatrixXd decode(const Eigen::MatrixXd& speechWithContext) const;
+    // b_m with gaps filled, context added, cut where `energy` is lowest.
+    Eigen::MatrixXd decodeAll(const Eigen::MatrixXd& bm, const Eigen::VectorXd& energy) const;
+
+    const SynthModel& model_;
+    const audio::SpeechModel& speech_;
+    SynthesisOptions options_;
+};
+
+}  // namespace hf::speech2face

@@ -1,0 +1,18 @@
+# Speech-driven synthesis (thesis §5–§8): paired training data, speech
+# context, the speech-appearance model (SAM), the hidden Markov
+# coarticulation model (HMCM) with its trellis searches, the /synth group
+# and whole-utterance decoding.
+hf_lib_incdirs += include_directories('include')
+hf_lib_sources += files(
+  'src/gaussian_io.cpp',
+  'src/hmcm.cpp',
+  'src/hmcm_io.cpp',
+  'src/knn_regression.cpp',
+  'src/sam.cpp',
+  'src/sam_io.cpp',
+  'src/speech_context.cpp',
+  'src/synth_model.cpp',
+  'src/synthesiser.cpp',
+  'src/training_set.cpp',
+  'src/trellis.cpp',
+)

@@ -1,0 +1,156 @@
+#include "hierface/speech2face/hmcm.hpp"
+
+#include "hierface/core/error.hpp"
+
+#include <Eigen/Cholesky>
+
+#include <limits>
+
+namespace hf::speech2face {
+
+const char* searchName(TrellisSearch s) { return s == TrellisSearch::Thesis ? "thesis" : "viterbi"; }
+
+TrellisSearch parseSearch(const std::string& name)
+{
+    if (name == "thesis") return TrellisSearch::Thesis;
+    if (name == "viterbi") return TrellisSearch::Viterbi;
+    throw InvalidArgument("Unknown trellis search '" + name + "' (use thesis or viterbi).");
+}
+
+void HmcmOptions::validate() const
+{
+    if (states < 1 || !(energy > 0.0 && energy <= 1.0) || restarts < 1 || iterations < 1 || !(tolerance >= 0.0) ||
+        !(regularisation >= 0.0))
+        throw InvalidArgument("HMCM options out of range: states >= 1, energy in (0, 1], restarts >= 1, "
+                              "iterations >= 1, tolerance and regularisation >= 0.");
+}
+
+HmcmModel HmcmModel::train(const std::vector<Utterance>& utterances, const HmcmOptions& options,
+                           const Progress& progress)
+{
+    options.validate();
+    Eigen::MatrixXd speech, appearance;
+    std::vector<FrameIndex> where;
+    stackValidFrames(utterances, &speech, &appearance, &where);
+    const Eigen::Index n = appearance.rows();
+    if (n < options.states || n < 2)
+        throw DataError("The HMCM needs at least " + std::to_string(std::max(2, options.states)) +
+                        " frames with both speech and a tracked face; the training set has " + std::to_string(n) + ".");
+
+    HmcmModel m;
+    m.options_ = options;
+    stats::PcaOptions po;
+    po.energy = options.energy;
+    m.truncation_ = stats::fitPca(appearance.transpose(), po);
+    const Eigen::MatrixXd truncated = m.truncation_.project(appearance.transpose());  // p × N
+
+    // Contiguous runs of valid frames are the HMM's sequences; their
+    // concatenation is the stacked order, so γ's columns are the rows.
+    std::vector<Eigen::MatrixXd> sequences;
+    std::vector<int> next(static_cast<size_t>(n), -1);
+    Eigen::Index start = 0;
+    for (Eigen::Index r = 0; r < n; ++r) {
+        const bool continues = r + 1 < n && where[r + 1].utterance == where[r].utterance &&
+                               where[r + 1].frame == where[r].frame + 1;
+        if (continues) {
+            next[static_cast<size_t>(r)] = static_cast<int>(r + 1);
+            continue;
+        }
+        sequences.push_back(truncated.middleCols(start, r + 1 - start));
+        start = r + 1;
+    }
+
+    stats::HmmOptions ho;
+    ho.states = options.states;
+    ho.maxIterations = options.iterations;
+    ho.tolerance = options.tolerance;
+    ho.restarts = options.restarts;
+    ho.seed = options.seed;
+    ho.regularisation = options.regularisation;
+    stats::HmmFit fit = stats::fitHmm(sequences, ho, progress);
+    m.lambdaA_ = std::move(fit.model);
+    m.logLikelihood_ = fit.logLikelihood;
+
+    const Eigen::MatrixXd speechCols = speech.transpose();
+    const double ridge = options.regularisation * stats::meanVariance(speechCols);
+    m.speechStates_.reserve(static_cast<size_t>(options.states));
+    for (int j = 0; j < options.states; ++j) {
+        const Eigen::VectorXd w = fit.gamma.row(j).transpose();
+        if (w.sum() > 1e-9) {
+            m.speechStates_.push_back(stats::weightedGaussian(speechCols, w, ridge));
+        } else {
+            // A state no frame visits: the speech of all frames (it is never
+            // chosen by Viterbi on speech anyway, its chain row is unused).
+            m.speechStates_.push_back(stats::weightedGaussian(speechCols, Eigen::VectorXd::Ones(n), ridge));
+        }
+    }
+
+    m.candidateC_ = appearance.cast<float>();
+    m.candidateS_ = speech;
+    m.candidateState_ = stats::nearestByMahalanobis(m.lambdaA_.emissions(), truncated);
+    m.candidateNext_ = std::move(next);
+    m.prepare();
+    return m;
+}
+
+void HmcmModel::prepare()
+{
+    const Eigen::Index n = candidateC_.rows();
+    candidateTruncated_ = truncation_.project(candidateC_.cast<double>().transpose()).transpose();
+    stateCandidates_.assign(static_cast<size_t>(states()), {});
+    for (Eigen::Index r = 0; r < n; ++r) stateCandidates_[static_cast<size_t>(candidateState_(r))].push_back(static_cast<int>(r));
+    appearancePrecision_.clear();
+    for (const auto& g : lambdaA_.emissions())
+        appearancePrecision_.push_back(g.covariance().llt().solve(Eigen::MatrixXd::Identity(g.dims(), g.dims())));
+    // Joins in s.d. units of the truncated appearance.
+    const Eigen::VectorXd sd = truncation_.eigenvalues().cwiseMax(1e-12).cwiseSqrt();
+    joins_.join = candidateTruncated_ * sd.cwiseInverse().asDiagonal();
+    joins_.next = candidateNext_;
+}
+
+Eigen::MatrixXd HmcmModel::synthesise(const Eigen::MatrixXd& speech, const HmcmSearchOptions& search,
+                                      std::vector<int>* statesOut) const
+{
+    if (speech.cols() != speechDims())
+        throw InvalidArgument("The HMCM takes speech vectors of " + std::to_string(speechDims()) + " values, got " +
+                              std::to_string(speech.cols()) + ".");
+    const Eigen::Index T = speech.rows();
+    Eigen::MatrixXd out(T, appearanceDims());
+    if (T == 0) return out;
+    if (!speech.allFinite()) throw InvalidArgument("The HMCM was given non-finite speech values.");
+
+    const Eigen::MatrixXd logEm = stats::logDensityMatrix(speechStates_, speech.transpose());
+    const stats::ViterbiPath path = stats::viterbi(lambdaA_.logPrior(), lambdaA_.logTransition(), logEm);
+
+    std::vector<TrellisColumn> columns(static_cast<size_t>(T));
+    std::vector<const Eigen::MatrixXd*> precision(static_cast<size_t>(T));
+    for (Eigen::Index t = 0; t < T; ++t) {
+        int q = path.states(t);
+        if (stateCandidates_[static_cast<size_t>(q)].empty()) {
+            // A state without candidates: the most likely state that has some.
+            double best = -std::numeric_limits<double>::infinity();
+            for (int j = 0; j < states(); ++j)
+                if (!stateCandidates_[static_cast<size_t>(j)].empty() && logEm(j, t) > best) best = logEm(j, t), q = j;
+        }
+        auto& col = columns[static_cast<size_t>(t)];
+        col.ids = stateCandidates_[static_cast<size_t>(q)];
+        // Speech Mahalanobis distance of every candidate to s_t under Σ_q:
+        // ‖L⁻¹ (s_j − s_t)‖² with Σ_q = L Lᵀ.
+        const auto& g = speechStates_[static_cast<size_t>(q)];
+        Eigen::MatrixXd diff(g.dims(), static_cast<Eigen::Index>(col.ids.size()));
+        for (size_t k = 0; k < col.ids.size(); ++k)
+            diff.col(static_cast<Eigen::Index>(k)) = (candidateS_.row(col.ids[k]) - speech.row(t)).transpose();
+        g.choleskyFactor().triangularView<Eigen::Lower>().solveInPlace(diff);
+        col.target = diff.colwise().squaredNorm().transpose();
+        precision[static_cast<size_t>(t)] = &appearancePrecision_[static_cast<size_t>(q)];
+        if (statesOut) statesOut->push_back(q);
+    }
+
+    const std::vector<int> chosen = search.search == TrellisSearch::Thesis
+                                        ? thesisSearch(columns, candidateTruncated_, precision)
+                                        : viterbiSearch(columns, joins_, search.viterbi);
+    for (Eigen::Index t = 0; t < T; ++t) out.row(t) = candidateC_.row(chosen[static_cast<size_t>(t)]).cast<double>();
+    return out;
+}
+
+}  // namespace hf::speech2face

@@ -1,0 +1,84 @@
+#include "hierface/speech2face/synthesiser.hpp"
+
+#include "hierface/core/error.hpp"
+#include "hierface/render/temporal_filter.hpp"
+
+#include <algorithm>
+
+namespace hf::speech2face {
+
+std::vector<Segment> segmentAtSilences(const Eigen::VectorXd& energy, int maxFrames)
+{
+    if (maxFrames < 8) throw InvalidArgument("Segments must be allowed at least 8 frames.");
+    const int T = static_cast<int>(energy.size());
+    std::vector<Segment> out;
+    int begin = 0;
+    while (T - begin > maxFrames) {
+        const int lo = begin + maxFrames - maxFrames / 4, hi = begin + maxFrames;
+        int cut = lo;
+        for (int t = lo; t < hi; ++t)
+            if (std::isfinite(energy(t)) && (!std::isfinite(energy(cut)) || energy(t) < energy(cut))) cut = t;
+        out.push_back({begin, cut});
+        begin = cut;
+    }
+    if (T > begin || out.empty()) out.push_back({begin, T});
+    return out;
+}
+
+Synthesiser::Synthesiser(const SynthModel& model, const audio::SpeechModel& speech, SynthesisOptions options)
+    : model_(model), speech_(speech), options_(options)
+{
+    if (options_.method == Method::Hmcm && !model_.hmcm)
+        throw InvalidArgument("This model's /synth has no HMCM; use method sam.");
+    if (options_.method == Method::Sam && !model_.sam)
+        throw InvalidArgument("This model's /synth has no SAM; use method hmcm.");
+    if (options_.hmcm.viterbi.beam < 1 || !(options_.hmcm.viterbi.joinWeight >= 0.0))
+        throw InvalidArgument("The Viterbi search needs a beam >= 1 and a join weight >= 0.");
+}
+
+Eigen::MatrixXd Synthesiser::decode(const Eigen::MatrixXd& speech) const
+{
+    Eigen::MatrixXd c = options_.method == Method::Sam ? model_.sam->synthesise(speech)
+                                                        : model_.hmcm->synthesise(speech, options_.hmcm);
+    if (options_.postFilter) c = render::inverseSdFilter(c);
+    return c;
+}
+
+Eigen::MatrixXd Synthesiser::fromSpeechPca(const Eigen::MatrixXd& bm) const
+{
+    return decodeAll(bm, Eigen::VectorXd::Zero(bm.rows()));
+}
+
+Eigen::MatrixXd Synthesiser::decodeAll(const Eigen::MatrixXd& bm, const Eigen::VectorXd& energy) const
+{
+    const Eigen::Index T = bm.rows();
+    if (bm.cols() != speech_.modes())
+        throw InvalidArgument("Speech-PCA input has " + std::to_string(bm.cols()) + " values per frame; the model's "
+                              "speech PCA has " + std::to_string(speech_.modes()) + ".");
+    Eigen::MatrixXd out = Eigen::MatrixXd::Zero(T, outputDims());
+    // GAP / non-finite frames take the nearest valid frame's speech.
+    std::vector<Eigen::Index> valid;
+    for (Eigen::Index t = 0; t < T; ++t)
+        if (bm.row(t).allFinite()) valid.push_back(t);
+    if (valid.empty()) return out;
+    Eigen::MatrixXd filled(T, bm.cols());
+    size_t k = 0;
+    for (Eigen::Index t = 0; t < T; ++t) {
+        while (k + 1 < valid.size() && std::abs(valid[k + 1] - t) <= std::abs(valid[k] - t)) ++k;
+        filled.row(t) = bm.row(valid[k]);
+    }
+    const Eigen::MatrixXd withCtx = withContext(filled, model_.context);
+    for (const Segment& s : segmentAtSilences(energy, maxSegmentFrames))
+        out.middleRows(s.begin, s.end - s.begin) = decode(withCtx.middleRows(s.begin, s.end - s.begin));
+    return out;
+}
+
+Eigen::MatrixXd Synthesiser::fromFeatures(const Eigen::MatrixXf& features) const
+{
+    // c0 (log energy) places the cuts in pauses.
+    Eigen::VectorXd energy = Eigen::VectorXd::Zero(features.rows());
+    if (features.cols() > 0) energy = features.col(0).cast<double>();
+    return decodeAll(speech_.apply(features), energy);
+}
+
+}  // namespace hf::speech2face

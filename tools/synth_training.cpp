@@ -1,0 +1,154 @@
+#include "synth_training.hpp"
+
+#include "audio_input.hpp"
+#include "cli.hpp"
+
+#include "hierface/core/error.hpp"
+#include "hierface/core/progress.hpp"
+#include "hierface/io/model_file.hpp"
+
+#include <chrono>
+#include <cstdio>
+#include <map>
+
+namespace hf::cli {
+
+std::vector<ClipEntry> trainingClipsOf(const model::SpeakerModel& model, const std::vector<ClipEntry>& clips)
+{
+    std::map<std::string, const ClipEntry*> byId;
+    for (const auto& c : clips) byId[c.id] = &c;
+    std::vector<ClipEntry> out;
+    for (const auto& id : model.corpus.clipIds) {
+        const auto it = byId.find(id);
+        if (it == byId.end())
+            throw DataError("The model was built on clip " + id + ", which is not among the clips given: pass the corpus "
+                            "it was built from.");
+        out.push_back(*it->second);
+    }
+    return out;
+}
+
+Eigen::MatrixXf featuresOfClip(const ClipEntry& clip, const audio::SpeechModel& speech, const std::string& command)
+{
+    return speech.features(readSpeech(clip.videoPath, speech.mfccOptions().sampleRate, command));
+}
+
+std::vector<speech2face::Utterance> trainingUtterances(const model::SpeakerModel& model, const std::vector<int>& nodes,
+                                                       const std::vector<ClipEntry>& trainingClips,
+                                                       const audio::SpeechModel& speech, const std::string& command,
+                                                       std::vector<Eigen::MatrixXf>* featuresOut)
+{
+    const std::vector<Eigen::MatrixXd> c25 = speech2face::appearanceByClip(model, nodes);
+    const double rate = 1000.0 / speech.mfccOptions().frameShiftMs;
+    std::vector<speech2face::Utterance> out;
+    ProgressBar bar(command + ": speech", static_cast<long>(trainingClips.size()), "clips");
+    for (size_t i = 0; i < trainingClips.size(); ++i) {
+        speech2face::Utterance u;
+        u.id = trainingClips[i].id;
+        Eigen::MatrixXf f = featuresOfClip(trainingClips[i], speech, command);
+        u.speech = speech.apply(f);
+        if (featuresOut) featuresOut->push_back(std::move(f));
+        u.appearance = speech2face::resampleToSpeechRate(c25[i], model.corpus.fps, static_cast<int>(u.speech.rows()), rate);
+        out.push_back(std::move(u));
+        bar.update(static_cast<long>(i + 1), trainingClips[i].id);
+    }
+    bar.finish(std::to_string(out.size()) + " clips");
+    return out;
+}
+
+audio::SpeechModel speechModelFor(const std::string& modelPath, const std::vector<ClipEntry>& clips, bool* fitted)
+{
+    {
+        io::ModelReader r(modelPath);
+        if (r.has(audio::kSpeechGroup)) {
+            if (fitted) *fitted = false;
+            return audio::SpeechModel::load(r);
+        }
+    }
+    audio::MfccOptions opt;
+    const auto cmn = audio::CmnMode::Utterance;
+    std::vector<Eigen::MatrixXf> features;
+    ProgressBar bar("speech model", static_cast<long>(clips.size()), "clips");
+    for (size_t i = 0; i < clips.size(); ++i) {
+        features.push_back(audio::speechFeatures(readSpeech(clips[i].videoPath, opt.sampleRate, "speech"), opt, cmn));
+        bar.update(static_cast<long>(i + 1), clips[i].id);
+    }
+    bar.finish("");
+    auto speech = audio::SpeechModel::fit(features, opt, cmn, 0.98, audio::RunningCmn::kDefaultWindowFrames, true);
+    auto w = io::ModelWriter::update(modelPath);
+    speech.save(w);
+    w.commit();
+    if (fitted) *fitted = true;
+    return speech;
+}
+
+void addSynthOptions(ArgParser& p)
+{
+    const speech2face::SynthTrainingOptions d;
+    p.option("states", "K", "HMCM states", std::to_string(d.hmcm.states));
+    p.option("synth-energy", "E", "appearance variance the HMCM and SAM cluster on", std::to_string(d.hmcm.energy));
+    p.option("restarts", "N", "EM / Baum-Welch restarts", std::to_string(d.hmcm.restarts));
+    p.option("iterations", "N", "EM / Baum-Welch iterations per restart", std::to_string(d.hmcm.iterations));
+    p.option("clusters", "K", "SAM clusters", std::to_string(d.sam.clusters));
+    p.option("context", "N", "speech context: neighbour frames on each side", std::to_string(d.context.frames));
+    p.option("context-step", "N", "speech context: frames between neighbours", std::to_string(d.context.step));
+    p.option("default-method", "M", "method synthesis uses by default: hmcm or sam",
+             speech2face::methodName(d.defaults.method));
+    p.option("default-search", "S", "HMCM search used by default: thesis or viterbi",
+             speech2face::searchName(d.defaults.hmcm.search));
+    p.option("join-weight", "W", "Viterbi search: join cost weight", std::to_string(d.defaults.hmcm.viterbi.joinWeight));
+    p.flag("no-sam", "train the HMCM only");
+}
+
+speech2face::SynthTrainingOptions synthOptionsFrom(const ArgParser& p)
+{
+    speech2face::SynthTrainingOptions o;
+    o.hmcm.states = p.getInt("states");
+    o.hmcm.energy = o.sam.energy = p.getDouble("synth-energy");
+    o.hmcm.restarts = o.sam.restarts = p.getInt("restarts");
+    o.hmcm.iterations = o.sam.iterations = p.getInt("iterations");
+    o.sam.clusters = p.getInt("clusters");
+    o.context.frames = p.getInt("context");
+    o.context.step = p.getInt("context-step");
+    o.defaults.method = speech2face::parseMethod(p.get("default-method"));
+    o.defaults.hmcm.search = speech2face::parseSearch(p.get("default-search"));
+    o.defaults.hmcm.viterbi.joinWeight = p.getDouble("join-weight");
+    o.trainSam = !p.has("no-sam");
+    o.hmcm.validate();
+    o.sam.validate();
+    o.context.validate();
+    return o;
+}
+
+void trainSynthInto(const std::string& modelPath, const model::SpeakerModel& model, const std::vector<ClipEntry>& clips,
+                    const speech2face::SynthTrainingOptions& options)
+{
+    const auto t0 = std::chrono::steady_clock::now();
+    const std::vector<ClipEntry> training = trainingClipsOf(model, clips);
+    bool fitted = false;
+    const audio::SpeechModel speech = speechModelFor(modelPath, training, &fitted);
+    if (fitted)
+        std::fprintf(stderr, "synth: fitted /speech (standardised PCA: %d of %d dims, %.1f%% of the variance)\n",
+                     speech.modes(), speech.featureDims(), 100.0 * speech.pca().keptEnergy());
+    const std::vector<int> nodes = speech2face::speechDrivenNodes(model);
+    std::vector<std::string> names;
+    std::vector<int> dims;
+    for (int j : nodes) {
+        names.push_back(model.nodes[static_cast<size_t>(j)].name);
+        dims.push_back(model.nodes[static_cast<size_t>(j)].appearance.modes());
+    }
+    const auto utterances = trainingUtterances(model, nodes, training, speech, "synth");
+    const speech2face::SynthModel synth = speech2face::trainSynthModel(
+        utterances, names, dims, speech, options, [](const std::string& line) { std::fprintf(stderr, "%s\n", line.c_str()); });
+    auto w = io::ModelWriter::update(modelPath);
+    synth.save(w);
+    w.commit();
+    const double s = std::chrono::duration<double>(std::chrono::steady_clock::now() - t0).count();
+    std::printf("synth: %zu clips, nodes %s (%d dims), HMCM %d states on %d appearance modes, %d candidates%s, in %.0f s -> %s\n",
+                training.size(), names.front().c_str(), synth.outputDims(), synth.hmcm->states(),
+                synth.hmcm->truncatedDims(), synth.hmcm->candidates(),
+                synth.sam ? (", SAM " + std::to_string(synth.sam->clusters()) + " clusters").c_str() : "", s,
+                modelPath.c_str());
+}
+
+}  // namespace hf::cli

@@ -1,0 +1,44 @@
+// Training the speech-driven part (/synth) of a speaker model from its own
+// training clips: the clips' speech through the model's speech PCA, paired
+// with the appearance parameters the model stored for each training frame.
+// Shared by `hierface synth`, `hierface build` and `hierface eval`.
+#pragma once
+
+#include "hierface/audio/speech_pca.hpp"
+#include "hierface/core/corpus.hpp"
+#include "hierface/model/speaker_model.hpp"
+#include "hierface/speech2face/synth_model.hpp"
+#include "hierface/speech2face/training_set.hpp"
+
+#include <string>
+#include <vector>
+
+namespace hf::cli {
+
+// The model's training clips found among `clips` (by id). Throws
+// hf::DataError naming the first training clip that is missing.
+std::vector<ClipEntry> trainingClipsOf(const model::SpeakerModel& model, const std::vector<ClipEntry>& clips);
+
+// Speech features of one clip (T × D at 50 Hz, the model's MFCC + CMN).
+Eigen::MatrixXf featuresOfClip(const ClipEntry& clip, const audio::SpeechModel& speech, const std::string& command);
+
+// One utterance per training clip: b_m (no context) and the speech-driven
+// nodes' c resampled to 50 Hz. Shows progress.
+std::vector<speech2face::Utterance> trainingUtterances(const model::SpeakerModel& model, const std::vector<int>& nodes,
+                                                       const std::vector<ClipEntry>& trainingClips,
+                                                       const audio::SpeechModel& speech, const std::string& command,
+                                                       std::vector<Eigen::MatrixXf>* featuresOut = nullptr);
+
+// Fits /speech (standardised PCA) on the clips when the model has none.
+audio::SpeechModel speechModelFor(const std::string& modelPath, const std::vector<ClipEntry>& clips, bool* fitted);
+
+// Options of the synthesis training shared by build and synth.
+void addSynthOptions(class ArgParser& p);
+speech2face::SynthTrainingOptions synthOptionsFrom(const class ArgParser& p);
+
+// Trains /synth for `model` (loaded from `modelPath`) from `clips` and
+// writes it into the model file. Prints a summary line.
+void trainSynthInto(const std::string& modelPath, const model::SpeakerModel& model, const std::vector<ClipEntry>& clips,
+                    const speech2face::SynthTrainingOptions& options);
+
+}  // namespace hf::cli
