@@ -107,7 +107,7 @@ static gboolean gst_hier_recon_start(GstHierRecon* self)
         return FALSE;
     }
     try {
-        namespace syn = hf::synth;
+        namespace syn = hf::animation;
         p->keyframes.reset();
         if (!s.keyframes.empty() || s.blink || s.seed >= 0) {
             syn::Keyframes kf =
