@@ -1,4 +1,6 @@
-# Synthesis: keyframe animation (keyframes.hpp) so far; SAM/HMCM join here.
+# Animation: keyframes (keyframes.hpp) and parameter trajectories over time
+# (params_timeline.hpp: resampling to a frame rate; params_cleaner.hpp:
+# NaN/clamp, stream layout, keyframes added); SAM/HMCM join here.
 # nlohmann::json (header-only) reads keyframe files; the top-level
 # meson.build adds json_dep to hf_lib_deps.
 json_dep = dependency('nlohmann_json', version: '>= 3.9', include_type: 'system')
@@ -12,4 +14,7 @@ hf_lib_sources += files(
   'src/keyframe_target.cpp',
   'src/keyframe_targets_model.cpp',
   'src/keyframes.cpp',
+  'src/params_cleaner.cpp',
+  'src/params_nodes_model.cpp',
+  'src/params_timeline.cpp',
 )

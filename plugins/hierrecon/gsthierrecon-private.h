@@ -4,13 +4,12 @@
 #pragma once
 
 #include "gsthierrecon.h"
-#include "recon_params.hpp"
-#include "recon_timeline.hpp"
-
 #include "hierface/gst/params_caps.hpp"
 #include "hierface/model/speaker_model.hpp"
 #include "hierface/render/reconstructor.hpp"
 #include "hierface/animation/keyframes.hpp"
+#include "hierface/animation/params_cleaner.hpp"
+#include "hierface/animation/params_timeline.hpp"
 
 #include <gst/video/video.h>
 
@@ -23,7 +22,6 @@
 GST_DEBUG_CATEGORY_EXTERN(hier_recon_debug);
 
 constexpr gint64 kHierReconDefaultSeed = -1;
-constexpr double kHierReconClampSd = 3.0;  // Table 10.1 limits
 constexpr int kHierReconDefaultFps = 25;
 
 struct HierReconSettings {
@@ -43,7 +41,7 @@ struct HierReconPrivate {
     std::shared_ptr<const hf::model::SpeakerModel> model;
     std::string modelId;
     std::unique_ptr<hf::render::Reconstructor> recon;
-    std::unique_ptr<hf::gst::ReconParams> params;
+    std::unique_ptr<hf::animation::ParamsCleaner> params;
     std::unique_ptr<hf::animation::Keyframes> keyframes;  // null: no animation
     std::vector<bool> animated;                       // per model node: driven by `keyframes`
     cv::Size outSize;
@@ -57,7 +55,7 @@ struct HierReconPrivate {
     bool negotiated = false;
     GstVideoInfo info;
     GstSegment segment;
-    hf::gst::ReconTimeline timeline;
+    hf::animation::ParamsTimeline timeline;
     bool discont = true;
     bool warnedNonFinite = false, loggedClamp = false;
 

@@ -98,7 +98,8 @@ static gboolean gst_hier_recon_start(GstHierRecon* self)
             p->modelId = reader.modelId();
         }
         p->recon = std::make_unique<hf::render::Reconstructor>(p->model, s.recon);
-        p->params = std::make_unique<hf::gst::ReconParams>(*p->model, kHierReconClampSd);
+        p->params = std::make_unique<hf::animation::ParamsCleaner>(hf::animation::paramsNodes(*p->model),
+                                                                   hf::animation::kParamLimitSd);
     } catch (const hf::IoError& e) {
         GST_ELEMENT_ERROR(self, RESOURCE, OPEN_READ, ("%s", e.what()), ("model=%s", s.model.c_str()));
         return FALSE;

@@ -88,7 +88,7 @@ static gboolean negotiate_output(GstHierRecon* self, int preferN = kHierReconDef
     } else {
         p->timeline.setRate(GST_VIDEO_INFO_FPS_N(&info), GST_VIDEO_INFO_FPS_D(&info));
         p->timeline.reset(p->segment.start, GST_CLOCK_TIME_IS_VALID(p->segment.stop) ? p->segment.stop
-                                                                                      : hf::gst::ReconTimeline::kNone);
+                                                                                      : hf::animation::ParamsTimeline::kNone);
     }
     p->negotiated = true;
     return TRUE;
@@ -187,7 +187,7 @@ static void render_frame(GstHierRecon* self)
     p->last = buf;
 }
 
-static GstFlowReturn push_frame(GstHierRecon* self, const hf::gst::ReconTimeline::OutputFrame& f)
+static GstFlowReturn push_frame(GstHierRecon* self, const hf::animation::ParamsTimeline::OutputFrame& f)
 {
     HierReconPrivate* p = self->priv;
     try {
@@ -227,7 +227,7 @@ static GstFlowReturn produce(GstHierRecon* self, bool draining)
 {
     HierReconPrivate* p = self->priv;
     if (!p->negotiated) return GST_FLOW_OK;
-    hf::gst::ReconTimeline::OutputFrame f;
+    hf::animation::ParamsTimeline::OutputFrame f;
     if (!renegotiate_if_asked(self)) return GST_FLOW_NOT_NEGOTIATED;
     while (p->timeline.next(draining, f, p->values)) {
         const GstFlowReturn ret = push_frame(self, f);
@@ -272,7 +272,7 @@ static GstFlowReturn add_params(GstHierRecon* self, GstClockTime pts, GstClockTi
             if (!p->loggedClamp) {
                 p->loggedClamp = true;
                 GST_INFO_OBJECT(self, "parameters beyond ±%g s.d. at %" GST_TIME_FORMAT " clamped (counted in "
-                                "clamped-values)", kHierReconClampSd, GST_TIME_ARGS(pts));
+                                "clamped-values)", hf::animation::kParamLimitSd, GST_TIME_ARGS(pts));
             }
         }
     }
@@ -324,7 +324,7 @@ gboolean hier_recon_sink_event(GstPad* pad, GstObject* parent, GstEvent* event)
         }
         produce(self, true);  // a non-flushing segment change: the old segment's tail
         p->segment = seg;
-        p->timeline.reset(seg.start, GST_CLOCK_TIME_IS_VALID(seg.stop) ? seg.stop : hf::gst::ReconTimeline::kNone);
+        p->timeline.reset(seg.start, GST_CLOCK_TIME_IS_VALID(seg.stop) ? seg.stop : hf::animation::ParamsTimeline::kNone);
         p->nextPts = seg.start;
         p->discont = true;
         GST_DEBUG_OBJECT(self, "segment %" GST_SEGMENT_FORMAT, &seg);

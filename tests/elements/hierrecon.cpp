@@ -1,6 +1,6 @@
 // The hierrecon element under GstHarness: output caps (canvas size, width/
-// height, downstream's rate and its change mid-stream), refused parameter layouts, timestamps over ten
-// minutes at 25, 30 and 30000/1001 fps, interpolation and bit-equality with
+// height, downstream's rate and its change mid-stream), refused parameter layouts, exact timestamps
+// at 30000/1001 fps end to end, interpolation and bit-equality with
 // hf::render::Reconstructor, NaN/clamping, GAP, keyframes added to the
 // stream, bad files, the landmarks meta, the EOS tail and flushing.
 //
@@ -396,10 +396,14 @@ TEST(HierRecon, MismatchedParametersAreNotNegotiatedWithANamedError)
 
 // ---- timing ------------------------------------------------------------
 
-// Ten minutes of 50 Hz parameters (changing every 10 s) at `n/d` fps: every
-// PTS is exactly k·d/n s, durations tile, the count is 600·n/d ± 1.
-void tenMinutes(int n, int d)
+// Twenty seconds of 50 Hz parameters (changing every 2 s) at 30000/1001
+// fps through the element end to end: every PTS is exactly k·1001/30000 s,
+// durations tile, the count is 20·30000/1001 ± 1. (ParamsTimeline's own
+// tests run ten minutes at 25, 30 and 30000/1001 fps.)
+TEST(HierRecon, OutputTimestampsAreExactAtTheNtscRate)
 {
+    REQUIRE_MODEL();
+    const int n = 30000, d = 1001, seconds = 20;
     Recon t("width=16 height=16", "video/x-raw,framerate=" + std::to_string(n) + "/" + std::to_string(d));
     const auto f = format({"mouth"});
     t.start(f);
@@ -410,32 +414,25 @@ void tenMinutes(int n, int d)
         while (GstBuffer* b = gst_harness_try_pull(t.h)) {
             const GstClockTime expect = frameTime(k, n, d);
             if (GST_BUFFER_PTS(b) != expect || GST_BUFFER_DURATION(b) != frameTime(k + 1, n, d) - expect) {
-                if (++bad < 5)
-                    ADD_FAILURE() << n << "/" << d << " frame " << k << ": PTS " << GST_BUFFER_PTS(b) << ", expected "
-                                  << expect;
+                if (++bad < 5) ADD_FAILURE() << "frame " << k << ": PTS " << GST_BUFFER_PTS(b) << ", expected " << expect;
             }
             ++k;
             gst_buffer_unref(b);
         }
     };
-    const int frames = 600 * 50;
-    for (int i = 0; i < frames; ++i) {
-        if (i % 500 == 0) setSd(v, f, "mouth", 0, double((i / 500) % 3) - 1.0);
+    for (int i = 0; i < seconds * 50; ++i) {
+        if (i % 100 == 0) setSd(v, f, "mouth", 0, double((i / 100) % 3) - 1.0);
         ASSERT_EQ(t.push(frameTime(guint64(i), 50, 1), v), GST_FLOW_OK);
         if (i % 100 == 0) check();
     }
     t.eos();
     check();
     EXPECT_EQ(bad, 0);
-    EXPECT_NEAR(double(k), 600.0 * n / d, 1.0) << n << "/" << d;
-    // The last frame starts before the parameters end (600 s) and the next would not.
-    EXPECT_LT(frameTime(k - 1, n, d), 600 * GST_SECOND);
-    EXPECT_GE(frameTime(k, n, d), 600 * GST_SECOND);
+    EXPECT_NEAR(double(k), double(seconds) * n / d, 1.0);
+    // The last frame starts before the parameters end and the next would not.
+    EXPECT_LT(frameTime(k - 1, n, d), guint64(seconds) * GST_SECOND);
+    EXPECT_GE(frameTime(k, n, d), guint64(seconds) * GST_SECOND);
 }
-
-TEST(HierRecon, TenMinutesWithoutDriftAt25Fps) { REQUIRE_MODEL(); tenMinutes(25, 1); }
-TEST(HierRecon, TenMinutesWithoutDriftAt30Fps) { REQUIRE_MODEL(); tenMinutes(30, 1); }
-TEST(HierRecon, TenMinutesWithoutDriftAtNtscRate) { REQUIRE_MODEL(); tenMinutes(30000, 1001); }
 
 TEST(HierRecon, InterpolatesBetweenParameterFramesAndMatchesTheReconstructor)
 {

@@ -33,7 +33,7 @@ if valgrind.found() and 'mfcc' in element_test_exes
 endif
 
 # hierrecon under valgrind on a few fast tests (≈1 min: loading the model
-# dominates, ≈10 s per harness; the ten-minute timing tests are left out).
+# dominates, ≈10 s per harness; the timing and pipeline tests are left out).
 if valgrind.found() and 'hierrecon' in element_test_exes
   test('valgrind/hierrecon', valgrind,
     args: ['--error-exitcode=1', '--leak-check=full', '--errors-for-leak-kinds=definite',

@@ -11,7 +11,8 @@
 // overshoots them, so limits hold between keys too. Before the first key a
 // track holds the first value, after the last key the last value.
 //
-// Limits (Table 10.1): every value is limited to ±limit s.d. (default 3).
+// Limits (Table 10.1): every value is limited to ±limit s.d. (default
+// kParamLimitSd, param_limit.hpp).
 // Values beyond it are CLAMPED, and a warning naming the key's origin
 // (FILE:LINE) is recorded in warnings(): the thesis itself shows that
 // 4.7 s.d. brows are plausible, so we keep the animation running.
@@ -37,6 +38,7 @@
 #include "hierface/animation/blink_schedule.hpp"
 #include "hierface/animation/keyframe_presets.hpp"
 #include "hierface/animation/keyframe_target.hpp"
+#include "hierface/animation/param_limit.hpp"
 
 #include <Eigen/Core>
 
@@ -67,7 +69,7 @@ struct KeyTrack {
 };
 
 struct KeyframeOptions {
-    double limit = 3.0;                 // |value| bound in s.d. (Table 10.1)
+    double limit = kParamLimitSd;       // |value| bound in s.d. (Table 10.1)
     Interpolation interpolation = Interpolation::Linear;  // for new tracks
     // Presets, auto-blink and tracks naming a node the targets lack are
     // skipped with a warning instead of throwing.

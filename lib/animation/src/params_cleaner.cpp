@@ -1,32 +1,40 @@
-#include "recon_params.hpp"
+#include "hierface/animation/params_cleaner.hpp"
 
 #include "hierface/core/error.hpp"
 
 #include <cmath>
 
-namespace hf::gst {
+namespace hf::animation {
 
-ReconParams::ReconParams(const model::SpeakerModel& model, double limit) : model_(model), limit_(limit)
+ParamsCleaner::ParamsCleaner(std::vector<ParamsNode> nodes, double limitSd) : nodes_(std::move(nodes))
 {
-    if (!(limit > 0) || !std::isfinite(limit)) throw InvalidArgument("The clamp limit must be a positive number of s.d.");
-    bound_.reserve(model.nodes.size());
-    for (const auto& n : model.nodes) bound_.push_back(limit * n.appearance.standardDeviations());
-    offset_.assign(model.nodes.size(), -1);
+    if (!(limitSd > 0) || !std::isfinite(limitSd))
+        throw InvalidArgument("The clamp limit must be a positive number of s.d.");
+    bound_.reserve(nodes_.size());
+    for (const auto& n : nodes_) bound_.push_back(limitSd * n.standardDeviations);
+    offset_.assign(nodes_.size(), -1);
 }
 
-std::string ReconParams::bind(const std::vector<std::string>& names, const std::vector<int>& dims)
+int ParamsCleaner::find(const std::string& name) const
+{
+    for (size_t j = 0; j < nodes_.size(); ++j)
+        if (nodes_[j].name == name) return int(j);
+    return -1;
+}
+
+std::string ParamsCleaner::bind(const std::vector<std::string>& names, const std::vector<int>& dims)
 {
     if (names.size() != dims.size()) return "The stream's node list and node-dims differ in length.";
-    std::vector<int> offset(model_.nodes.size(), -1);
+    std::vector<int> offset(nodes_.size(), -1);
     int total = 0;
     for (size_t i = 0; i < names.size(); ++i) {
-        const int j = model_.find(names[i]);
+        const int j = find(names[i]);
         if (j < 0) {
             std::string known;
-            for (const auto& n : model_.nodes) known += (known.empty() ? "" : ", ") + n.name;
+            for (const auto& n : nodes_) known += (known.empty() ? "" : ", ") + n.name;
             return "The stream's node \"" + names[i] + "\" is not in the model (its nodes: " + known + ").";
         }
-        const int modes = model_.nodes[size_t(j)].appearance.modes();
+        const int modes = int(nodes_[size_t(j)].standardDeviations.size());
         if (dims[i] != modes)
             return "The stream has " + std::to_string(dims[i]) + " parameters for node \"" + names[i] +
                    "\" but the model's node has " + std::to_string(modes) + " modes.";
@@ -48,7 +56,7 @@ std::string ReconParams::bind(const std::vector<std::string>& names, const std::
     return "";
 }
 
-ReconParams::Counts ReconParams::clean(Eigen::VectorXf& frame)
+ParamsCleaner::Counts ParamsCleaner::clean(Eigen::VectorXf& frame)
 {
     if (frame.size() != dims_)
         throw InvalidArgument("A parameter frame has " + std::to_string(frame.size()) + " values, the stream " +
@@ -72,10 +80,10 @@ ReconParams::Counts ReconParams::clean(Eigen::VectorXf& frame)
     return c;
 }
 
-std::int64_t ReconParams::assemble(const Eigen::VectorXf& stream, const std::vector<Eigen::VectorXd>* animation,
+std::int64_t ParamsCleaner::assemble(const Eigen::VectorXf& stream, const std::vector<Eigen::VectorXd>* animation,
                                    const std::vector<bool>& animated, std::vector<Eigen::VectorXd>& out) const
 {
-    const size_t n = model_.nodes.size();
+    const size_t n = nodes_.size();
     out.resize(n);
     std::int64_t clamped = 0;
     for (size_t j = 0; j < n; ++j) {
@@ -99,4 +107,4 @@ std::int64_t ReconParams::assemble(const Eigen::VectorXf& stream, const std::vec
     return clamped;
 }
 
-}  // namespace hf::gst
+}  // namespace hf::animation

@@ -1,10 +1,12 @@
-// What hierrecon does to parameter values between the stream and the
-// Reconstructor (plain C++, no GStreamer types):
-//  - bind(): checks a stream's node layout against the model (every node
-//    present with the same number of modes) and maps stream floats to nodes;
+// What happens to streamed appearance parameters between their source
+// (keyframesrc, speech-driven synthesis, live tracking) and the
+// Reconstructor:
+//  - bind(): checks a stream's node layout against the model's nodes (every
+//    node present with the same number of modes) and maps stream floats to
+//    nodes;
 //  - clean(): non-finite values → the last valid value of that float (0
 //    before any), then each mode clamped to ±limit s.d. of the node's
-//    appearance model (limit 3: Table 10.1);
+//    appearance model (kParamLimitSd: Table 10.1);
 //  - assemble(): one c per model node = the stream's slice (zeros for nodes
 //    the stream lacks) + the keyframe animation's c (added, not replaced, so
 //    a keyframed brow or blink rides on a speech-driven or tracked value),
@@ -14,7 +16,7 @@
 // Thread safety: not reentrant (keeps the last valid values); one per stream.
 #pragma once
 
-#include "hierface/model/speaker_model.hpp"
+#include "hierface/animation/param_limit.hpp"
 
 #include <Eigen/Core>
 
@@ -22,12 +24,27 @@
 #include <string>
 #include <vector>
 
-namespace hf::gst {
+namespace hf::model {
+class SpeakerModel;
+}
 
-class ReconParams {
+namespace hf::animation {
+
+// A node parameters may be streamed for: its name and the s.d. of each mode
+// of its appearance model (the length of its c).
+struct ParamsNode {
+    std::string name;
+    Eigen::VectorXd standardDeviations;
+};
+
+// The model's nodes, in its order (name, node.appearance.standardDeviations()).
+std::vector<ParamsNode> paramsNodes(const model::SpeakerModel& model);
+
+class ParamsCleaner {
 public:
-    // Keeps a reference: `model` must outlive this object. limit > 0 (s.d.).
-    explicit ReconParams(const model::SpeakerModel& model, double limit = 3.0);
+    // `nodes` in model order (the order of assemble()'s output). Requires
+    // limitSd > 0 and finite (else hf::InvalidArgument).
+    explicit ParamsCleaner(std::vector<ParamsNode> nodes, double limitSd = kParamLimitSd);
 
     // Binds the stream layout (names and c lengths in buffer order). Returns
     // "" on success, else one sentence naming the mismatch (unknown node,
@@ -38,26 +55,28 @@ public:
     struct Counts {
         std::int64_t nonFinite = 0, clamped = 0;
     };
-    // Cleans one stream frame in place (streamDims() floats, see above).
+    // Cleans one stream frame in place (streamDims() floats, else
+    // hf::InvalidArgument; see above).
     Counts clean(Eigen::VectorXf& frame);
     // The last valid stream values (zeros before any frame): a GAP frame's.
     const Eigen::VectorXf& lastValid() const { return lastValid_; }
 
-    // c for every model node into `out` (resized to the node count, storage
-    // reused). `animation` is null or holds one c per model node (Keyframes
+    // c for every node into `out` (resized to the node count, storage
+    // reused). `animation` is null or holds one c per node (Keyframes
     // evaluated over targetsFromModel(model)); `animated[j]` says whether
     // node j is driven by it. Returns the number of values clamped.
     std::int64_t assemble(const Eigen::VectorXf& stream, const std::vector<Eigen::VectorXd>* animation,
                           const std::vector<bool>& animated, std::vector<Eigen::VectorXd>& out) const;
 
 private:
-    const model::SpeakerModel& model_;
-    double limit_;
+    int find(const std::string& name) const;
+
+    std::vector<ParamsNode> nodes_;
     std::vector<Eigen::VectorXd> bound_;    // per node: ±limit·s.d. per mode
-    std::vector<int> offset_;               // per model node: first stream float, -1 absent
+    std::vector<int> offset_;               // per node: first stream float, -1 absent
     Eigen::VectorXf low_, high_;            // per stream float: clamp range
     Eigen::VectorXf lastValid_;
     int dims_ = 0;
 };
 
-}  // namespace hf::gst
+}  // namespace hf::animation

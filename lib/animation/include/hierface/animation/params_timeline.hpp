@@ -1,7 +1,7 @@
-// Output-frame timing of hierrecon: parameter frames arrive with their own
-// timestamps (50 Hz synthesis, GAP frames, jumps), video frames leave at a
-// fixed negotiated rate. Plain C++ (no GStreamer types), so the element's
-// chain function is only glue.
+// Parameter trajectories resampled to an output frame rate: parameter
+// frames arrive with their own timestamps (50 Hz synthesis, GAP frames,
+// jumps), video frames leave at a fixed rate. hierrecon drives it from its
+// chain function; speech-driven synthesis and live input share the timing.
 //
 // Output frame k of a segment starts at start + floor(k · 10⁹ · fpsD / fpsN)
 // ns: computed from k every time (exact 128-bit product, the same value as
@@ -18,7 +18,7 @@
 // latency of the element), and at the end of the stream (drain) every frame
 // with t_k < last PTS + duration.
 //
-// Thread safety: not reentrant; one per stream (the element's streaming
+// Thread safety: not reentrant; one per stream (an element's streaming
 // thread).
 #pragma once
 
@@ -27,9 +27,9 @@
 #include <cstdint>
 #include <limits>
 
-namespace hf::gst {
+namespace hf::animation {
 
-class ReconTimeline {
+class ParamsTimeline {
 public:
     static constexpr std::uint64_t kNone = std::numeric_limits<std::uint64_t>::max();
 
@@ -82,4 +82,4 @@ private:
     Eigen::VectorXf prev_, last_;
 };
 
-}  // namespace hf::gst
+}  // namespace hf::animation

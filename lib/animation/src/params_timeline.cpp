@@ -1,34 +1,41 @@
-#include "recon_timeline.hpp"
+#include "hierface/animation/params_timeline.hpp"
 
 #include "hierface/core/error.hpp"
 
 #include <algorithm>
 #include <string>
 
-namespace hf::gst {
+namespace hf::animation {
 
-void ReconTimeline::setRate(int fpsN, int fpsD)
+namespace {
+
+void requirePositiveRate(int fpsN, int fpsD)
 {
     if (fpsN <= 0 || fpsD <= 0)
         throw InvalidArgument("The output frame rate " + std::to_string(fpsN) + "/" + std::to_string(fpsD) +
                               " is not a positive fraction.");
+}
+
+}  // namespace
+
+void ParamsTimeline::setRate(int fpsN, int fpsD)
+{
+    requirePositiveRate(fpsN, fpsD);
     fpsN_ = fpsN;
     fpsD_ = fpsD;
     reset(start_, stop_);
 }
 
-void ReconTimeline::changeRate(int fpsN, int fpsD)
+void ParamsTimeline::changeRate(int fpsN, int fpsD)
 {
-    if (fpsN <= 0 || fpsD <= 0)
-        throw InvalidArgument("The output frame rate " + std::to_string(fpsN) + "/" + std::to_string(fpsD) +
-                              " is not a positive fraction.");
+    requirePositiveRate(fpsN, fpsD);
     start_ = frameTime(k_);
     k_ = 0;
     fpsN_ = fpsN;
     fpsD_ = fpsD;
 }
 
-void ReconTimeline::reset(std::uint64_t start, std::uint64_t stop)
+void ParamsTimeline::reset(std::uint64_t start, std::uint64_t stop)
 {
     start_ = start;
     stop_ = stop;
@@ -36,21 +43,21 @@ void ReconTimeline::reset(std::uint64_t start, std::uint64_t stop)
     clearFrames();
 }
 
-void ReconTimeline::clearFrames()
+void ParamsTimeline::clearFrames()
 {
     hasPrev_ = hasLast_ = false;
 }
 
-std::uint64_t ReconTimeline::frameTime(std::int64_t k) const
+std::uint64_t ParamsTimeline::frameTime(std::int64_t k) const
 {
     // Exact floor(k · 1e9 · D / N): k · 1e9 · D overflows 64 bits after
-    // ≈ 5 hours at D = 1001.
+    // ≈ 1.8·10⁷ frames at D = 1001 (≈ 170 hours at 30000/1001).
     const unsigned __int128 num = static_cast<unsigned __int128>(static_cast<std::uint64_t>(k)) * 1000000000u *
                                   static_cast<unsigned>(fpsD_);
     return start_ + static_cast<std::uint64_t>(num / static_cast<unsigned>(fpsN_));
 }
 
-std::int64_t ReconTimeline::firstFrameAtOrAfter(std::uint64_t t) const
+std::int64_t ParamsTimeline::firstFrameAtOrAfter(std::uint64_t t) const
 {
     if (t <= start_) return k_;
     const unsigned __int128 num = static_cast<unsigned __int128>(t - start_) * static_cast<unsigned>(fpsN_);
@@ -60,7 +67,7 @@ std::int64_t ReconTimeline::firstFrameAtOrAfter(std::uint64_t t) const
     return std::max(k, k_);
 }
 
-bool ReconTimeline::push(std::uint64_t pts, std::uint64_t duration, const Eigen::VectorXf& values)
+bool ParamsTimeline::push(std::uint64_t pts, std::uint64_t duration, const Eigen::VectorXf& values)
 {
     if (hasLast_ && pts < lastPts_) return false;
     if (hasLast_ && pts == lastPts_) {
@@ -80,7 +87,7 @@ bool ReconTimeline::push(std::uint64_t pts, std::uint64_t duration, const Eigen:
     return true;
 }
 
-bool ReconTimeline::next(bool draining, OutputFrame& frame, Eigen::VectorXf& values)
+bool ParamsTimeline::next(bool draining, OutputFrame& frame, Eigen::VectorXf& values)
 {
     if (!hasLast_) return false;
     const std::uint64_t t = frameTime(k_);
@@ -103,4 +110,4 @@ bool ReconTimeline::next(bool draining, OutputFrame& frame, Eigen::VectorXf& val
     return true;
 }
 
-}  // namespace hf::gst
+}  // namespace hf::animation
