@@ -3,6 +3,7 @@ hf_lib_sources += files(
   'src/corpus.cpp',
   'src/error.cpp',
   'src/landmark_file.cpp',
+  'src/landmark_playback.cpp',
   'src/landmark_scheme.cpp',
   'src/progress.cpp',
   'src/paths.cpp',

@@ -5,6 +5,7 @@
 #include "gsthierrecon-private.h"
 
 #include "hierface/core/error.hpp"
+#include "hierface/core/landmark_playback.hpp"
 #include "hierface/gst/caps_query.h"
 #include "hierface/gst/frame_wrap.hpp"
 #include "hierface/gst/landmarks_meta.h"
@@ -154,12 +155,12 @@ static gboolean set_sink_caps(GstHierRecon* self, GstCaps* caps)
 static void add_landmarks(HierReconPrivate* p, GstBuffer* buf)
 {
     const cv::Size canvas = p->recon->canvasSize();
-    const double sx = double(p->outSize.width) / canvas.width, sy = double(p->outSize.height) / canvas.height;
+    const hf::Landmarks points =
+        hf::rescaleLandmarks(p->face.shape, canvas.width, canvas.height, p->outSize.width, p->outSize.height);
     gfloat xy[2 * hf::kNumLandmarks];
     for (int i = 0; i < hf::kNumLandmarks; ++i) {
-        // Pixel centres at integer coordinates, as cv::resize maps them.
-        xy[2 * i] = gfloat((p->face.shape(i, 0) + 0.5) * sx - 0.5);
-        xy[2 * i + 1] = gfloat((p->face.shape(i, 1) + 0.5) * sy - 0.5);
+        xy[2 * i] = gfloat(points(i, 0));
+        xy[2 * i + 1] = gfloat(points(i, 1));
     }
     hf_buffer_add_landmarks_meta(buf, xy, hf::kNumLandmarks, 1.0f, "ibug68", "synthetic");
 }

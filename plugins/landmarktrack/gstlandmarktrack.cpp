@@ -37,11 +37,11 @@
 
 #include "hierface/core/error.hpp"
 #include "hierface/core/landmark_file.hpp"
+#include "hierface/core/landmark_playback.hpp"
 #include "hierface/gst/frame_wrap.hpp"
 #include "hierface/gst/landmarks_meta.h"
 #include "hierface/track/landmark_tracker.hpp"
 
-#include <algorithm>
 #include <cmath>
 #include <memory>
 #include <mutex>
@@ -87,8 +87,7 @@ struct LandmarkTrackPrivate {
     Settings active;
     std::unique_ptr<hf::track::LandmarkTracker> tracker;
     std::optional<hf::LandmarkTrack> input;  // landmark-file
-    hf::LandmarkTrack output;                // landmark-out
-    double scaleX = 1, scaleY = 1;           // landmark-file size -> negotiated size
+    hf::LandmarkTrack output;                // landmark-out (its size: the negotiated one)
     cv::Mat gray;
     int frame = 0;
     bool warned = false;
@@ -193,33 +192,22 @@ static gboolean gst_landmark_track_set_info(GstVideoFilter* filter, GstCaps*, Gs
     out.height = GST_VIDEO_INFO_HEIGHT(in);
     out.fpsNum = GST_VIDEO_INFO_FPS_N(in) > 0 ? GST_VIDEO_INFO_FPS_N(in) : 25;
     out.fpsDen = GST_VIDEO_INFO_FPS_N(in) > 0 ? GST_VIDEO_INFO_FPS_D(in) : 1;
-    if (p->input && p->input->width > 0 && p->input->height > 0) {
-        p->scaleX = static_cast<double>(out.width) / p->input->width;
-        p->scaleY = static_cast<double>(out.height) / p->input->height;
-    }
     if (p->tracker) p->tracker->reset();
     return TRUE;
 }
 
-// The landmark-file frame for stream time t: nearest within half a frame.
+// The landmark-file frame for stream time t (hf::faceAt), scaled to the
+// negotiated size.
 static hf::track::FrameResult frame_from_file(LandmarkTrackPrivate* p, double t)
 {
     hf::track::FrameResult r;
     r.points.setConstant(std::nan(""));
-    const auto& frames = p->input->frames;
-    auto it = std::lower_bound(frames.begin(), frames.end(), t,
-                               [](const hf::LandmarkFrame& f, double v) { return f.time < v; });
-    const hf::LandmarkFrame* best = nullptr;
-    for (auto c : {it, it == frames.begin() ? it : it - 1})
-        if (c != frames.end() && (!best || std::abs(c->time - t) < std::abs(best->time - t))) best = &*c;
-    const double half = 0.5 * p->input->fpsDen / std::max(1, p->input->fpsNum);
-    if (!best || std::abs(best->time - t) > half + 1e-6 || !best->hasFace() || !best->points.allFinite()) return r;
+    const hf::LandmarkFrame* f = hf::faceAt(*p->input, t);
+    if (!f) return r;
     r.found = true;
-    r.confidence = best->confidence;
-    r.method = best->method;
-    // Pixel-centre coordinates, as the meta's scale transform.
-    r.points.col(0) = (best->points.col(0).array() + 0.5) * p->scaleX - 0.5;
-    r.points.col(1) = (best->points.col(1).array() + 0.5) * p->scaleY - 0.5;
+    r.confidence = f->confidence;
+    r.method = f->method;
+    r.points = hf::rescaleLandmarks(f->points, p->input->width, p->input->height, p->output.width, p->output.height);
     return r;
 }
 
@@ -324,13 +312,7 @@ static gboolean gst_landmark_track_sink_event(GstBaseTransform* trans, GstEvent*
             hf::LandmarkTrack& out = p->output;
             const std::string& path = p->active.landmarkOut;
             out.clip = p->input ? p->input->clip : path.substr(path.find_last_of('/') + 1);
-            // Times must be non-decreasing for readers; a restarted stream
-            // (seek) keeps only the frames of the last pass.
-            std::size_t from = 0;
-            for (std::size_t i = 1; i < out.frames.size(); ++i)
-                if (out.frames[i].time < out.frames[i - 1].time) from = i;
-            out.frames.erase(out.frames.begin(), out.frames.begin() + static_cast<long>(from));
-            for (std::size_t i = 0; i < out.frames.size(); ++i) out.frames[i].index = static_cast<int>(i);
+            hf::keepLastPass(out);  // a seeked stream: the frames of the last pass
             hf::writeLandmarkFile(path, out);
         } catch (const std::exception& e) {
             GST_ELEMENT_ERROR(self, RESOURCE, WRITE, ("%s", e.what()), (nullptr));

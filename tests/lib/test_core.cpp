@@ -1,6 +1,8 @@
-// Tests of lib/core: landmark scheme, landmark files, atomic writes.
+// Tests of lib/core: landmark scheme, landmark files (and playing them
+// against a stream: lookup by time, rescaling, seeks), atomic writes.
 #include "hierface/core/error.hpp"
 #include "hierface/core/landmark_file.hpp"
+#include "hierface/core/landmark_playback.hpp"
 #include "hierface/core/landmark_scheme.hpp"
 #include "hierface/core/paths.hpp"
 #include "test_support.hpp"
@@ -146,6 +148,73 @@ TEST(LandmarkFile, FrameOrderAndConfidenceAreChecked)
 TEST(LandmarkFile, MissingFileIsAnIoError)
 {
     EXPECT_THROW(hf::readLandmarkFile("/nonexistent/dir/x.landmarks"), hf::IoError);
+}
+
+// sampleTrack: 25 fps, frame i at 0.04·i s, frames 3, 8, ... without a face.
+TEST(LandmarkPlayback, FaceAtIsTheNearestFrameWithinHalfAFrame)
+{
+    const hf::LandmarkTrack t = sampleTrack(10);
+    const auto indexAt = [&](double time) {
+        const hf::LandmarkFrame* f = hf::faceAt(t, time);
+        return f ? f->index : -1;
+    };
+    EXPECT_EQ(indexAt(0.0), 0);
+    EXPECT_EQ(indexAt(0.05), 1);    // 0.04 is 10 ms away, 0.08 30 ms
+    EXPECT_EQ(indexAt(0.0601), 2);  // just past the midpoint
+    EXPECT_EQ(indexAt(-0.02), 0);   // half a frame before the first
+    EXPECT_EQ(indexAt(-0.0201), -1);
+    EXPECT_EQ(indexAt(0.38), 9);    // half a frame after the last
+    EXPECT_EQ(indexAt(0.3801), -1);
+    EXPECT_EQ(indexAt(0.12), -1);   // the nearest frame (3) has no face
+    EXPECT_EQ(indexAt(0.139), -1);  // ... and it stays the nearest: frame 4 is not taken
+    EXPECT_EQ(indexAt(0.141), 4);
+    hf::LandmarkTrack lost = t;
+    lost.frames[5].points(30, 0) = std::numeric_limits<double>::quiet_NaN();
+    EXPECT_EQ(hf::faceAt(lost, 0.2), nullptr);  // a face with a non-finite point
+    EXPECT_EQ(hf::faceAt(hf::LandmarkTrack{}, 0.0), nullptr);
+    // Half a frame follows the file's rate: at 30000/1001 fps it is 16.68 ms.
+    hf::LandmarkTrack ntsc = t;
+    ntsc.fpsNum = 30000;
+    ntsc.fpsDen = 1001;
+    for (size_t i = 0; i < ntsc.frames.size(); ++i) ntsc.frames[i].time = double(i) * 1001 / 30000;
+    EXPECT_NE(hf::faceAt(ntsc, 0.0166), nullptr);
+    EXPECT_EQ(hf::faceAt(ntsc, -0.0168), nullptr);
+}
+
+TEST(LandmarkPlayback, RescaleMapsPixelCentresOntoPixelCentres)
+{
+    hf::Landmarks p = sampleTrack(1).frames[0].points;
+    const hf::Landmarks q = hf::rescaleLandmarks(p, 360, 288, 720, 432);
+    for (int i = 0; i < hf::kNumLandmarks; ++i) {
+        EXPECT_DOUBLE_EQ(q(i, 0), (p(i, 0) + 0.5) * 2.0 - 0.5);
+        EXPECT_DOUBLE_EQ(q(i, 1), (p(i, 1) + 0.5) * 1.5 - 0.5);
+    }
+    // The top-left pixel's edge (-0.5) stays the edge; the same size is the identity.
+    p(0, 0) = p(0, 1) = -0.5;
+    EXPECT_DOUBLE_EQ(hf::rescaleLandmarks(p, 360, 288, 90, 72)(0, 0), -0.5);
+    EXPECT_EQ(hf::rescaleLandmarks(p, 360, 288, 360, 288), p);
+    // An unknown size (0 in the file) leaves the points alone.
+    EXPECT_EQ(hf::rescaleLandmarks(p, 0, 0, 720, 576), p);
+}
+
+TEST(LandmarkPlayback, KeepLastPassDropsFramesBeforeTheLastSeek)
+{
+    hf::LandmarkTrack t = sampleTrack(6);       // 0 .. 0.20 s
+    hf::LandmarkTrack once = t;
+    hf::keepLastPass(once);
+    ASSERT_EQ(once.frames.size(), 6u);          // no seek: unchanged
+    for (const double s : {0.08, 0.12, 0.0, 0.04}) {  // seek back to 0.08 s, then to 0
+        hf::LandmarkFrame f = t.frames[0];
+        f.time = s;
+        f.index = 99;
+        t.frames.push_back(f);
+    }
+    hf::keepLastPass(t);
+    ASSERT_EQ(t.frames.size(), 2u);
+    EXPECT_DOUBLE_EQ(t.frames[0].time, 0.0);
+    EXPECT_DOUBLE_EQ(t.frames[1].time, 0.04);
+    EXPECT_EQ(t.frames[0].index, 0);
+    EXPECT_EQ(t.frames[1].index, 1);
 }
 
 TEST(Paths, AtomicWriteLeavesOldFileOnFailure)
