@@ -42,10 +42,9 @@
 
 #include "hierface/core/error.hpp"
 #include "hierface/gst/frame_wrap.hpp"
+#include "hierface/gst/i420_frame.hpp"
 #include "hierface/gst/landmarks_meta.h"
 #include "hierface/render/compositor.hpp"
-
-#include <opencv2/imgproc.hpp>
 
 #include <atomic>
 #include <memory>
@@ -114,40 +113,6 @@ hf::render::ChannelOrder channel_order(GstVideoFormat f)
     case GST_VIDEO_FORMAT_xRGB: case GST_VIDEO_FORMAT_ARGB: return {1, 2, 3};
     case GST_VIDEO_FORMAT_xBGR: case GST_VIDEO_FORMAT_ABGR: return {3, 2, 1};
     default: return {2, 1, 0};  // BGR, BGRx, BGRA and the internal BGR of I420
-    }
-}
-
-// The I420 frame as one contiguous (h·3/2) x w plane stack, OpenCV's layout.
-void i420_to_mat(GstVideoFrame* f, cv::Mat& yuv)
-{
-    const int w = GST_VIDEO_FRAME_WIDTH(f), h = GST_VIDEO_FRAME_HEIGHT(f);
-    yuv.create(h * 3 / 2, w, CV_8UC1);
-    for (int y = 0; y < h; ++y)
-        memcpy(yuv.ptr(y), static_cast<const guint8*>(GST_VIDEO_FRAME_PLANE_DATA(f, 0)) + y * GST_VIDEO_FRAME_PLANE_STRIDE(f, 0), size_t(w));
-    for (int p = 1; p <= 2; ++p) {
-        guint8* dst = yuv.ptr(h) + (p - 1) * (w / 2) * (h / 2);
-        for (int y = 0; y < h / 2; ++y)
-            memcpy(dst + y * (w / 2),
-                   static_cast<const guint8*>(GST_VIDEO_FRAME_PLANE_DATA(f, p)) + y * GST_VIDEO_FRAME_PLANE_STRIDE(f, p),
-                   size_t(w / 2));
-    }
-}
-
-// Writes the even-aligned region `r` of the BGR image back into the I420
-// frame `f`; the rest of `f` is left as it is.
-void bgr_roi_to_i420(const cv::Mat& bgr, cv::Rect r, cv::Mat& yuvRoi, GstVideoFrame* f)
-{
-    cv::cvtColor(bgr(r), yuvRoi, cv::COLOR_BGR2YUV_I420);
-    for (int y = 0; y < r.height; ++y)
-        memcpy(static_cast<guint8*>(GST_VIDEO_FRAME_PLANE_DATA(f, 0)) + (r.y + y) * GST_VIDEO_FRAME_PLANE_STRIDE(f, 0) + r.x,
-               yuvRoi.ptr(y), size_t(r.width));
-    const int cw = r.width / 2, ch = r.height / 2;
-    for (int p = 1; p <= 2; ++p) {
-        const guint8* src = yuvRoi.ptr(r.height) + (p - 1) * cw * ch;
-        for (int y = 0; y < ch; ++y)
-            memcpy(static_cast<guint8*>(GST_VIDEO_FRAME_PLANE_DATA(f, p)) + (r.y / 2 + y) * GST_VIDEO_FRAME_PLANE_STRIDE(f, p) +
-                       r.x / 2,
-                   src + y * cw, size_t(cw));
     }
 }
 
@@ -374,14 +339,11 @@ static GstFlowReturn gst_bg_compose_aggregate_frames(GstVideoAggregator* vagg, G
                 if (GST_VIDEO_FRAME_WIDTH(bg) % 2 || GST_VIDEO_FRAME_HEIGHT(bg) % 2)
                     throw hf::InvalidArgument("An I420 background needs an even width and height; "
                                               "convert it to BGR with videoconvert before bgcompose.");
-                i420_to_mat(bg, p->yuv);
-                cv::cvtColor(p->yuv, p->bgBgr, cv::COLOR_YUV2BGR_I420);
+                hf::gst::i420ToBgr(bg, p->yuv, p->bgBgr);
                 r = p->compositor->compose(p->bgBgr, bgLm, faceMat, faceShape, p->outBgr);
                 gst_video_frame_copy(&out, bg);  // outside r.touched stays bit-identical
-                cv::Rect t = r.touched;
-                t = cv::Rect(cv::Point(t.x & ~1, t.y & ~1), cv::Point((t.x + t.width + 1) & ~1, (t.y + t.height + 1) & ~1)) &
-                    cv::Rect(0, 0, p->bgBgr.cols & ~1, p->bgBgr.rows & ~1);
-                if (!t.empty()) bgr_roi_to_i420(p->outBgr, t, p->yuvRoi, &out);
+                const cv::Rect t = hf::gst::evenAligned(r.touched, p->bgBgr.size());
+                if (!t.empty()) hf::gst::writeBgrRegionToI420(p->outBgr, t, p->yuvRoi, &out);
             } else {
                 const cv::Mat bgMat = hf::gst::wrapFrame(bg);
                 cv::Mat outMat = hf::gst::wrapFrame(&out);

@@ -1,11 +1,12 @@
 # Shared GStreamer glue: media reader (clipsrc), writer, stream caps, frame
-# wrapping, the landmarks meta.
+# wrapping and I420 planes, the landmarks meta.
 hierface_gst_sources += files(
   'src/media_reader.cpp',
   'src/clipsrc_bin.cpp',
   'src/media_writer.cpp',
   'src/stream_caps.cpp',
   'src/frame_wrap.cpp',
+  'src/i420_frame.cpp',
   'src/landmarks_meta.cpp',
   'src/params_caps.cpp',
   'src/caps_query.cpp',

@@ -2,7 +2,10 @@
 // caps follow the background, frames without landmarks pass bit-identical,
 // the face lands where its shape says, face-eos hold/stop, and the face frame
 // chosen for each background frame by running time (25 fps background with
-// 50 and 30 fps faces, 10 minutes, no drift).
+// 50 and 30 fps faces, 10 minutes, no drift); and the I420 plane helpers it
+// uses (plugins/common i420_frame.hpp: strides, odd sizes, even alignment).
+#include "hierface/core/error.hpp"
+#include "hierface/gst/i420_frame.hpp"
 #include "hierface/gst/landmarks_meta.h"
 #include "hierface/synthetic/face_model.hpp"
 #include "test_support.hpp"
@@ -424,5 +427,116 @@ TEST_P(BgComposeRate, FaceFrameChosenByTimestampWithoutDrift)
 }
 
 INSTANTIATE_TEST_SUITE_P(FaceRates, BgComposeRate, ::testing::Values(50, 30));
+
+// ---- I420 plane helpers ----------------------------------------------------
+
+// A w x h I420 buffer whose every byte (padding too) is a known pattern.
+struct I420Buffer {
+    GstVideoInfo info;
+    GstBuffer* buf;
+    I420Buffer(int w, int h)
+    {
+        gst_video_info_set_format(&info, GST_VIDEO_FORMAT_I420, guint(w), guint(h));
+        buf = gst_buffer_new_allocate(nullptr, GST_VIDEO_INFO_SIZE(&info), nullptr);
+        GstMapInfo m;
+        gst_buffer_map(buf, &m, GST_MAP_WRITE);
+        for (gsize k = 0; k < m.size; ++k) m.data[k] = guint8((k * 37 + 11) % 251);
+        gst_buffer_unmap(buf, &m);
+    }
+    ~I420Buffer() { gst_buffer_unref(buf); }
+    std::vector<guint8> bytes() const
+    {
+        GstMapInfo m;
+        gst_buffer_map(buf, &m, GST_MAP_READ);
+        std::vector<guint8> v(m.data, m.data + m.size);
+        gst_buffer_unmap(buf, &m);
+        return v;
+    }
+};
+
+TEST(I420Frame, ReadsEveryPlaneAtItsStride)
+{
+    const int w = 18, h = 14;  // Y rows padded to 20 bytes, chroma rows (9 samples) to 12
+    cv::Mat bgr(h, w, CV_8UC3);
+    cv::randu(bgr, 0, 256);
+    GstBuffer* b = bufferFrom(bgr, videoCaps("I420", w, h, 25));
+    GstVideoInfo info;
+    gst_video_info_set_format(&info, GST_VIDEO_FORMAT_I420, w, h);
+    GstVideoFrame f;
+    ASSERT_TRUE(gst_video_frame_map(&f, &info, b, GST_MAP_READ));
+    ASSERT_GT(GST_VIDEO_FRAME_PLANE_STRIDE(&f, 0), w);
+    ASSERT_GT(GST_VIDEO_FRAME_PLANE_STRIDE(&f, 1), w / 2);
+    cv::Mat want, yuv, back;
+    cv::cvtColor(bgr, want, cv::COLOR_BGR2YUV_I420);
+    hf::gst::i420ToMat(&f, yuv);
+    EXPECT_EQ(yuv.size(), want.size());
+    EXPECT_EQ(cv::norm(yuv, want, cv::NORM_INF), 0.0);
+    cv::Mat wantBgr;
+    cv::cvtColor(want, wantBgr, cv::COLOR_YUV2BGR_I420);
+    hf::gst::i420ToBgr(&f, yuv, back);
+    EXPECT_EQ(cv::norm(back, wantBgr, cv::NORM_INF), 0.0);
+    gst_video_frame_unmap(&f);
+    gst_buffer_unref(b);
+    // An odd side has no whole chroma samples in OpenCV's layout; packed formats are not I420.
+    I420Buffer odd(15, 15);
+    ASSERT_TRUE(gst_video_frame_map(&f, &odd.info, odd.buf, GST_MAP_READ));
+    EXPECT_THROW(hf::gst::i420ToMat(&f, yuv), hf::InvalidArgument);
+    gst_video_frame_unmap(&f);
+    GstBuffer* packed = bufferFrom(bgr, videoCaps("BGR", w, h, 25));
+    gst_video_info_set_format(&info, GST_VIDEO_FORMAT_BGR, w, h);
+    ASSERT_TRUE(gst_video_frame_map(&f, &info, packed, GST_MAP_READ));
+    EXPECT_THROW(hf::gst::i420ToMat(&f, yuv), hf::InvalidArgument);
+    gst_video_frame_unmap(&f);
+    gst_buffer_unref(packed);
+}
+
+TEST(I420Frame, EvenAlignedGrowsToWholeChromaSamplesInsideTheEvenPart)
+{
+    using hf::gst::evenAligned;
+    EXPECT_EQ(evenAligned({3, 5, 4, 4}, {15, 15}), cv::Rect(2, 4, 6, 6));
+    EXPECT_EQ(evenAligned({2, 4, 6, 6}, {15, 15}), cv::Rect(2, 4, 6, 6));     // already aligned
+    EXPECT_EQ(evenAligned({12, 13, 3, 2}, {15, 15}), cv::Rect(12, 12, 2, 2));  // the odd last row/column left out
+    EXPECT_TRUE(evenAligned({14, 0, 1, 5}, {15, 15}).empty());                // only the odd last column
+    EXPECT_EQ(evenAligned({-3, -1, 4, 4}, {16, 16}), cv::Rect(0, 0, 2, 4));    // clipped at the frame
+    EXPECT_EQ(evenAligned({0, 0, 15, 15}, {15, 15}), cv::Rect(0, 0, 14, 14));
+}
+
+// A 15 x 15 I420 frame (Y stride 16, chroma 8 x 8 at stride 8): writing the
+// region (2, 4, 6, 6) changes exactly its 36 Y bytes and 9 bytes of each
+// chroma plane, to the colour's I420 values; every other byte, padding
+// included, is as before.
+TEST(I420Frame, WriteBackTouchesOnlyTheRegionOfAnOddFrame)
+{
+    const int w = 15, h = 15;
+    const cv::Rect r(2, 4, 6, 6);
+    I420Buffer frame(w, h);
+    const std::vector<guint8> before = frame.bytes();
+    const cv::Mat bgr(h, w, CV_8UC3, cv::Scalar(40, 160, 220));
+    cv::Mat patch;
+    cv::cvtColor(bgr(r), patch, cv::COLOR_BGR2YUV_I420);  // uniform: one Y, U and V value
+    const guint8 value[3] = {patch.at<guint8>(0, 0), patch.ptr(r.height)[0], patch.ptr(r.height)[(r.width / 2) * (r.height / 2)]};
+    GstVideoFrame f;
+    ASSERT_TRUE(gst_video_frame_map(&f, &frame.info, frame.buf, GST_MAP_READWRITE));
+    cv::Mat scratch;
+    hf::gst::writeBgrRegionToI420(bgr, r, scratch, &f);
+    EXPECT_THROW(hf::gst::writeBgrRegionToI420(bgr, {3, 4, 6, 6}, scratch, &f), hf::InvalidArgument);    // odd x
+    EXPECT_THROW(hf::gst::writeBgrRegionToI420(bgr, {12, 12, 4, 2}, scratch, &f), hf::InvalidArgument);  // past 14
+    gst_video_frame_unmap(&f);
+    const std::vector<guint8> after = frame.bytes();
+    ASSERT_EQ(after.size(), before.size());
+    std::vector<guint8> expect = before;
+    for (int p = 0; p < 3; ++p) {
+        const int s = p ? 2 : 1;  // chroma: half resolution
+        const gsize offset = GST_VIDEO_INFO_PLANE_OFFSET(&frame.info, p);
+        const int stride = GST_VIDEO_INFO_PLANE_STRIDE(&frame.info, p);
+        for (int y = r.y / s; y < (r.y + r.height) / s; ++y)
+            for (int x = r.x / s; x < (r.x + r.width) / s; ++x) expect[offset + gsize(y * stride + x)] = value[p];
+    }
+    int changed = 0;
+    for (size_t k = 0; k < after.size(); ++k) changed += after[k] != before[k];
+    EXPECT_EQ(after, expect);
+    EXPECT_LE(changed, 36 + 2 * 9);
+    EXPECT_GT(changed, 36);  // the pattern differs from the colour almost everywhere
+}
 
 }  // namespace

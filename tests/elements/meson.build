@@ -45,10 +45,11 @@ if valgrind.found() and 'hierrecon' in element_test_exes
 endif
 
 # keyframesrc and bgcompose under valgrind, on the tests that run their
-# streaming paths (start/stop, seeks, errors; formats, face EOS).
+# streaming paths (start/stop, seeks, errors; formats, face EOS, the I420
+# plane helpers).
 valgrind_filters = {
   'keyframesrc': '*BufferCount*:*Seek*:*BadFiles*',
-  'bgcompose': '*FaceEosHoldAndStop*:*CapsAndBitIdenticalPassThrough/4:*FaceCompositedWhereExpected/1',
+  'bgcompose': '*FaceEosHoldAndStop*:*CapsAndBitIdenticalPassThrough/4:*FaceCompositedWhereExpected/1:I420Frame.*',
 }
 foreach e, filter : valgrind_filters
   if valgrind.found() and e in element_test_exes
