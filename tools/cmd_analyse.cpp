@@ -11,6 +11,8 @@
 
 #include "hierface/core/error.hpp"
 #include "hierface/core/paths.hpp"
+#include "hierface/core/text.hpp"
+#include "hierface/eval/blinks.hpp"
 #include "hierface/io/model_file.hpp"
 #include "hierface/model/speaker_model.hpp"
 
@@ -26,12 +28,6 @@ namespace hf::cli {
 namespace {
 
 constexpr double kNaN = std::numeric_limits<double>::quiet_NaN();
-// A blink is a run of frames below mean − (--blink-sd) · s.d. of the
-// eye-open trajectory; its start and end are where the eye is back at its
-// open level (the clip's median) to within kOpenBand of the blink's depth,
-// walking through wiggles smaller than kWiggle of the depth. On the
-// synthetic speaker these give its exact 3/7-frame onset/offset.
-constexpr double kOpenBand = 0.02, kWiggle = 0.1;
 
 // The training rows of one clip, in frame order.
 struct ClipRows {
@@ -81,96 +77,17 @@ void clipSeries(const ClipRows& cr, const std::vector<double>& v, double fps, st
     }
 }
 
-struct Blink {
-    int clip = 0;
-    int start = 0, minimum = 0, end = 0;  // frame numbers in the clip
-    double depth = 0;                     // open level − minimum, in s.d.
-    bool complete = false;                // start and end seen inside the clip
-};
-
-double median(std::vector<double> v)
+// The blinks of one clip (eval::findBlinks) in the eye-open trajectory `e`
+// (indexed by row); blinkClip gets the clip of each.
+void findClipBlinks(const ClipRows& cr, const std::vector<double>& e, double threshold,
+                    std::vector<eval::Blink>& blinks, std::vector<int>& blinkClip)
 {
-    if (v.empty()) return kNaN;
-    const size_t h = v.size() / 2;
-    std::nth_element(v.begin(), v.begin() + static_cast<std::ptrdiff_t>(h), v.end());
-    return v[h];
-}
-
-// Blinks in one clip of the eye-open trajectory `e` (indexed by row).
-std::vector<Blink> findBlinks(const ClipRows& cr, const std::vector<double>& e, double threshold)
-{
-    const size_t n = cr.frame.size();
-    std::vector<double> v(n);
-    for (size_t k = 0; k < n; ++k) v[k] = e[static_cast<size_t>(cr.row[k])];
-    const double open = median(v);
-    const auto next = [&](size_t k) { return k + 1 < n && cr.frame[k + 1] == cr.frame[k] + 1; };
-    const auto prev = [&](size_t k) { return k > 0 && cr.frame[k - 1] == cr.frame[k] - 1; };
-    std::vector<Blink> out;
-    for (size_t k = 0; k < n;) {
-        if (!(v[k] < threshold)) {
-            ++k;
-            continue;
-        }
-        size_t m = k, r = k;
-        while (next(r) && v[r + 1] < threshold) {
-            ++r;
-            if (v[r] < v[m]) m = r;
-        }
-        // From the deepest frame, follow the trajectory back up on both
-        // sides for as long as it keeps rising and is not yet open again.
-        // Wiggles smaller than kWiggle of the depth (tracking noise on real
-        // video) do not end the walk; the blink ends at the highest frame
-        // the walk reached.
-        const double band = open - kOpenBand * (open - v[m]), wiggle = kWiggle * (open - v[m]);
-        size_t s = m, t = m, a = m, z = m;
-        while (v[a] < band && prev(a) && v[a - 1] > v[a] - wiggle) {
-            --a;
-            if (v[a] > v[s]) s = a;
-        }
-        while (v[z] < band && next(z) && v[z + 1] > v[z] - wiggle) {
-            ++z;
-            if (v[z] > v[t]) t = z;
-        }
-        Blink b;
-        b.clip = cr.clip;
-        b.start = cr.frame[s];
-        b.minimum = cr.frame[m];
-        b.end = cr.frame[t];
-        b.depth = open - v[m];
-        // A walk stopped by the clip's edge or a missing frame while the
-        // eye was still closing/opening has not seen the whole blink.
-        b.complete = (v[a] >= band || prev(a)) && (v[z] >= band || next(z));
-        out.push_back(b);
-        k = std::max(r, t) + 1;
+    std::vector<double> v(cr.frame.size());
+    for (size_t k = 0; k < v.size(); ++k) v[k] = e[static_cast<size_t>(cr.row[k])];
+    for (const eval::Blink& b : eval::findBlinks(cr.frame, v, threshold)) {
+        blinks.push_back(b);
+        blinkClip.push_back(cr.clip);
     }
-    return out;
-}
-
-struct BlinkStats {
-    int detected = 0, complete = 0;
-    double onsetMedian = kNaN, offsetMedian = kNaN, onsetMean = kNaN, offsetMean = kNaN;
-};
-
-BlinkStats summarise(const std::vector<Blink>& blinks)
-{
-    BlinkStats s;
-    std::vector<double> on, off;
-    for (const auto& b : blinks) {
-        ++s.detected;
-        if (!b.complete) continue;
-        ++s.complete;
-        on.push_back(b.minimum - b.start);
-        off.push_back(b.end - b.minimum);
-    }
-    if (!on.empty()) {
-        s.onsetMedian = median(on);
-        s.offsetMedian = median(off);
-        double a = 0, c = 0;
-        for (size_t k = 0; k < on.size(); ++k) a += on[k], c += off[k];
-        s.onsetMean = a / on.size();
-        s.offsetMean = c / off.size();
-    }
-    return s;
 }
 
 const model::ModeMeaning* eyeOpenMeaning(const model::NodeModel& n)
@@ -178,16 +95,6 @@ const model::ModeMeaning* eyeOpenMeaning(const model::NodeModel& n)
     for (const auto& m : n.meanings)
         if (m.feature == model::Feature::EyeOpen) return &m;
     return nullptr;
-}
-
-std::vector<std::string> splitList(const std::string& s)
-{
-    std::vector<std::string> out;
-    std::stringstream in(s);
-    std::string item;
-    while (std::getline(in, item, ','))
-        if (!item.empty()) out.push_back(item);
-    return out;
 }
 
 const cv::Size kPanel(960, 210);
@@ -223,7 +130,7 @@ int runAnalyse(int argc, char** argv)
     const std::vector<const model::NodeModel*> nodes = selectNodes(m, p.has("node") ? p.get("node") : "", path);
     std::vector<int> chosen;
     if (p.has("clips")) {
-        for (const auto& id : splitList(p.get("clips"))) {
+        for (const auto& id : splitCommas(p.get("clips"), EmptyFields::Skip)) {
             const auto it = std::find(corpus.clipIds.begin(), corpus.clipIds.end(), id);
             if (it == corpus.clipIds.end())
                 throw InvalidArgument(withPath(path, "clip '" + id + "' is not one of the model's " +
@@ -296,25 +203,20 @@ int runAnalyse(int argc, char** argv)
         const int em = eye->mode;
         std::vector<double> e(static_cast<size_t>(P.rows()));
         for (Eigen::Index r = 0; r < P.rows(); ++r) e[static_cast<size_t>(r)] = sd(em) > 0 ? eye->sign * P(r, em) / sd(em) : 0.0;
-        double mean = 0, var = 0;
-        for (double v : e) mean += v;
-        mean /= static_cast<double>(e.size());
-        for (double v : e) var += (v - mean) * (v - mean);
-        const double threshold = mean - blinkSd * std::sqrt(var / static_cast<double>(e.size()));
-        std::vector<Blink> blinks;
-        std::vector<int> perClip(clips.size(), 0);
-        for (const auto& cr : clips) {
-            for (const Blink& b : findBlinks(cr, e, threshold)) {
-                blinks.push_back(b);
-                ++perClip[static_cast<size_t>(b.clip)];
-                char line[200];
-                std::snprintf(line, sizeof line, "%s,%s,%d,%d,%d,%d,%d,%.3f,%d\n", n->name.c_str(),
-                              corpus.clipIds[static_cast<size_t>(b.clip)].c_str(), b.start, b.minimum, b.end, b.minimum - b.start,
-                              b.end - b.minimum, b.depth, b.complete ? 1 : 0);
-                csv << line;
-            }
+        const double threshold = eval::blinkThreshold(e, blinkSd);
+        std::vector<eval::Blink> blinks;
+        std::vector<int> blinkClip, perClip(clips.size(), 0);
+        for (const auto& cr : clips) findClipBlinks(cr, e, threshold, blinks, blinkClip);
+        for (size_t i = 0; i < blinks.size(); ++i) {
+            const eval::Blink& b = blinks[i];
+            ++perClip[static_cast<size_t>(blinkClip[i])];
+            char line[200];
+            std::snprintf(line, sizeof line, "%s,%s,%d,%d,%d,%d,%d,%.3f,%d\n", n->name.c_str(),
+                          corpus.clipIds[static_cast<size_t>(blinkClip[i])].c_str(), b.start, b.minimum, b.end,
+                          b.minimum - b.start, b.end - b.minimum, b.depth, b.complete ? 1 : 0);
+            csv << line;
         }
-        const BlinkStats st = summarise(blinks);
+        const eval::BlinkStats st = eval::summariseBlinks(blinks);
         double seconds = 0;
         for (const auto& cr : clips) seconds += cr.frame.size() / fps;
         char stats[400];
@@ -359,8 +261,9 @@ int runAnalyse(int argc, char** argv)
                 const auto it = std::lower_bound(cr.frame.begin(), cr.frame.end(), frame);
                 return e[static_cast<size_t>(cr.row[static_cast<size_t>(it - cr.frame.begin())])];
             };
-            for (const auto& b : blinks) {
-                if (b.clip != c) continue;
+            for (size_t i = 0; i < blinks.size(); ++i) {
+                if (blinkClip[i] != c) continue;
+                const eval::Blink& b = blinks[i];
                 on.x.push_back(b.start / fps), on.y.push_back(valueAt(b.start));
                 low.x.push_back(b.minimum / fps), low.y.push_back(valueAt(b.minimum));
                 off.x.push_back(b.end / fps), off.y.push_back(valueAt(b.end));

@@ -10,6 +10,7 @@
 
 #include "hierface/core/error.hpp"
 #include "hierface/core/paths.hpp"
+#include "hierface/core/text.hpp"
 #include "hierface/io/model_file.hpp"
 #include "hierface/model/speaker_model.hpp"
 
@@ -30,9 +31,7 @@ const cv::Scalar kCanvasGrey(128, 128, 128);
 std::vector<double> parseSteps(const std::string& text)
 {
     std::vector<double> steps;
-    std::stringstream in(text);
-    std::string item;
-    while (std::getline(in, item, ',')) {
+    for (const std::string& item : splitCommas(text)) {
         char* end = nullptr;
         const double v = std::strtod(item.c_str(), &end);
         if (item.empty() || *end != '\0' || !std::isfinite(v))

@@ -18,13 +18,13 @@
 
 #include "hierface/core/error.hpp"
 #include "hierface/core/progress.hpp"
+#include "hierface/core/text.hpp"
+#include "hierface/eval/face_psnr.hpp"
 #include "hierface/gst/media_reader.hpp"
+#include "hierface/render/colour_filter.hpp"
 #include "hierface/render/compositor.hpp"
 #include "hierface/render/reconstructor.hpp"
-#include "hierface/render/temporal_filter.hpp"
 #include "hierface/track/landmark_tracker.hpp"
-
-#include <opencv2/imgproc.hpp>
 
 #include <algorithm>
 #include <chrono>
@@ -39,7 +39,6 @@ namespace hf::cli {
 
 namespace {
 
-constexpr double kPsnrCap = 99.0;  // dB, for a frame the render reproduced exactly
 constexpr int kStripFrames = 6;
 
 struct FrameParams {
@@ -47,66 +46,6 @@ struct FrameParams {
     std::vector<Eigen::VectorXd> c;             // per node
     std::vector<render::NodeColour> colours;    // per node
 };
-
-// The inverse-s.d. filter over one node's colour trajectory in frames
-// [begin, end): the I and Q coefficients of the chosen LUT rows and α, β,
-// each a column (docs/method.md §9 per parameter).
-void filterColours(std::vector<FrameParams>& f, size_t begin, size_t end, size_t node)
-{
-    const auto& first = f[begin].colours[node];
-    const Eigen::Index ni = first.iCoefficients.size(), nq = first.qCoefficients.size();
-    Eigen::MatrixXd t(static_cast<Eigen::Index>(end - begin), ni + nq + 2);
-    for (size_t r = begin; r < end; ++r) {
-        const auto& c = f[r].colours[node];
-        const Eigen::Index row = static_cast<Eigen::Index>(r - begin);
-        t.row(row).head(ni) = c.iCoefficients.cast<double>().transpose();
-        t.row(row).segment(ni, nq) = c.qCoefficients.cast<double>().transpose();
-        t(row, ni + nq) = c.alpha;
-        t(row, ni + nq + 1) = c.beta;
-    }
-    const Eigen::MatrixXd s = render::inverseSdFilter(t);
-    for (size_t r = begin; r < end; ++r) {
-        auto& c = f[r].colours[node];
-        const Eigen::Index row = static_cast<Eigen::Index>(r - begin);
-        c.iCoefficients = s.row(row).head(ni).transpose().cast<float>();
-        c.qCoefficients = s.row(row).segment(ni, nq).transpose().cast<float>();
-        c.alpha = s(row, ni + nq);
-        c.beta = s(row, ni + nq + 1);
-    }
-}
-
-// The pixels the face replaced: the render's alpha moved into the frame by
-// the fit's similarity, >= half (mask 255).
-void faceMask(const cv::Mat& faceRgba, const render::ComposeResult& r, cv::Size frame, cv::Mat& alpha, cv::Mat& mask)
-{
-    cv::extractChannel(faceRgba, alpha, 3);
-    const Eigen::Matrix2d l = r.transform.linear();
-    const cv::Matx23d m(l(0, 0), l(0, 1), r.transform.translation(0), l(1, 0), l(1, 1), r.transform.translation(1));
-    cv::warpAffine(alpha, mask, m, frame, cv::INTER_LINEAR, cv::BORDER_CONSTANT, 0);
-}
-
-// PSNR of b against a over the mask; NaN when the mask is empty.
-double maskedPsnr(const cv::Mat& a, const cv::Mat& b, const cv::Mat& mask)
-{
-    double sum = 0;
-    long n = 0;
-    for (int y = 0; y < a.rows; ++y) {
-        const uchar* w = mask.ptr<uchar>(y);
-        const cv::Vec3b* pa = a.ptr<cv::Vec3b>(y);
-        const cv::Vec3b* pb = b.ptr<cv::Vec3b>(y);
-        for (int x = 0; x < a.cols; ++x) {
-            if (w[x] < 128) continue;
-            for (int c = 0; c < 3; ++c) {
-                const double d = static_cast<double>(pa[x][c]) - pb[x][c];
-                sum += d * d;
-            }
-            ++n;
-        }
-    }
-    if (!n) return std::numeric_limits<double>::quiet_NaN();
-    const double mse = sum / (3.0 * n);
-    return mse > 0 ? std::min(kPsnrCap, 10.0 * std::log10(255.0 * 255.0 / mse)) : kPsnrCap;
-}
 
 // Mean and minimum of finite values (NaN, NaN when there are none).
 std::pair<double, double> meanAndMin(const std::vector<double>& v)
@@ -125,17 +64,6 @@ struct Comparison {
     cv::Mat frame;
     std::vector<double> psnr;
 };
-
-std::vector<std::string> splitList(const std::string& text)
-{
-    std::vector<std::string> out;
-    size_t from = 0;
-    for (size_t comma; (comma = text.find(',', from)) != std::string::npos; from = comma + 1)
-        out.push_back(text.substr(from, comma - from));
-    out.push_back(text.substr(from));
-    out.erase(std::remove(out.begin(), out.end(), std::string()), out.end());
-    return out;
-}
 
 // Original row over resynthesised row, cropped to the faces' common box.
 cv::Mat beforeAfterStrip(const std::vector<cv::Mat>& before, const std::vector<cv::Mat>& after,
@@ -303,7 +231,12 @@ int runResynth(int argc, char** argv)
             }
             size_t e = b;
             while (e < frames.size() && frames[e].face) ++e;
-            for (size_t k = 0; k < nodes; ++k) filterColours(frames, b, e, k);
+            std::vector<render::NodeColour> track(e - b);
+            for (size_t k = 0; k < nodes; ++k) {
+                for (size_t r = b; r < e; ++r) track[r - b] = std::move(frames[r].colours[k]);
+                render::filterColourTrajectory(track);
+                for (size_t r = b; r < e; ++r) frames[r].colours[k] = std::move(track[r - b]);
+            }
             b = e;
         }
     }
@@ -320,7 +253,7 @@ int runResynth(int argc, char** argv)
     render::FaceRender face;
     std::vector<double> psnr;
     std::vector<Comparison> compare;
-    for (const auto& path : splitList(p.get("compare"))) {
+    for (const auto& path : splitCommas(p.get("compare"), EmptyFields::Skip)) {
         compare.push_back({path, std::make_unique<gst::VideoReader>(path), {}, {}});
         if (compare.back().reader->width() != info.width || compare.back().reader->height() != info.height)
             throw DataError(withPath(path, "is not the size of " + clip.videoPath + ", so it cannot be compared with it."));
@@ -340,11 +273,11 @@ int runResynth(int argc, char** argv)
             if (i < frames.size() && frames[i].face) {
                 recon.compose(frames[i].c, frames[i].colours, face);
                 const render::ComposeResult r = compositor.compose(bgr, landmarks[i], face.rgba, face.shape, composed);
-                faceMask(face.rgba, r, bgr.size(), alpha, mask);
-                const double db = maskedPsnr(bgr, composed, mask);
+                eval::replacedFaceMask(face.rgba, r, bgr.size(), alpha, mask);
+                const double db = eval::maskedPsnr(bgr, composed, mask);
                 if (std::isfinite(db)) {
                     psnr.push_back(db);
-                    for (auto& c : compare) c.psnr.push_back(maskedPsnr(bgr, c.frame, mask));
+                    for (auto& c : compare) c.psnr.push_back(eval::maskedPsnr(bgr, c.frame, mask));
                 }
                 outFrame = &composed;
             } else {

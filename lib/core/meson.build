@@ -7,4 +7,5 @@ hf_lib_sources += files(
   'src/landmark_scheme.cpp',
   'src/progress.cpp',
   'src/paths.cpp',
+  'src/text.cpp',
 )

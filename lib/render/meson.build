@@ -1,7 +1,9 @@
 # Rendering: reconstruction (§11), background addition (§12, compositor*)
-# and the inverse-s.d. temporal filter.
+# and the inverse-s.d. temporal filter (of parameters; of colour choices:
+# colour_filter).
 hf_lib_incdirs += include_directories('include')
 hf_lib_sources += files(
+  'src/colour_filter.cpp',
   'src/compositor.cpp',
   'src/compositor_warp.cpp',
   'src/compositor_paste.cpp',

@@ -1,10 +1,12 @@
 // Tests of lib/core: landmark scheme, landmark files (and playing them
-// against a stream: lookup by time, rescaling, seeks), atomic writes.
+// against a stream: lookup by time, rescaling, seeks), atomic writes, the
+// comma splitter.
 #include "hierface/core/error.hpp"
 #include "hierface/core/landmark_file.hpp"
 #include "hierface/core/landmark_playback.hpp"
 #include "hierface/core/landmark_scheme.hpp"
 #include "hierface/core/paths.hpp"
+#include "hierface/core/text.hpp"
 #include "test_support.hpp"
 
 #include <gtest/gtest.h>
@@ -215,6 +217,19 @@ TEST(LandmarkPlayback, KeepLastPassDropsFramesBeforeTheLastSeek)
     EXPECT_DOUBLE_EQ(t.frames[1].time, 0.04);
     EXPECT_EQ(t.frames[0].index, 0);
     EXPECT_EQ(t.frames[1].index, 1);
+}
+
+TEST(Text, SplitCommasKeepsOrSkipsEmptyFields)
+{
+    using V = std::vector<std::string>;
+    EXPECT_EQ(hf::splitCommas("mouth,eye_l,eye_r"), (V{"mouth", "eye_l", "eye_r"}));
+    EXPECT_EQ(hf::splitCommas("a b, c"), (V{"a b", " c"}));  // no trimming
+    EXPECT_EQ(hf::splitCommas(""), (V{""}));
+    EXPECT_EQ(hf::splitCommas("a,,b,"), (V{"a", "", "b", ""}));
+    EXPECT_EQ(hf::splitCommas(",a"), (V{"", "a"}));
+    EXPECT_EQ(hf::splitCommas("", hf::EmptyFields::Skip), V{});
+    EXPECT_EQ(hf::splitCommas(",a,,b,", hf::EmptyFields::Skip), (V{"a", "b"}));
+    EXPECT_EQ(hf::splitCommas(",,", hf::EmptyFields::Skip), V{});
 }
 
 TEST(Paths, AtomicWriteLeavesOldFileOnFailure)

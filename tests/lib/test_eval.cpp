@@ -1,8 +1,14 @@
-// Tests for lib/eval, the lip-sync judge: synthetic landmark series whose
+// Tests for lib/eval. The lip-sync judge: synthetic landmark series whose
 // mouth opening follows a known signal, so shifts, scales, holes and the
-// expected distances are known exactly. Fixed seeds.
+// expected distances are known exactly. Blinks: drawn eye-open trajectories
+// with known onsets and offsets. Face PSNR: images with a known error inside
+// and outside the mask. Fixed seeds.
 #include "hierface/core/error.hpp"
+#include "hierface/eval/blinks.hpp"
+#include "hierface/eval/face_psnr.hpp"
 #include "hierface/eval/judge.hpp"
+
+#include <opencv2/imgproc.hpp>
 
 #include <gtest/gtest.h>
 
@@ -307,6 +313,169 @@ TEST(JudgeJson, OneLineWithEveryFieldInOrder)
               "\"r_lag\":0.9500,\"lmd\":0.008912,\"truth_frames\":75,\"synth_frames\":74,\"valid\":73,"
               "\"eye_px\":61.23}");
     EXPECT_EQ(toJsonLine(r, "tab\there", "x").find('\t'), std::string::npos);
+}
+
+
+// ---- blinks ------------------------------------------------------------
+
+// An eye-open trajectory of n frames, open at 1, with a blink from frame
+// `start`: `onset` frames down to `low`, then `offset` frames back up to 1.
+std::vector<double> blinkTrajectory(int n, int start, int onset, int offset, double low)
+{
+    std::vector<double> v(size_t(n), 1.0);
+    for (int k = 1; k <= onset; ++k) v[size_t(start + k)] = 1.0 + (low - 1.0) * k / onset;
+    for (int k = 1; k < offset; ++k) v[size_t(start + onset + k)] = low + (1.0 - low) * k / offset;
+    return v;
+}
+
+std::vector<int> framesFrom(int first, int n)
+{
+    std::vector<int> f(static_cast<size_t>(n));
+    for (int k = 0; k < n; ++k) f[size_t(k)] = first + k;
+    return f;
+}
+
+TEST(Blinks, ThreeFrameOnsetSevenFrameOffset)
+{
+    const std::vector<double> v = blinkTrajectory(50, 10, 3, 7, -2.0);
+    const std::vector<int> frames = framesFrom(100, 50);  // frame numbers, not indices
+    const std::vector<Blink> b = findBlinks(frames, v, blinkThreshold(v, 1.0));
+    ASSERT_EQ(b.size(), 1u);
+    EXPECT_EQ(b[0].start, 110);
+    EXPECT_EQ(b[0].minimum, 113);
+    EXPECT_EQ(b[0].end, 120);
+    EXPECT_DOUBLE_EQ(b[0].depth, 3.0);  // the open level is the median, 1
+    EXPECT_TRUE(b[0].complete);
+    const BlinkStats st = summariseBlinks(b);
+    EXPECT_EQ(st.detected, 1);
+    EXPECT_EQ(st.complete, 1);
+    EXPECT_EQ(st.onsetMedian, 3.0);
+    EXPECT_EQ(st.offsetMedian, 7.0);
+}
+
+TEST(Blinks, SmallWigglesDoNotEndTheWalkButDeeperDipsDo)
+{
+    std::vector<double> v = blinkTrajectory(50, 10, 3, 7, -2.0);
+    const std::vector<int> frames = framesFrom(0, 50);
+    const double threshold = blinkThreshold(v, 1.0);
+    v[16] = v[15] - 0.2;  // a dip of 7 % of the depth (3): walked through
+    std::vector<Blink> b = findBlinks(frames, v, threshold);
+    ASSERT_EQ(b.size(), 1u);
+    EXPECT_EQ(b[0].end, 20);
+    v[16] = v[15] - 0.5;  // 17 %: the eye is taken to stop opening at frame 15
+    b = findBlinks(frames, v, threshold);
+    ASSERT_EQ(b.size(), 1u);
+    EXPECT_EQ(b[0].end, 15);
+    EXPECT_TRUE(b[0].complete);  // stopped by the trajectory, not by the clip
+    BlinkOptions strict;
+    strict.wiggle = 0.01;
+    v[16] = v[15] - 0.2;
+    EXPECT_EQ(findBlinks(frames, v, threshold, strict)[0].end, 15);
+}
+
+TEST(Blinks, TheClipEdgeOrAMissingFrameLeavesABlinkIncomplete)
+{
+    const std::vector<double> v = blinkTrajectory(50, 10, 3, 7, -2.0);
+    const double threshold = blinkThreshold(v, 1.0);
+    // The clip starts while the eye is closing.
+    const std::vector<double> late(v.begin() + 12, v.end());
+    std::vector<Blink> b = findBlinks(framesFrom(12, 38), late, threshold);
+    ASSERT_EQ(b.size(), 1u);
+    EXPECT_EQ(b[0].start, 12);
+    EXPECT_FALSE(b[0].complete);
+    // Frames 16..18 are missing: the walk up stops at 15.
+    std::vector<int> frames;
+    std::vector<double> values;
+    for (int k = 0; k < 50; ++k)
+        if (k < 16 || k > 18) frames.push_back(k), values.push_back(v[size_t(k)]);
+    b = findBlinks(frames, values, threshold);
+    ASSERT_EQ(b.size(), 1u);
+    EXPECT_EQ(b[0].end, 15);
+    EXPECT_FALSE(b[0].complete);
+    EXPECT_EQ(summariseBlinks(b).complete, 0);
+    EXPECT_TRUE(std::isnan(summariseBlinks(b).onsetMedian));
+}
+
+TEST(Blinks, TwoBlinksAreTwo)
+{
+    std::vector<double> v = blinkTrajectory(80, 10, 3, 7, -2.0);
+    const std::vector<double> second = blinkTrajectory(80, 50, 4, 9, -1.0);
+    for (int k = 50; k < 64; ++k) v[size_t(k)] = second[size_t(k)];
+    const double threshold = 0.0;
+    const std::vector<Blink> b = findBlinks(framesFrom(0, 80), v, threshold);
+    ASSERT_EQ(b.size(), 2u);
+    EXPECT_EQ(b[0].minimum, 13);
+    EXPECT_EQ(b[1].start, 50);
+    EXPECT_EQ(b[1].minimum, 54);
+    EXPECT_EQ(b[1].end, 63);
+    EXPECT_DOUBLE_EQ(b[1].depth, 2.0);
+    EXPECT_THROW(findBlinks({0, 1}, {1.0}, 0.0), hf::InvalidArgument);
+}
+
+TEST(Blinks, ThresholdIsMeanMinusPopulationSd)
+{
+    EXPECT_DOUBLE_EQ(blinkThreshold({1, 2, 3, 4}, 2.0), 2.5 - 2.0 * std::sqrt(1.25));
+    EXPECT_DOUBLE_EQ(blinkThreshold({5}, 3.0), 5.0);
+    EXPECT_THROW(blinkThreshold({}, 1.0), hf::InvalidArgument);
+}
+
+TEST(Blinks, SummaryTimesOnlyCompleteBlinks)
+{
+    std::vector<Blink> b(3);
+    b[0] = {10, 13, 20, 3.0, true};
+    b[1] = {40, 44, 53, 2.0, true};
+    b[2] = {70, 71, 72, 1.0, false};
+    const BlinkStats st = summariseBlinks(b);
+    EXPECT_EQ(st.detected, 3);
+    EXPECT_EQ(st.complete, 2);
+    EXPECT_EQ(st.onsetMedian, 4.0);  // the upper of the two middle values
+    EXPECT_EQ(st.offsetMedian, 9.0);
+    EXPECT_DOUBLE_EQ(st.onsetMean, 3.5);
+    EXPECT_DOUBLE_EQ(st.offsetMean, 8.0);
+    const BlinkStats none = summariseBlinks({});
+    EXPECT_EQ(none.detected, 0);
+    EXPECT_TRUE(std::isnan(none.offsetMean));
+}
+
+// ---- face PSNR ---------------------------------------------------------
+
+TEST(FacePsnr, OverTheMaskOnly)
+{
+    cv::Mat a(10, 20, CV_8UC3), b;
+    cv::RNG rng(3);
+    rng.fill(a, cv::RNG::UNIFORM, 20, 200);
+    cv::Mat mask(a.size(), CV_8UC1, cv::Scalar(0));
+    mask.colRange(0, 8).setTo(200);
+    mask.col(8).setTo(128);  // in
+    mask.col(9).setTo(127);  // out
+    b = a.clone();
+    b.colRange(0, 9) += cv::Scalar::all(10);        // inside: every channel off by 10
+    cv::bitwise_not(a.colRange(9, 20), b.colRange(9, 20));  // outside: wildly off, ignored
+    EXPECT_NEAR(maskedPsnr(a, b, mask), 10.0 * std::log10(255.0 * 255.0 / 100.0), 1e-9);
+    EXPECT_EQ(maskedPsnr(a, a, mask), kMaxPsnrDb);
+    EXPECT_TRUE(std::isnan(maskedPsnr(a, b, cv::Mat(a.size(), CV_8UC1, cv::Scalar(0)))));
+    EXPECT_THROW(maskedPsnr(a, b, cv::Mat(5, 5, CV_8UC1, cv::Scalar(255))), hf::InvalidArgument);
+    EXPECT_THROW(maskedPsnr(a, cv::Mat(a.size(), CV_8UC4), mask), hf::InvalidArgument);
+}
+
+TEST(FacePsnr, ReplacedMaskIsTheFaceAlphaMovedByTheFit)
+{
+    cv::Mat face(20, 20, CV_8UC4, cv::Scalar(10, 20, 30, 0));
+    face(cv::Rect(5, 5, 10, 10)).setTo(cv::Scalar(10, 20, 30, 255));
+    render::ComposeResult fit;
+    fit.transform.scale = 2.0;
+    fit.transform.translation << 30.0, 40.0;
+    cv::Mat alpha, mask;
+    replacedFaceMask(face, fit, cv::Size(100, 80), alpha, mask);
+    ASSERT_EQ(mask.size(), cv::Size(100, 80));
+    ASSERT_EQ(mask.type(), CV_8UC1);
+    // The square (5..14)² lands on about (40..59) × (50..69): inside 255, well outside 0.
+    EXPECT_EQ(mask.at<uchar>(60, 55), 255);
+    EXPECT_EQ(mask.at<uchar>(51, 41), 255);
+    EXPECT_EQ(mask.at<uchar>(45, 55), 0);
+    EXPECT_EQ(mask.at<uchar>(60, 35), 0);
+    EXPECT_EQ(mask.at<uchar>(10, 10), 0);
+    EXPECT_NEAR(cv::countNonZero(mask > 127), 20 * 20, 2 * 20 + 2);
 }
 
 }  // namespace

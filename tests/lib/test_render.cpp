@@ -1,7 +1,10 @@
 // lib/render. Suite Compositor: background addition (similarity fit, feather,
-// background warp, folds) on drawn frames with exactly known geometry.
+// background warp, folds) on drawn frames with exactly known geometry. Suite
+// ColourFilter: the inverse-s.d. filter over colour choices.
 #include "hierface/core/error.hpp"
+#include "hierface/render/colour_filter.hpp"
 #include "hierface/render/compositor.hpp"
+#include "hierface/render/temporal_filter.hpp"
 #include "hierface/synthetic/face_model.hpp"
 #include "hierface/texture/forehead.hpp"
 
@@ -9,6 +12,7 @@
 #include <opencv2/imgproc.hpp>
 
 #include <cmath>
+#include <random>
 #include <vector>
 
 namespace {
@@ -315,6 +319,73 @@ TEST(Compositor, RejectsBadInput)
     o.fitPoints = {3};
     EXPECT_THROW(Compositor{o}, hf::InvalidArgument);
     EXPECT_THROW(Compositor({}, {{0, 1, hf::render::kWarpPoints}}), hf::InvalidArgument);
+}
+
+// ---- colour trajectories ---------------------------------------------------
+
+// `frames` colours with 2 I and 1 Q coefficients, random but fixed.
+std::vector<hf::render::NodeColour> randomColours(int frames, unsigned seed)
+{
+    std::mt19937 rng(seed);
+    std::uniform_real_distribution<double> u(-1.0, 1.0);
+    std::vector<hf::render::NodeColour> c(static_cast<size_t>(frames));
+    for (int r = 0; r < frames; ++r) {
+        auto& x = c[size_t(r)];
+        x.lutRow = 100 + r;
+        x.iCoefficients = Eigen::Vector2f(float(u(rng)), float(5 * u(rng)));
+        x.qCoefficients = Eigen::VectorXf::Constant(1, float(u(rng)));
+        x.alpha = 40 + u(rng);
+        x.beta = 120 + 10 * u(rng);
+    }
+    return c;
+}
+
+TEST(ColourFilter, EachColourParameterIsOneFilteredTrajectory)
+{
+    const std::vector<hf::render::NodeColour> in = randomColours(9, 4);
+    Eigen::MatrixXd t(9, 5);  // columns I0, I1, Q0, alpha, beta
+    for (int r = 0; r < 9; ++r) {
+        const auto& c = in[size_t(r)];
+        t.row(r) << c.iCoefficients[0], c.iCoefficients[1], c.qCoefficients[0], c.alpha, c.beta;
+    }
+    const Eigen::MatrixXd want = hf::render::inverseSdFilter(t);
+    ASSERT_GT((want - t).cwiseAbs().maxCoeff(), 1e-3) << "the filter should change a random trajectory";
+    std::vector<hf::render::NodeColour> out = in;
+    hf::render::filterColourTrajectory(out);
+    for (int r = 0; r < 9; ++r) {
+        const auto& c = out[size_t(r)];
+        EXPECT_EQ(c.lutRow, 100 + r);  // the chosen row is kept
+        EXPECT_FLOAT_EQ(c.iCoefficients[0], float(want(r, 0))) << r;
+        EXPECT_FLOAT_EQ(c.iCoefficients[1], float(want(r, 1))) << r;
+        EXPECT_FLOAT_EQ(c.qCoefficients[0], float(want(r, 2))) << r;
+        EXPECT_DOUBLE_EQ(c.alpha, want(r, 3)) << r;
+        EXPECT_DOUBLE_EQ(c.beta, want(r, 4)) << r;
+    }
+    // Parameters are filtered independently: another beta trajectory leaves I alone.
+    std::vector<hf::render::NodeColour> other = in;
+    for (auto& c : other) c.beta = 0.0;
+    hf::render::filterColourTrajectory(other);
+    for (size_t r = 0; r < other.size(); ++r) {
+        EXPECT_EQ(other[r].iCoefficients, out[r].iCoefficients);
+        EXPECT_EQ(other[r].beta, 0.0);
+    }
+}
+
+TEST(ColourFilter, ShortTrajectoriesStayAndMixedLengthsAreRefused)
+{
+    const std::vector<hf::render::NodeColour> in = randomColours(2, 9);
+    std::vector<hf::render::NodeColour> out = in;
+    hf::render::filterColourTrajectory(out);
+    for (size_t r = 0; r < in.size(); ++r) {
+        EXPECT_EQ(out[r].iCoefficients, in[r].iCoefficients);
+        EXPECT_EQ(out[r].alpha, in[r].alpha);
+    }
+    std::vector<hf::render::NodeColour> none;
+    hf::render::filterColourTrajectory(none);
+    EXPECT_TRUE(none.empty());
+    std::vector<hf::render::NodeColour> mixed = randomColours(4, 2);
+    mixed[2].qCoefficients = Eigen::VectorXf::Zero(3);
+    EXPECT_THROW(hf::render::filterColourTrajectory(mixed), hf::InvalidArgument);
 }
 
 }  // namespace

@@ -1,5 +1,6 @@
 // DsmOptions validation and the DsmModel: training and the /tracker group.
 #include "hierface/core/error.hpp"
+#include "hierface/core/text.hpp"
 #include "hierface/io/model_file.hpp"
 #include "hierface/track/dsm_tracker.hpp"
 
@@ -8,7 +9,6 @@
 
 #include <cmath>
 #include <set>
-#include <sstream>
 #include <string>
 
 namespace hf::track {
@@ -23,15 +23,6 @@ std::string joinRegions(const std::vector<std::string>& r)
     std::string s;
     for (size_t i = 0; i < r.size(); ++i) s += (i ? "," : "") + r[i];
     return s;
-}
-
-std::vector<std::string> splitRegions(const std::string& s)
-{
-    std::vector<std::string> out;
-    std::stringstream ss(s);
-    std::string item;
-    while (std::getline(ss, item, ',')) out.push_back(item);
-    return out;
 }
 
 }  // namespace
@@ -204,7 +195,7 @@ DsmModel DsmModel::load(const io::ModelReader& reader)
     } catch (const std::logic_error&) {
         throw bad("the seed attribute is not a number.");
     }
-    o.regions = splitRegions(reader.stringAttribute(g, "regions"));
+    o.regions = splitCommas(reader.stringAttribute(g, "regions"));
     try {
         o.validate();
     } catch (const InvalidArgument& e) {

@@ -1,5 +1,7 @@
 #include "hierface/gst/params_caps.hpp"
 
+#include "hierface/core/text.hpp"
+
 #include <climits>
 #include <cstdint>
 #include <cstdlib>
@@ -9,18 +11,6 @@
 namespace hf::gst {
 
 namespace {
-
-std::vector<std::string> splitCommas(const std::string& s)
-{
-    std::vector<std::string> out;
-    size_t b = 0;
-    while (true) {
-        const size_t e = s.find(',', b);
-        out.push_back(s.substr(b, e == std::string::npos ? std::string::npos : e - b));
-        if (e == std::string::npos) return out;
-        b = e + 1;
-    }
-}
 
 bool validNodes(const std::vector<ParamsNode>& nodes)
 {
@@ -90,7 +80,7 @@ bool parseParamsCaps(const GstCaps* caps, ParamsFormat& format)
     ParamsFormat f;
     if (!gst_structure_get_fraction(s, "rate", &f.rateNum, &f.rateDen) || f.rateNum <= 0 || f.rateDen <= 0)
         return false;
-    const auto n = splitCommas(names), d = splitCommas(dimsList);
+    const auto n = hf::splitCommas(names), d = hf::splitCommas(dimsList);
     if (n.size() != d.size()) return false;
     for (size_t i = 0; i < n.size(); ++i) {
         char* end = nullptr;
