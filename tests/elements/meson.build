@@ -33,7 +33,7 @@ if valgrind.found() and 'mfcc' in element_test_exes
 endif
 
 # hierrecon under valgrind on a few fast tests (≈1 min: loading the model
-# dominates, ≈10 s per harness; the ten-minute timing tests are left out).
+# dominates, ≈10 s per harness; the timing and pipeline tests are left out).
 if valgrind.found() and 'hierrecon' in element_test_exes
   test('valgrind/hierrecon', valgrind,
     args: ['--error-exitcode=1', '--leak-check=full', '--errors-for-leak-kinds=definite',
@@ -45,10 +45,11 @@ if valgrind.found() and 'hierrecon' in element_test_exes
 endif
 
 # keyframesrc and bgcompose under valgrind, on the tests that run their
-# streaming paths (start/stop, seeks, errors; formats, face EOS).
+# streaming paths (start/stop, seeks, errors; formats, face EOS, the I420
+# plane helpers).
 valgrind_filters = {
   'keyframesrc': '*BufferCount*:*Seek*:*BadFiles*',
-  'bgcompose': '*FaceEosHoldAndStop*:*CapsAndBitIdenticalPassThrough/4:*FaceCompositedWhereExpected/1',
+  'bgcompose': '*FaceEosHoldAndStop*:*CapsAndBitIdenticalPassThrough/4:*FaceCompositedWhereExpected/1:I420Frame.*',
 }
 foreach e, filter : valgrind_filters
   if valgrind.found() and e in element_test_exes
