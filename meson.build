@@ -30,7 +30,19 @@ endif
 # Third-party headers are "system" so their own warnings (Eigen + g++ 12
 # -Wmaybe-uninitialized, see docs/platform.md) do not drown ours.
 eigen_dep = dependency('eigen3', version: '>= 3.4', include_type: 'system')
-opencv_dep = dependency('opencv4', version: '>= 4.5', include_type: 'system')
+# OpenCV: only the modules lib/ uses (core, imgproc), not the whole opencv4
+# pkg-config set: on Debian its imgcodecs links GDAL and ~100 libraries more,
+# which every process loading libhierface (the plugin, the command line)
+# would pay for at start-up. Images are written through libpng (lib/png).
+opencv_pc = dependency('opencv4', version: '>= 4.5', include_type: 'system')
+opencv_libdir = opencv_pc.get_variable(pkgconfig: 'libdir')
+opencv_headers_dep = opencv_pc.partial_dependency(compile_args: true, includes: true)
+opencv_dep = declare_dependency(dependencies: [opencv_headers_dep,
+  cpp.find_library('opencv_core', dirs: [opencv_libdir]),
+  cpp.find_library('opencv_imgproc', dirs: [opencv_libdir])])
+# Only for test executables that decode PNGs as an independent check of lib/png.
+opencv_imgcodecs_dep = cpp.find_library('opencv_imgcodecs', dirs: [opencv_libdir],
+  required: get_option('tests').allowed())
 sndfile_dep = dependency('sndfile')
 hdf5_dep = dependency('hdf5', language: 'c', include_type: 'system')
 dlib_dep = dependency('dlib-1', required: false, include_type: 'system')
@@ -60,6 +72,9 @@ libhierface = library('hierface', hf_lib_sources,
 hierface_dep = declare_dependency(link_with: libhierface,
   include_directories: hf_lib_incdirs,
   dependencies: [eigen_dep, opencv_dep])
+
+# PNG writing (libpng) for the command line and the synthetic speaker.
+subdir('lib/png')
 
 # The synthetic speaker (test and demo data: rendered face + espeak-ng speech)
 # is not part of the installed core: its own library, linked by the command

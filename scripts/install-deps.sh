@@ -9,12 +9,16 @@ packages=(
   # core library
   libeigen3-dev libopencv-dev libsndfile1-dev libdlib-dev libdlib-data libhdf5-dev hdf5-tools
   libblas-dev liblapack-dev nlohmann-json3-dev
+  # PNG figures and synthetic frames (lib/png), instead of OpenCV imgcodecs's GDAL-laden stack
+  libpng-dev
   # GStreamer and the plugins pipelines use (mpegpsdemux is in -bad, x264enc in -ugly)
   libglib2.0-dev libgstreamer1.0-dev libgstreamer-plugins-base1.0-dev
   gstreamer1.0-tools gstreamer1.0-plugins-base gstreamer1.0-plugins-good
   gstreamer1.0-plugins-bad gstreamer1.0-plugins-ugly gstreamer1.0-libav
   # tests: GoogleTest, reference MFCCs, speech for the synthetic speaker, h5py round trip
   libgtest-dev libgmock-dev sphinxbase-utils espeak-ng python3-h5py python3-numpy valgrind
+  # benchmarks: whole-process timings (bench/startup.sh)
+  hyperfine
 )
 
 missing=()

@@ -1,17 +1,26 @@
 #include "audio_input.hpp"
 
+#include "hierface/audio/audio_file.hpp"
 #include "hierface/core/error.hpp"
 #include "hierface/gst/media_reader.hpp"
 
 #include <cmath>
 #include <cstdio>
+#include <filesystem>
 
 namespace hf::cli {
 
 std::vector<float> readSpeech(const std::string& path, int sampleRate, const std::string& command)
 {
     std::vector<std::string> warnings;
-    std::vector<float> samples = hf::gst::readAudio(path, sampleRate, &warnings);
+    std::vector<float> samples;
+    if (audio::isReadableAudioFile(path)) {
+        samples = audio::readAudioFile(path, sampleRate);
+    } else {
+        std::error_code ec;
+        if (!std::filesystem::exists(path, ec)) throw IoError(withPath(path, "no such file."));
+        samples = gst::readAudio(path, sampleRate, &warnings);
+    }
     for (const auto& w : warnings) std::fprintf(stderr, "hierface %s: warning: %s\n", command.c_str(), w.c_str());
     if (samples.empty()) throw DataError(withPath(path, "the audio track holds no samples"));
 

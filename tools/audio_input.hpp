@@ -1,5 +1,9 @@
-// Reading speech for the CLI: any clip or audio file through the media
-// reader, resampled to the analysis rate, with checks for unusable audio.
+// Reading speech for the CLI, with checks for unusable audio. Audio files
+// libsndfile reads (WAV, FLAC, Ogg, ...) go straight to lib/audio's reader
+// and resampler, so `hierface features x.wav` never starts GStreamer (its
+// initialisation and registry cost more than the analysis); anything else
+// (video clips) goes through the media reader (GStreamer decodebin,
+// audioresample).
 #pragma once
 
 #include <string>
@@ -8,9 +12,9 @@
 namespace hf::cli {
 
 // Mono samples at `sampleRate`. Throws hf::Error (one sentence naming the
-// file) when the file cannot be read or holds no samples; warns on stderr
-// when the audio is silent or clipped, since features of such audio are
-// valid but meaningless.
+// file) when the file is missing, cannot be read or holds no samples; warns
+// on stderr when the audio is silent or clipped, since features of such
+// audio are valid but meaningless.
 std::vector<float> readSpeech(const std::string& path, int sampleRate, const std::string& command);
 
 }  // namespace hf::cli

@@ -6,6 +6,8 @@ foreach c : ['features', 'speech', 'synthetic', 'track', 'build', 'inspect', 'mo
           'judge', 'render', 'resynth']
   tool_sources += files('cmd_' + c + '.cpp')
 endforeach
+# Figures go through lib/png (libpng); the tool links no OpenCV module
+# beyond libhierface's core + imgproc (tests/tools/test_linking.cpp).
 hierface_tool = executable('hierface', tool_sources,
-  dependencies: [hierface_gst_dep, hierface_synthetic_dep],
+  dependencies: [hierface_gst_dep, hierface_synthetic_dep, hierface_png_dep],
   install: true)

@@ -3,16 +3,12 @@
 #include "hierface/core/error.hpp"
 #include "hierface/core/paths.hpp"
 
-#include <opencv2/imgcodecs.hpp>
 #include <opencv2/imgproc.hpp>
 
 #include <algorithm>
 #include <cmath>
-#include <cerrno>
 #include <cstdio>
-#include <cstring>
 #include <filesystem>
-#include <fstream>
 #include <limits>
 
 namespace hf::cli::plot {
@@ -286,22 +282,6 @@ cv::Mat stack(const std::vector<cv::Mat>& images)
         y += im.rows;
     }
     return out;
-}
-
-void writePng(const std::string& path, const cv::Mat& image)
-{
-    // imwrite picks the encoder from the file name, which the temporary
-    // name does not end in: encode first, then write the bytes.
-    std::vector<unsigned char> bytes;
-    if (image.empty() || !cv::imencode(".png", image, bytes))
-        throw IoError(withPath(path, "cannot encode the image as PNG."));
-    writeAtomically(path, [&](const std::string& tmp) {
-        std::ofstream out(tmp, std::ios::binary | std::ios::trunc);
-        if (!out) throw IoError(withPath(path, std::string("cannot write: ") + std::strerror(errno)));
-        out.write(reinterpret_cast<const char*>(bytes.data()), static_cast<std::streamsize>(bytes.size()));
-        out.flush();
-        if (!out) throw IoError(withPath(path, "write failed (disk full?)"));
-    });
 }
 
 void prepareOutputDir(const std::string& dir)

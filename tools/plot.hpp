@@ -6,6 +6,8 @@
 // Thread safety: free functions on caller-owned data; reentrant.
 #pragma once
 
+#include "hierface/png/png_writer.hpp"
+
 #include <opencv2/core.hpp>
 
 #include <string>
@@ -65,9 +67,10 @@ cv::Mat draw(const Axes& axes, cv::Size size);
 cv::Mat stack(const std::vector<cv::Mat>& images);
 
 // Figure output shared by the commands that write image folders.
-// Encodes `image` as PNG and writes it atomically (temporary + rename), so
-// a browser reloading index.html never sees half a file. Throws hf::IoError.
-void writePng(const std::string& path, const cv::Mat& image);
+// PNG, written atomically (temporary + rename) so a browser reloading
+// index.html never sees half a file: lib/png's writer (libpng, not OpenCV's
+// imgcodecs, see png_writer.hpp). Throws hf::IoError.
+using hf::png::writePng;
 // Creates `dir` when missing; throws hf::IoError naming it when it cannot
 // be created or written.
 void prepareOutputDir(const std::string& dir);

@@ -1,7 +1,9 @@
 # One GoogleTest executable per lib module: tests/lib/test_<module>.cpp.
 foreach m : ['core', 'stats', 'io', 'audio', 'synthetic', 'shape', 'track', 'texture', 'warp',
-     'model', 'eval', 'animation', 'render', 'reconstruct']
+     'model', 'eval', 'animation', 'render', 'reconstruct', 'png']
   src = 'test_' + m + '.cpp'
-  exe = executable('test_' + m, src, dependencies: [test_common_dep])
+  # test_png decodes with OpenCV's imgcodecs, the independent reference.
+  extra = m == 'png' ? [hierface_png_dep, opencv_imgcodecs_dep] : []
+  exe = executable('test_' + m, src, dependencies: [test_common_dep] + extra)
   test('lib/' + m, exe, env: test_env, timeout: 600, suite: 'lib')
 endforeach

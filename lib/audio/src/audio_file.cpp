@@ -39,6 +39,15 @@ AudioFileInfo audioFileInfo(const std::string& path)
     return AudioFileInfo{sf.samplerate, sf.channels, static_cast<long>(sf.frames)};
 }
 
+bool isReadableAudioFile(const std::string& path)
+{
+    SF_INFO sf{};
+    SNDFILE* f = sf_open(path.c_str(), SFM_READ, &sf);
+    if (!f) return false;
+    sf_close(f);
+    return sf.channels >= 1 && sf.samplerate >= 1;
+}
+
 std::vector<float> readAudioFile(const std::string& path, int targetRate, AudioFileInfo* info)
 {
     if (targetRate < 0)

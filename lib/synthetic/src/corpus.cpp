@@ -2,8 +2,8 @@
 
 #include "hierface/core/error.hpp"
 #include "hierface/core/paths.hpp"
+#include "hierface/png/png_writer.hpp"
 
-#include <opencv2/imgcodecs.hpp>
 #include <sndfile.h>
 
 #include <algorithm>
@@ -114,7 +114,7 @@ CorpusSummary writeCorpus(const std::string& outDir, const CorpusOptions& o, con
             for (int k = 0; k < static_cast<int>(clip.frames.size()); ++k) {
                 speaker.renderFrame(clip, k, frame);
                 std::snprintf(name, sizeof name, "/%03d.png", k);
-                if (!cv::imwrite(dir + name, frame)) throw IoError(dir + name + ": cannot write frame.");
+                png::writePng(dir + name, frame);
             }
             writeWav(root + "/audio/" + clip.id + ".wav", clip.audio, clip.sampleRate);
         } else {

@@ -17,6 +17,12 @@ struct AudioFileInfo {
 // Header of an audio file. Throws hf::IoError when libsndfile cannot open it.
 AudioFileInfo audioFileInfo(const std::string& path);
 
+// True when libsndfile can read `path` as audio (it opens and has at least
+// one channel and a sample rate): WAV, FLAC, Ogg, AIFF, ... . False for a
+// missing or unreadable file and for anything else, video containers
+// included (those need a media framework). Never throws.
+bool isReadableAudioFile(const std::string& path);
+
 // Reads the whole file as mono floats in [-1, 1] (channels averaged),
 // resampled to `targetRate` Hz (0 keeps the file's rate) with Resampler.
 // Throws hf::IoError naming the file when it is missing, unreadable or not
