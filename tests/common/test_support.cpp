@@ -86,6 +86,23 @@ bool underCi()
     return env("CI") == "true";
 }
 
+bool fileExists(const std::string& path)
+{
+    std::error_code ec;
+    return fsys::exists(path, ec);
+}
+
+bool haveProgram(const std::string& name)
+{
+    return std::system(("command -v '" + name + "' >/dev/null 2>&1").c_str()) == 0;
+}
+
+bool havePythonModule(const std::string& name)
+{
+    // Debian's python3: a pyenv python3 earlier on PATH would not see python3-* packages.
+    return std::system(("/usr/bin/python3 -c 'import " + name + "' >/dev/null 2>&1").c_str()) == 0;
+}
+
 ToolResult runTool(const std::string& args, const std::string& dir)
 {
     const std::string outFile = dir + "/stdout.txt", errFile = dir + "/stderr.txt";

@@ -20,6 +20,10 @@ std::string scratchDir(const std::string& name);
 std::string toolPath();
 // True when running under CI (CI=true): data-dependent tests must not skip.
 bool underCi();
+// What HF_REQUIRE_* ask about the machine.
+bool fileExists(const std::string& path);
+bool haveProgram(const std::string& name);     // on PATH
+bool havePythonModule(const std::string& name);  // importable by /usr/bin/python3
 
 // Runs `hierface ARGS` through the shell, capturing stdout and stderr
 // separately in files under `dir`.
@@ -40,14 +44,25 @@ ToolModel buildToolModel(const std::string& name, const std::string& layout, int
 
 }  // namespace hf::test
 
-// Skips the test when the GRID corpus is absent, except under CI=true where
-// its absence is a failure (the README promises the data is used there).
-#define HF_REQUIRE_GRID()                                                              \
-    do {                                                                               \
-        if (::hf::test::gridDir().empty()) {                                           \
-            if (::hf::test::underCi())                                                 \
-                FAIL() << "GRID corpus ../shared/data/grid/s1 is absent but CI=true"; \
-            GTEST_SKIP() << "GRID corpus ../shared/data/grid/s1 not found; see README "  \
-                            "'Getting GRID' (skipping)";                               \
-        }                                                                              \
+// Skips the test when something it needs from the machine (a corpus, a
+// program, a Python module, a file) is absent, except under CI=true where
+// the absence is a failure: CI installs everything (scripts/install-deps.sh)
+// and has ../shared/data, so a skip there would hide a lost test.
+// `available` is evaluated once; `what` names the missing thing.
+#define HF_REQUIRE(available, what)                                                          \
+    do {                                                                                     \
+        if (!(available)) {                                                                  \
+            if (::hf::test::underCi()) FAIL() << what << " is missing but CI=true";           \
+            GTEST_SKIP() << what << " is missing (skipping; scripts/install-deps.sh, README)"; \
+        }                                                                                    \
     } while (0)
+
+#define HF_REQUIRE_GRID() \
+    HF_REQUIRE(!::hf::test::gridDir().empty(), "the GRID corpus ../shared/data/grid/s1 (README 'Getting GRID')")
+// A file of the corpus or the machine (e.g. one GRID clip).
+#define HF_REQUIRE_FILE(path) HF_REQUIRE(::hf::test::fileExists(path), "the file " << (path))
+// A program on PATH (e.g. "gst-launch-1.0").
+#define HF_REQUIRE_PROGRAM(name) HF_REQUIRE(::hf::test::haveProgram(name), "the program " << (name))
+// A module of Debian's /usr/bin/python3 (e.g. "h5py").
+#define HF_REQUIRE_PYTHON_MODULE(name) \
+    HF_REQUIRE(::hf::test::havePythonModule(name), "the python3 module " << (name))

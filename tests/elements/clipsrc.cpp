@@ -322,7 +322,7 @@ TEST(Grid, DamagedClipStillGivesIncreasingTimes)
     // bbizzn's decoder output repeats a PTS (frames 1 and 2 are both 0.08 s),
     // which muxers refuse: the reader re-times the repeat and says so.
     const std::string clip = hf::test::gridDir() + "/video/bbizzn.mpg";
-    if (!std::filesystem::exists(clip)) GTEST_SKIP() << "bbizzn.mpg is not in this copy of GRID s1";
+    HF_REQUIRE_FILE(clip);
     hf::gst::VideoReader r;
     const std::vector<double> pts = readAllPts(clip, r);
     ASSERT_EQ(pts.size(), 75u);

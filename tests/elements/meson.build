@@ -1,11 +1,17 @@
 # One GstHarness + GoogleTest executable per element: tests/elements/<element>.cpp.
+# The tests that make their model with build/tools/hierface
+# (test::buildToolModel) depend on it as well as on the plugin.
 element_test_exes = {}
+element_test_depends = {}
+elements_using_tool = ['states', 'keyframesrc', 'hierrecon']
 foreach e : ['mfcc', 'clipsrc', 'states', 'landmarktrack', 'keyframesrc', 'hierrecon', 'bgcompose']
   src = e + '.cpp'
   exe = executable('test_element_' + e, src,
     dependencies: [test_common_dep, gst_dep, gstcheck_dep, gstaudio_dep, gstvideo_dep, gstapp_dep, hierface_gst_dep])
-  test('elements/' + e, exe, env: test_env, timeout: 600, suite: 'elements', depends: [hierface_plugin])
+  depends = e in elements_using_tool ? [hierface_plugin, hierface_tool] : [hierface_plugin]
+  test('elements/' + e, exe, env: test_env, timeout: 600, suite: 'elements', depends: depends)
   element_test_exes += {e: exe}
+  element_test_depends += {e: depends}
 endforeach
 
 # landmarktrack under valgrind, on the tests that read landmark files (dlib
@@ -41,7 +47,7 @@ if valgrind.found() and 'hierrecon' in element_test_exes
            '--suppressions=' + meson.current_source_dir() / 'valgrind.supp',
            element_test_exes['hierrecon'],
            '--gtest_filter=*NonFinite*:*BadKeyframe*:*EosFlushes*'],
-    env: test_env, timeout: 600, suite: 'valgrind', depends: [hierface_plugin])
+    env: test_env, timeout: 600, suite: 'valgrind', depends: element_test_depends['hierrecon'])
 endif
 
 # keyframesrc and bgcompose under valgrind, on the tests that run their
@@ -57,6 +63,6 @@ foreach e, filter : valgrind_filters
              '--suppressions=/usr/share/glib-2.0/valgrind/glib.supp',
              '--suppressions=' + meson.current_source_dir() / 'valgrind.supp',
              element_test_exes[e], '--gtest_filter=' + filter],
-      env: test_env, timeout: 900, suite: 'valgrind', depends: [hierface_plugin])
+      env: test_env, timeout: 900, suite: 'valgrind', depends: element_test_depends[e])
   endif
 endforeach

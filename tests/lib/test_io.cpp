@@ -193,11 +193,7 @@ TEST(ModelFile, UpdateKeepsOtherGroupsAndTheModelId)
 
 TEST(ModelFile, H5pyReadsArraysTheRightWayRound)
 {
-    // Debian's python3-h5py (a pyenv python3 earlier on PATH would not see it).
-    if (std::system("/usr/bin/python3 -c 'import h5py' 2>/dev/null") != 0) {
-        if (hf::test::underCi()) FAIL() << "python3-h5py is missing under CI (scripts/install-deps.sh installs it)";
-        GTEST_SKIP() << "python3-h5py not installed";
-    }
+    HF_REQUIRE_PYTHON_MODULE("h5py");  // Debian's python3-h5py
     const auto dir = hf::test::scratchDir("model_h5py");
     const auto path = dir + "/m.hface";
     writeSample(path);

@@ -28,13 +28,7 @@ bool haveEspeak()
     return !Espeak::findExecutable().empty();
 }
 
-#define REQUIRE_ESPEAK()                                                                     \
-    do {                                                                                     \
-        if (!haveEspeak()) {                                                                 \
-            if (::hf::test::underCi()) FAIL() << "espeak-ng missing but CI=true";            \
-            GTEST_SKIP() << "espeak-ng not installed (scripts/install-deps.sh installs it)"; \
-        }                                                                                    \
-    } while (0)
+#define REQUIRE_ESPEAK() HF_REQUIRE(haveEspeak(), "espeak-ng")
 
 // A deterministic "speech" signal without espeak: tone bursts of varying
 // level and brightness separated by silence.

@@ -66,13 +66,13 @@ TEST(FeaturesLine, Grid)
 {
     HF_REQUIRE_GRID();
     const std::string clip = hf::test::gridDir() + "/video/bbaf2n.mpg";
-    if (!std::filesystem::exists(clip)) GTEST_SKIP() << clip << " not in this GRID copy";
+    HF_REQUIRE_FILE(clip);
     EXPECT_EQ(runCounting(featuresLine(clip, "cmn=none")), 149);  // ⌈47647 / 320⌉
 }
 
 TEST(FeaturesScript, WritesOneFrameOf13FloatsPer20ms)
 {
-    if (std::system("command -v gst-launch-1.0 >/dev/null 2>&1") != 0) GTEST_SKIP() << "gst-launch-1.0 missing";
+    HF_REQUIRE_PROGRAM("gst-launch-1.0");
     const char* root = std::getenv("HIERFACE_SOURCE_ROOT");
     ASSERT_NE(root, nullptr);
     const std::string clip = syntheticClip();

@@ -57,7 +57,7 @@ TEST(RenderLine, KeyframesToFaceVideo)
 
 TEST(RenderLine, ExpressionsScriptWritesAPlayableVideo)
 {
-    if (std::system("command -v gst-launch-1.0 >/dev/null 2>&1") != 0) GTEST_SKIP() << "gst-launch-1.0 missing";
+    HF_REQUIRE_PROGRAM("gst-launch-1.0");
     const hf::test::ToolModel& f = fixture();
     ASSERT_TRUE(f.error.empty()) << f.error;
     const std::string out = f.dir + "/expressions.mp4";
@@ -106,7 +106,7 @@ TEST(RenderLine, FaceOntoGridFootage)
     const hf::test::ToolModel& f = fixture();
     ASSERT_TRUE(f.error.empty()) << f.error;
     const std::string clip = hf::test::gridDir() + "/video/bbaf2n.mpg";
-    if (!std::filesystem::exists(clip)) GTEST_SKIP() << clip << " not in this GRID copy";
+    HF_REQUIRE_FILE(clip);
     EXPECT_EQ(composeOnto(clip, f.path, "method=dlib"), 75);
 }
 

@@ -58,13 +58,12 @@ TEST_F(BuildTool, WritesAModelThatInspectAndH5pyRead)
                          "assert n['lut/y'].shape[0] == 225, n['lut/y'].shape\n"
                          "assert n['training_params'].shape == (225, n['appearance/eigenvalues'].shape[0])\n"
                          "print('ok', f.attrs['magic'].decode())\n";
-    if (std::system("/usr/bin/python3 -c 'import h5py' 2>/dev/null") == 0) {
-        const int st = std::system(("/usr/bin/python3 " + py + " " + model + " > " + dir_ + "/py.out 2>&1").c_str());
-        std::ifstream o(dir_ + "/py.out");
-        const std::string text((std::istreambuf_iterator<char>(o)), {});
-        EXPECT_EQ(st, 0) << text;
-        EXPECT_NE(text.find("ok hierface-model"), std::string::npos) << text;
-    }
+    HF_REQUIRE_PYTHON_MODULE("h5py");
+    const int st = std::system(("/usr/bin/python3 " + py + " " + model + " > " + dir_ + "/py.out 2>&1").c_str());
+    std::ifstream o(dir_ + "/py.out");
+    const std::string text((std::istreambuf_iterator<char>(o)), {});
+    EXPECT_EQ(st, 0) << text;
+    EXPECT_NE(text.find("ok hierface-model"), std::string::npos) << text;
 }
 
 TEST_F(BuildTool, KeepsTheOtherGroupsOfAnExistingModel)
