@@ -12,7 +12,7 @@
 #include "hierface/model/speaker_model.hpp"
 #include "hierface/render/reconstructor.hpp"
 #include "hierface/animation/keyframe_target.hpp"
-#include "test_support.hpp"
+#include "tool_model.hpp"
 
 #include <gst/check/gstharness.h>
 #include <gst/gst.h>
@@ -33,36 +33,12 @@ public:
 };
 const auto* const kEnv = ::testing::AddGlobalTestEnvironment(new GstEnv);
 
-struct Model {
-    std::string path, error, id;
-    std::shared_ptr<const hf::model::SpeakerModel> model;
-    std::vector<hf::animation::KeyframeTarget> targets;
-    const hf::animation::KeyframeTarget& target(const std::string& n) const
-    {
-        for (const auto& t : targets)
-            if (t.name == n) return t;
-        throw std::runtime_error("no node " + n);
-    }
-};
-
-const Model& model()
+const hf::test::LoadedToolModel& model()
 {
-    static const Model m = [] {
-        Model r;
-        const hf::test::ToolModel built = hf::test::buildToolModel("hierrecon-model", "model1");
-        r.error = built.error;
-        if (!r.error.empty()) return r;
-        r.path = built.path;
-        const hf::io::ModelReader reader(r.path);
-        r.id = reader.modelId();
-        r.model = std::make_shared<const hf::model::SpeakerModel>(hf::model::SpeakerModel::load(reader));
-        r.targets = hf::animation::targetsFromModel(*r.model);
-        return r;
-    }();
-    return m;
+    return hf::test::loadedToolModel("hierrecon-model");
 }
 
-#define REQUIRE_MODEL() ASSERT_TRUE(model().error.empty()) << model().error
+#define REQUIRE_MODEL() HF_REQUIRE_TOOL_MODEL(model())
 
 std::string writeFile(const std::string& name, const std::string& text)
 {

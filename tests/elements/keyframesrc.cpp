@@ -7,10 +7,7 @@
 // synthetic corpus with the `hierface` tool (its ground-truth landmarks, no
 // dlib).
 #include "hierface/gst/params_caps.hpp"
-#include "hierface/io/model_file.hpp"
-#include "hierface/model/speaker_model.hpp"
-#include "hierface/animation/keyframe_target.hpp"
-#include "test_support.hpp"
+#include "tool_model.hpp"
 
 #include <gst/app/gstappsink.h>
 #include <gst/check/gstharness.h>
@@ -29,35 +26,12 @@ public:
 };
 const auto* const kEnv = ::testing::AddGlobalTestEnvironment(new GstEnv);
 
-struct Model {
-    std::string path, error, id;
-    std::vector<hf::animation::KeyframeTarget> targets;
-    const hf::animation::KeyframeTarget& node(const std::string& n) const
-    {
-        for (const auto& t : targets)
-            if (t.name == n) return t;
-        throw std::runtime_error("no node " + n);
-    }
-};
-
-const Model& model()
+const hf::test::LoadedToolModel& model()
 {
-    static const Model m = [] {
-        Model r;
-        const hf::test::ToolModel built = hf::test::buildToolModel("keyframesrc-model", "model1");
-        r.error = built.error;
-        if (!r.error.empty()) return r;
-        r.path = built.path;
-        const hf::io::ModelReader reader(r.path);
-        r.id = reader.modelId();
-        r.targets = hf::animation::targetsFromModel(hf::model::SpeakerModel::load(reader));
-        return r;
-    }();
-    return m;
+    return hf::test::loadedToolModel("keyframesrc-model");
 }
 
-#define REQUIRE_MODEL() \
-    ASSERT_TRUE(model().error.empty()) << model().error
+#define REQUIRE_MODEL() HF_REQUIRE_TOOL_MODEL(model())
 
 std::string writeFile(const std::string& name, const std::string& text)
 {
@@ -146,8 +120,8 @@ TEST(KeyframeSrc, CapsDescribeTheAnimatedNodes)
     ASSERT_EQ(f.nodes.size(), 2u);
     EXPECT_EQ(f.nodes[0].name, "eye_l");
     EXPECT_EQ(f.nodes[1].name, "eye_r");
-    EXPECT_EQ(f.nodes[0].dims, model().node("eye_l").modes);
-    EXPECT_EQ(f.nodes[1].dims, model().node("eye_r").modes);
+    EXPECT_EQ(f.nodes[0].dims, model().target("eye_l").modes);
+    EXPECT_EQ(f.nodes[1].dims, model().target("eye_r").modes);
     EXPECT_EQ(f.rateNum, 50);
     EXPECT_EQ(f.rateDen, 1);
     EXPECT_EQ(f.modelId, model().id);
@@ -168,8 +142,8 @@ TEST(KeyframeSrc, BufferCountTimestampsAndBlinkValues)
         EXPECT_EQ(GST_BUFFER_DURATION(bufs[i]), GstClockTime(GST_SECOND / 50)) << i;
         EXPECT_FALSE(GST_BUFFER_FLAG_IS_SET(bufs[i], GST_BUFFER_FLAG_GAP));
     }
-    const auto& l = model().node("eye_l");
-    const auto& r = model().node("eye_r");
+    const auto& l = model().target("eye_l");
+    const auto& r = model().target("eye_r");
     const auto* ml = l.meaning(hf::model::Feature::EyeOpen);
     const auto* mr = r.meaning(hf::model::Feature::EyeOpen);
     ASSERT_TRUE(ml && mr) << "the built model has no eye-open meanings";
@@ -194,7 +168,7 @@ TEST(KeyframeSrc, DurationAndNodesProperties)
     ASSERT_EQ(f.nodes.size(), 2u);
     EXPECT_EQ(f.nodes[0].name, "mouth");
     EXPECT_EQ(f.nodes[1].name, "eye_r");
-    EXPECT_EQ(f.nodes[0].dims, model().node("mouth").modes);
+    EXPECT_EQ(f.nodes[0].dims, model().target("mouth").modes);
     unrefAll(bufs);
 }
 
@@ -246,7 +220,7 @@ TEST(KeyframeSrc, SeekStartsAtTheRequestedFrame)
     }
     ASSERT_EQ(pts.size(), 120u - 56u);  // frames 56..119, then EOS
     for (size_t i = 0; i < pts.size(); ++i) EXPECT_EQ(pts[i], GstClockTime((56 + i) * GST_SECOND / 50)) << i;
-    const auto& l = model().node("eye_l");
+    const auto& l = model().target("eye_l");
     const auto* ml = l.meaning(hf::model::Feature::EyeOpen);
     ASSERT_NE(ml, nullptr);
     ASSERT_FALSE(first.empty());
