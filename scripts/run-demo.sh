@@ -36,7 +36,7 @@ else
 fi
 
 echo "== speech model from $(wc -l < "$train_list") training clips"
-"$hf" speech "$corpus" --clips "$train_list" -o "$OUT/speaker.hface"
+"$hf" speech "$corpus" --clips "$train_list" --standardise -o "$OUT/speaker.hface"
 
 echo "== features of the test clips: hierface features vs gst-launch mfcc"
 mkdir -p "$OUT/features"
@@ -62,6 +62,12 @@ echo "== hierarchical model (model 2) from the training clips, and its mode imag
 "$hf" inspect "$OUT/speaker.hface"
 "$hf" modes "$OUT/speaker.hface" -o "$OUT/modes"
 
+echo "== speech-driven synthesis (HMCM, SAM) from the training clips, evaluated on the test clips"
+# A demo-sized model (fewer states than the thesis's 120 for a few clips).
+"$hf" synth "$OUT/speaker.hface" "$corpus" --states "${DEMO_STATES:-40}" --clusters "${DEMO_STATES:-40}"
+"$hf" eval --corpus "$corpus" --train "$train_list" --test "$test_list" --model "$OUT/speaker.hface" \
+  --landmarks "$OUT/landmarks" --report "$OUT/eval" --keep-synth
+
 echo "== resynthesis of the test clips (the upper bound of re-dubbing) and the lip-sync judge"
 # With the thesis tracker's landmarks: on the synthetic speaker dlib loses
 # the mouth for a few frames of wide opening (31 px off), DSM stays < 8 px.
@@ -80,7 +86,14 @@ cat "$OUT/resynth/judge.jsonl"
 echo "== expressions: model 1 (eyes and brows) and keyframes through gst-launch (keyframesrc ! hierrecon)"
 "$hf" build "$corpus" --clips "$train_list" --layout model1 -o "$OUT/speaker-m1.hface"
 bash pipelines/expressions.sh "$OUT/speaker-m1.hface" data/keyframes/expressions.json "$OUT/expressions.mp4"
-"$hf" render --model "$OUT/speaker-m1.hface" --blink --seed 7 --background "${test_clips[0]}" \
+# The showcase clip: the first test clip with a face in every frame (GRID
+# bbizzn, for one, starts with 12 undecodable grey frames).
+showcase=${test_clips[0]}
+for clip in "${test_clips[@]}"; do
+  id=$(basename "${clip%.*}")
+  if ! grep -q " none " "$OUT/landmarks-dsm/$id.landmarks"; then showcase=$clip; break; fi
+done
+"$hf" render --model "$OUT/speaker-m1.hface" --blink --seed 7 --background "$showcase" \
   --landmarks "$OUT/landmarks-dsm" -o "$OUT/blinking.mp4"
 echo "== done: results in $OUT (overlay videos in $OUT/landmarks-dsm/overlay, modes in $OUT/modes/index.html,"
 echo "   resynthesised clips and before/after strips in $OUT/resynth, expression videos $OUT/expressions.mp4, $OUT/blinking.mp4)"

@@ -94,6 +94,8 @@ int runEval(int argc, char** argv)
     p.option("landmarks", "DIR", "landmark files <id>.landmarks of the test clips");
     p.option("knn", "K", "neighbours of the k-NN baseline", "10");
     p.flag("keep-synth", "evaluate the model's /synth as it is instead of retraining it on the training list");
+    p.flag("tuning", "tuning run: the test sentences may be among the appearance model's training clips (never\n"
+                     "use for reported figures); /synth and the baselines still learn from the training list only");
     addSynthOptions(p);
     p.positionals(0, 0);
     if (!p.parse(argc, argv)) return 0;
@@ -106,11 +108,19 @@ int runEval(int argc, char** argv)
         if (trainSet.count(id)) throw DataError("Sentence " + id + " is in both the training and the test list.");
     const std::string modelPath = p.get("model");
     const auto model = loadAppearanceModel(modelPath);
-    for (const auto& id : model->corpus.clipIds)
-        if (!trainSet.count(id))
-            throw DataError("The model was built on clip " + id + ", which is not in the training list " + p.get("train") + ".");
+    const std::set<std::string> testSet(testIds.begin(), testIds.end());
+    for (const auto& id : model->corpus.clipIds) {
+        if (testSet.count(id) && !p.has("tuning"))
+            throw DataError("The model was built on test clip " + id + "; build it on the training list only.");
+        if (!trainSet.count(id) && !testSet.count(id))
+            throw DataError("The model was built on clip " + id + ", which is in neither list.");
+    }
     const auto allClips = resolveClips({p.get("corpus")});
-    const auto trainClips = trainingClipsOf(*model, allClips);
+    std::vector<ClipEntry> trainClips;
+    for (const auto& c : allClips)
+        if (trainSet.count(c.id) &&
+            std::find(model->corpus.clipIds.begin(), model->corpus.clipIds.end(), c.id) != model->corpus.clipIds.end())
+            trainClips.push_back(c);
     std::vector<ClipEntry> testClips;
     for (const auto& id : testIds) {
         auto it = std::find_if(allClips.begin(), allClips.end(), [&](const ClipEntry& c) { return c.id == id; });
@@ -119,7 +129,7 @@ int runEval(int argc, char** argv)
     }
     plot::prepareOutputDir(p.get("report"));
 
-    if (!p.has("keep-synth")) trainSynthInto(modelPath, *model, trainClips, synthOptionsFrom(p));
+    if (!p.has("keep-synth")) trainSynthInto(modelPath, *model, trainClips, synthOptionsFrom(p), true);
     io::ModelReader reader(modelPath);
     const audio::SpeechModel speech = audio::SpeechModel::load(reader);
     const speech2face::SynthModel synth = speech2face::SynthModel::load(reader, speech);

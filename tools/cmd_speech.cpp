@@ -27,6 +27,7 @@ int runSpeech(int argc, char** argv)
     p.option("cmn", "MODE", "cepstral mean normalisation: none, utterance or running", "utterance");
     p.option("n-ceps", "N", "cepstra kept, c0 included", "13");
     p.flag("deltas", "append delta coefficients");
+    p.flag("standardise", "divide each coefficient by its s.d. before the PCA (else c0, the log energy, dominates)");
     p.positionals(1, -1);
     if (!p.parse(argc, argv)) return 0;
     if (!p.has("out")) throw UsageError("-o MODEL is required");
@@ -52,7 +53,8 @@ int runSpeech(int argc, char** argv)
     }
     bar.finish(std::to_string(frames) + " frames");
 
-    const auto model = audio::SpeechModel::fit(features, opt, cmn, energy);
+    const auto model = audio::SpeechModel::fit(features, opt, cmn, energy, audio::RunningCmn::kDefaultWindowFrames,
+                                               p.has("standardise"));
     const bool exists = std::filesystem::exists(out);
     auto writer = exists ? io::ModelWriter::update(out) : io::ModelWriter::create(out);
     model.save(writer);

@@ -10,6 +10,7 @@
 #include <chrono>
 #include <cstdio>
 #include <map>
+#include <set>
 
 namespace hf::cli {
 
@@ -39,6 +40,8 @@ std::vector<speech2face::Utterance> trainingUtterances(const model::SpeakerModel
                                                        std::vector<Eigen::MatrixXf>* featuresOut)
 {
     const std::vector<Eigen::MatrixXd> c25 = speech2face::appearanceByClip(model, nodes);
+    std::map<std::string, size_t> corpusIndex;
+    for (size_t k = 0; k < model.corpus.clipIds.size(); ++k) corpusIndex[model.corpus.clipIds[k]] = k;
     const double rate = 1000.0 / speech.mfccOptions().frameShiftMs;
     std::vector<speech2face::Utterance> out;
     ProgressBar bar(command + ": speech", static_cast<long>(trainingClips.size()), "clips");
@@ -48,7 +51,10 @@ std::vector<speech2face::Utterance> trainingUtterances(const model::SpeakerModel
         Eigen::MatrixXf f = featuresOfClip(trainingClips[i], speech, command);
         u.speech = speech.apply(f);
         if (featuresOut) featuresOut->push_back(std::move(f));
-        u.appearance = speech2face::resampleToSpeechRate(c25[i], model.corpus.fps, static_cast<int>(u.speech.rows()), rate);
+        const auto at = corpusIndex.find(u.id);
+        if (at == corpusIndex.end()) throw DataError("Clip " + u.id + " is not one of the model's training clips.");
+        u.appearance =
+            speech2face::resampleToSpeechRate(c25[at->second], model.corpus.fps, static_cast<int>(u.speech.rows()), rate);
         out.push_back(std::move(u));
         bar.update(static_cast<long>(i + 1), trainingClips[i].id);
     }
@@ -121,10 +127,18 @@ speech2face::SynthTrainingOptions synthOptionsFrom(const ArgParser& p)
 }
 
 void trainSynthInto(const std::string& modelPath, const model::SpeakerModel& model, const std::vector<ClipEntry>& clips,
-                    const speech2face::SynthTrainingOptions& options)
+                    const speech2face::SynthTrainingOptions& options, bool subset)
 {
     const auto t0 = std::chrono::steady_clock::now();
-    const std::vector<ClipEntry> training = trainingClipsOf(model, clips);
+    std::vector<ClipEntry> training;
+    if (subset) {
+        const std::set<std::string> ids(model.corpus.clipIds.begin(), model.corpus.clipIds.end());
+        for (const auto& c : clips)
+            if (ids.count(c.id)) training.push_back(c);
+        if (training.empty()) throw DataError("None of the clips given is one of the model's training clips.");
+    } else {
+        training = trainingClipsOf(model, clips);
+    }
     bool fitted = false;
     const audio::SpeechModel speech = speechModelFor(modelPath, training, &fitted);
     if (fitted)

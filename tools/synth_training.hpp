@@ -22,8 +22,9 @@ std::vector<ClipEntry> trainingClipsOf(const model::SpeakerModel& model, const s
 // Speech features of one clip (T × D at 50 Hz, the model's MFCC + CMN).
 Eigen::MatrixXf featuresOfClip(const ClipEntry& clip, const audio::SpeechModel& speech, const std::string& command);
 
-// One utterance per training clip: b_m (no context) and the speech-driven
-// nodes' c resampled to 50 Hz. Shows progress.
+// One utterance per clip of `trainingClips` (each one of the model's
+// training clips): b_m (no context) and the speech-driven nodes' c
+// resampled to 50 Hz. Shows progress.
 std::vector<speech2face::Utterance> trainingUtterances(const model::SpeakerModel& model, const std::vector<int>& nodes,
                                                        const std::vector<ClipEntry>& trainingClips,
                                                        const audio::SpeechModel& speech, const std::string& command,
@@ -36,9 +37,11 @@ audio::SpeechModel speechModelFor(const std::string& modelPath, const std::vecto
 void addSynthOptions(class ArgParser& p);
 speech2face::SynthTrainingOptions synthOptionsFrom(const class ArgParser& p);
 
-// Trains /synth for `model` (loaded from `modelPath`) from `clips` and
-// writes it into the model file. Prints a summary line.
+// Trains /synth for `model` (loaded from `modelPath`) from the model's
+// training clips found in `clips` (all of them must be there unless
+// `subset`, which trains on just those of `clips` that are training clips)
+// and writes it into the model file. Prints a summary line.
 void trainSynthInto(const std::string& modelPath, const model::SpeakerModel& model, const std::vector<ClipEntry>& clips,
-                    const speech2face::SynthTrainingOptions& options);
+                    const speech2face::SynthTrainingOptions& options, bool subset = false);
 
 }  // namespace hf::cli

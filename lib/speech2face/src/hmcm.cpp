@@ -29,13 +29,11 @@ HmcmModel HmcmModel::train(const std::vector<Utterance>& utterances, const HmcmO
                            const Progress& progress)
 {
     options.validate();
-    Eigen::MatrixXd speech, appearance;
-    std::vector<FrameIndex> where;
-    stackValidFrames(utterances, &speech, &appearance, &where);
+    const TrainingFrames frames = trainingFrames(utterances, std::max(2, options.states), "HMCM");
+    const Eigen::MatrixXd& speech = frames.speech;
+    const Eigen::MatrixXd& appearance = frames.appearance;
+    const std::vector<FrameIndex>& where = frames.where;
     const Eigen::Index n = appearance.rows();
-    if (n < options.states || n < 2)
-        throw DataError("The HMCM needs at least " + std::to_string(std::max(2, options.states)) +
-                        " frames with both speech and a tracked face; the training set has " + std::to_string(n) + ".");
 
     HmcmModel m;
     m.options_ = options;

@@ -21,12 +21,10 @@ void SamOptions::validate() const
 SamModel SamModel::train(const std::vector<Utterance>& utterances, const SamOptions& options, const Progress& progress)
 {
     options.validate();
-    Eigen::MatrixXd speech, appearance;
-    stackValidFrames(utterances, &speech, &appearance);
+    const TrainingFrames frames = trainingFrames(utterances, std::max(3, options.clusters), "SAM");
+    const Eigen::MatrixXd& speech = frames.speech;
+    const Eigen::MatrixXd& appearance = frames.appearance;
     const Eigen::Index n = appearance.rows();
-    if (n < options.clusters || n < 3)
-        throw DataError("The SAM needs at least " + std::to_string(std::max(3, options.clusters)) +
-                        " frames with both speech and a tracked face; the training set has " + std::to_string(n) + ".");
     SamModel m;
     m.options_ = options;
     m.appearanceDims_ = static_cast<int>(appearance.cols());

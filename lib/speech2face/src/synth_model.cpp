@@ -1,13 +1,13 @@
 #include "hierface/speech2face/synth_model.hpp"
 
 #include "hierface/core/error.hpp"
+#include "hierface/core/text.hpp"
 #include "hierface/io/model_file.hpp"
 #include "hierface/model/speaker_model.hpp"
 
 #include <chrono>
 #include <cstdio>
 #include <numeric>
-#include <sstream>
 
 namespace hf::speech2face {
 
@@ -66,15 +66,6 @@ std::string join(const std::vector<std::string>& v)
     return s;
 }
 
-std::vector<std::string> split(const std::string& s)
-{
-    std::vector<std::string> out;
-    std::stringstream in(s);
-    std::string item;
-    while (std::getline(in, item, ',')) out.push_back(item);
-    return out;
-}
-
 }  // namespace
 
 void SynthModel::save(io::ModelWriter& w) const
@@ -107,7 +98,7 @@ SynthModel SynthModel::load(const io::ModelReader& r, const audio::SpeechModel& 
     if (version != kSynthVersion)
         throw fail("unknown version " + std::to_string(version) + " (this build reads " + std::to_string(kSynthVersion) + ").");
     SynthModel m;
-    m.nodes = split(r.stringAttribute(g, "nodes"));
+    m.nodes = splitCommas(r.stringAttribute(g, "nodes"), EmptyFields::Skip);
     m.nodeDims = r.readIntVector(g + "/node_dims");
     if (m.nodes.empty() || m.nodes.size() != m.nodeDims.size()) throw fail("its node list and node sizes disagree.");
     m.context.frames = static_cast<int>(r.intAttribute(g, "context_frames"));

@@ -101,4 +101,15 @@ void stackValidFrames(const std::vector<Utterance>& utterances, Eigen::MatrixXd*
     }
 }
 
+TrainingFrames trainingFrames(const std::vector<Utterance>& utterances, int minFrames, const std::string& model)
+{
+    TrainingFrames f;
+    stackValidFrames(utterances, &f.speech, &f.appearance, &f.where);
+    if (f.appearance.rows() < minFrames)
+        throw DataError("The " + model + " needs at least " + std::to_string(minFrames) +
+                        " frames with both speech and a tracked face; the training set has " +
+                        std::to_string(f.appearance.rows()) + ".");
+    return f;
+}
+
 }  // namespace hf::speech2face

@@ -57,4 +57,12 @@ struct FrameIndex {
 void stackValidFrames(const std::vector<Utterance>& utterances, Eigen::MatrixXd* speech, Eigen::MatrixXd* appearance,
                       std::vector<FrameIndex>* where = nullptr);
 
+// The same for a model's training: throws hf::DataError naming `model`
+// when fewer than `minFrames` valid frames are left.
+struct TrainingFrames {
+    Eigen::MatrixXd speech, appearance;  // rows = frames
+    std::vector<FrameIndex> where;
+};
+TrainingFrames trainingFrames(const std::vector<Utterance>& utterances, int minFrames, const std::string& model);
+
 }  // namespace hf::speech2face
