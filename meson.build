@@ -63,7 +63,8 @@ foreach m : ['core', 'stats', 'io', 'audio', 'shape', 'track', 'texture', 'model
   subdir('lib' / m)
 endforeach
 
-hf_lib_deps = [eigen_dep, opencv_dep, sndfile_dep, hdf5_dep, dlib_dep, threads_dep, json_dep]
+# No hdf5_dep here: lib/io's HDF5 code is the libhierface-hdf5 module below.
+hf_lib_deps = [eigen_dep, opencv_dep, sndfile_dep, dlib_dep, threads_dep, json_dep, dependency('dl')]
 libhierface = library('hierface', hf_lib_sources,
   include_directories: hf_lib_incdirs,
   dependencies: hf_lib_deps,
@@ -72,6 +73,14 @@ libhierface = library('hierface', hf_lib_sources,
 hierface_dep = declare_dependency(link_with: libhierface,
   include_directories: hf_lib_incdirs,
   dependencies: [eigen_dep, opencv_dep])
+
+# The model file's HDF5 back-end (lib/io/meson.build): loaded by libhierface
+# with dlopen the first time a model is opened, from the folder libhierface.so
+# is in, so it is built here (beside it) and installed beside it.
+hf_hdf5_module = shared_module('hierface-hdf5', hf_hdf5_backend_sources,
+  dependencies: [hierface_dep, hdf5_dep],
+  install: true,
+  install_dir: get_option('libdir'))
 
 # PNG writing (libpng) for the command line and the synthetic speaker.
 subdir('lib/png')

@@ -1,8 +1,8 @@
 // What the binaries load at start-up (docs/architecture.md, "What each
 // binary links"): neither the plugin, libhierface nor the command line may
-// link OpenCV's imgcodecs (on Debian it drags in GDAL and ~100 libraries),
-// and the command line must not start GStreamer for --help or for audio
-// files libsndfile reads.
+// link OpenCV's imgcodecs (on Debian it drags in GDAL and ~100 libraries) or
+// load libhdf5 before a model is opened, and the command line must not start
+// GStreamer for --help or for audio files libsndfile reads.
 #include "hierface/audio/audio_file.hpp"
 #include "hierface/gst/media_reader.hpp"
 #include "test_support.hpp"
@@ -101,6 +101,18 @@ TEST(Linking, NoBinaryLinksImageCodecsOrGdal)
         EXPECT_EQ(libs.find("not found"), std::string::npos) << bin << ":\n" << libs;
         for (const auto& lib : forbidden) EXPECT_EQ(libs.find(lib), std::string::npos) << bin << " loads " << lib;
     }
+}
+
+TEST(Linking, Hdf5IsLoadedOnlyWithTheModelBackEnd)
+{
+    // libhdf5 and its ~35 libraries (libcurl, GnuTLS, Kerberos...) come with
+    // lib/io's back-end module, loaded when a model is opened, not at start.
+    for (const auto& bin : {buildRoot() + "/plugins/libgsthierface.so", buildRoot() + "/libhierface.so",
+                            buildRoot() + "/tools/hierface"})
+        EXPECT_EQ(loadedLibraries(bin).find("libhdf5"), std::string::npos) << bin << " loads libhdf5 at start-up";
+    const std::string module = buildRoot() + "/libhierface-hdf5.so";
+    ASSERT_TRUE(fsys::exists(module)) << module;
+    EXPECT_NE(loadedLibraries(module).find("libhdf5"), std::string::npos);
 }
 
 TEST(Linking, HelpAndAudioFilesDoNotStartGStreamer)

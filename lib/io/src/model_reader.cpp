@@ -1,7 +1,8 @@
-#include "hierface/io/model_file.hpp"
-
+// The HDF5 back-end of ModelReader (in the libhierface-hdf5.so module).
 #include "hdf5_handle.hpp"
 #include "hierface/core/error.hpp"
+#include "hierface/io/model_file.hpp"
+#include "model_backend.hpp"
 
 #include <algorithm>
 #include <cstring>
@@ -9,26 +10,43 @@
 #include <fstream>
 #include <vector>
 
-namespace hf::io {
+namespace hf::io::detail {
 
-using detail::check;
-using detail::Handle;
+namespace {
 
-struct ModelReader::Impl {
-    std::string path;
-    std::string modelId;
-    int version = 0;
-    Handle file;
+class Hdf5Reader final : public ReaderBackend {
+public:
+    explicit Hdf5Reader(const std::string& path);
+
+    const std::string& path() const override { return fileName_; }
+    const std::string& modelId() const override { return modelId_; }
+    int formatVersion() const override { return version_; }
+    bool has(const std::string& path) const override { return objectExists(file_, path); }
+    std::vector<std::string> children(const std::string& group) const override;
+    Eigen::MatrixXd readMatrix(const std::string& path, int rows, int cols) const override;
+    Eigen::MatrixXf readMatrixFloat(const std::string& path, int rows, int cols) const override;
+    Eigen::VectorXd readVector(const std::string& path, int size) const override;
+    std::vector<int> readIntVector(const std::string& path) const override;
+    std::string stringAttribute(const std::string& object, const std::string& name) const override;
+    double doubleAttribute(const std::string& object, const std::string& name) const override;
+    std::int64_t intAttribute(const std::string& object, const std::string& name) const override;
+    bool hasAttribute(const std::string& object, const std::string& name) const override;
+
+private:
+    std::string fileName_;
+    std::string modelId_;
+    int version_ = 0;
+    Handle file_;
 
     Handle openDataset(const std::string& name, std::vector<hsize_t>& dims) const
     {
-        if (!detail::objectExists(file, name))
-            throw FormatError(withPath(path, "dataset " + name + " is missing"));
-        Handle ds(check(H5Dopen2(file, name.c_str(), H5P_DEFAULT), path, "cannot open dataset " + name),
+        if (!objectExists(file_, name))
+            throw FormatError(withPath(fileName_, "dataset " + name + " is missing"));
+        Handle ds(check(H5Dopen2(file_, name.c_str(), H5P_DEFAULT), fileName_, "cannot open dataset " + name),
                   H5Dclose);
         Handle space(H5Dget_space(ds), H5Sclose);
         const int rank = H5Sget_simple_extent_ndims(space);
-        if (rank < 0) throw FormatError(withPath(path, "dataset " + name + " is damaged"));
+        if (rank < 0) throw FormatError(withPath(fileName_, "dataset " + name + " is damaged"));
         dims.assign(static_cast<size_t>(rank), 0);
         H5Sget_simple_extent_dims(space, dims.data(), nullptr);
         checkPlausibleSize(ds, dims, name);
@@ -43,7 +61,7 @@ struct ModelReader::Impl {
         hsize_t total = 1;
         for (hsize_t d : dims) {
             if (d != 0 && total > kMaxValues / d)
-                throw FormatError(withPath(path, "dataset " + name + " has an implausible size (damaged file?)"));
+                throw FormatError(withPath(fileName_, "dataset " + name + " has an implausible size (damaged file?)"));
             total *= d;
         }
         if (total == 0) return;
@@ -55,7 +73,7 @@ struct ModelReader::Impl {
         // deflate cannot shrink data by more than about 1032:1.
         const hsize_t maxBytes = filtered ? stored * 1100 : stored;
         if (total * valueBytes > maxBytes)
-            throw FormatError(withPath(path, "dataset " + name + " announces more data than the file holds "
+            throw FormatError(withPath(fileName_, "dataset " + name + " announces more data than the file holds "
                                               "(damaged or truncated file)"));
     }
 
@@ -64,28 +82,25 @@ struct ModelReader::Impl {
                           H5T_class_t wantClass) const
     {
         const std::string where = object + "@" + name;
-        if (!detail::objectExists(file, object) ||
-            H5Aexists_by_name(file, object.c_str(), name.c_str(), H5P_DEFAULT) <= 0)
-            throw FormatError(withPath(path, "attribute " + where + " is missing"));
-        Handle attr(check(H5Aopen_by_name(file, object.c_str(), name.c_str(), H5P_DEFAULT, H5P_DEFAULT), path,
+        if (!objectExists(file_, object) || H5Aexists_by_name(file_, object.c_str(), name.c_str(), H5P_DEFAULT) <= 0)
+            throw FormatError(withPath(fileName_, "attribute " + where + " is missing"));
+        Handle attr(check(H5Aopen_by_name(file_, object.c_str(), name.c_str(), H5P_DEFAULT, H5P_DEFAULT), fileName_,
                           "cannot open attribute " + where),
                     H5Aclose);
         Handle type(H5Aget_type(attr), H5Tclose);
         const H5T_class_t cls = H5Tget_class(type);
         if (cls != H5T_INTEGER && cls != H5T_FLOAT)
-            throw FormatError(withPath(path, "attribute " + where + " is not a number"));
+            throw FormatError(withPath(fileName_, "attribute " + where + " is not a number"));
         if (wantClass == H5T_INTEGER && cls != H5T_INTEGER)
-            throw FormatError(withPath(path, "attribute " + where + " is not an integer"));
+            throw FormatError(withPath(fileName_, "attribute " + where + " is not an integer"));
         Handle space(H5Aget_space(attr), H5Sclose);
         if (H5Sget_simple_extent_npoints(space) != 1)
-            throw FormatError(withPath(path, "attribute " + where + " is not a single value"));
+            throw FormatError(withPath(fileName_, "attribute " + where + " is not a single value"));
         T value{};
-        check(H5Aread(attr, memType, &value), path, "cannot read attribute " + where);
+        check(H5Aread(attr, memType, &value), fileName_, "cannot read attribute " + where);
         return value;
     }
 };
-
-namespace {
 
 // Reads the HDF5 superblock ourselves before libhdf5 parses anything.
 // hierface writes superblock version >= 2, whose metadata is checksummed;
@@ -112,25 +127,20 @@ void checkSuperblock(const std::string& path)
     throw FormatError(withPath(path, "not a hierface model (not an HDF5 file)"));
 }
 
-}  // namespace
-
-ModelReader::ModelReader(const std::string& path) : impl_(std::make_unique<Impl>())
+Hdf5Reader::Hdf5Reader(const std::string& path) : fileName_(path)
 {
-    detail::silenceHdf5Errors();
-    impl_->path = path;
+    silenceHdf5Errors();
     std::error_code ec;
     if (!std::filesystem::exists(path, ec)) throw IoError(withPath(path, "model file not found"));
     if (!std::filesystem::is_regular_file(path, ec)) throw IoError(withPath(path, "is not a file"));
     checkSuperblock(path);
     const hid_t f = H5Fopen(path.c_str(), H5F_ACC_RDONLY, H5P_DEFAULT);
     if (f < 0) throw FormatError(withPath(path, "model file is damaged or truncated"));
-    impl_->file = Handle(f, H5Fclose);
+    file_ = Handle(f, H5Fclose);
 
-    if (H5Aexists(f, "magic") <= 0 ||
-        detail::readStringAttribute(f, "/", "magic", path) != kModelMagic)
+    if (H5Aexists(f, "magic") <= 0 || readStringAttribute(f, "/", "magic", path) != kModelMagic)
         throw FormatError(withPath(path, "not a hierface model (HDF5 file without the hierface-model magic)"));
-    const auto version = impl_->readScalarAttribute<std::int64_t>("/", "format_version", H5T_NATIVE_INT64,
-                                                                  H5T_INTEGER);
+    const auto version = readScalarAttribute<std::int64_t>("/", "format_version", H5T_NATIVE_INT64, H5T_INTEGER);
     // One explicit branch per format version we know how to read.
     switch (version) {
     case 1:
@@ -141,36 +151,15 @@ ModelReader::ModelReader(const std::string& path) : impl_(std::make_unique<Impl>
                                              std::to_string(kModelFormatVersion) +
                                              "); rebuild the model or upgrade hierface"));
     }
-    impl_->version = static_cast<int>(version);
-    impl_->modelId = detail::readStringAttribute(f, "/", "model_id", path);
+    version_ = static_cast<int>(version);
+    modelId_ = readStringAttribute(f, "/", "model_id", path);
 }
 
-ModelReader::ModelReader(ModelReader&&) noexcept = default;
-ModelReader::~ModelReader() = default;
-
-const std::string& ModelReader::path() const { return impl_->path; }
-const std::string& ModelReader::modelId() const { return impl_->modelId; }
-int ModelReader::formatVersion() const { return impl_->version; }
-
-bool ModelReader::has(const std::string& path) const
+std::vector<std::string> Hdf5Reader::children(const std::string& group) const
 {
-    return detail::objectExists(impl_->file, path);
-}
-
-void ModelReader::require(const std::string& group) const
-{
-    if (!has(group))
-        throw FormatError(withPath(impl_->path, "the model has no " + group +
-                                                    " group (was this stage built into it?)"));
-}
-
-std::vector<std::string> ModelReader::children(const std::string& group) const
-{
-    require(group);
-    Handle g(check(H5Gopen2(impl_->file, group.c_str(), H5P_DEFAULT), impl_->path, "cannot open group " + group),
-             H5Gclose);
+    Handle g(check(H5Gopen2(file_, group.c_str(), H5P_DEFAULT), fileName_, "cannot open group " + group), H5Gclose);
     H5G_info_t info;
-    check(H5Gget_info(g, &info), impl_->path, "cannot list group " + group);
+    check(H5Gget_info(g, &info), fileName_, "cannot list group " + group);
     std::vector<std::string> names;
     for (hsize_t i = 0; i < info.nlinks; ++i) {
         const ssize_t n = H5Lget_name_by_idx(g, ".", H5_INDEX_NAME, H5_ITER_INC, i, nullptr, 0, H5P_DEFAULT);
@@ -181,8 +170,6 @@ std::vector<std::string> ModelReader::children(const std::string& group) const
     }
     return names;
 }
-
-namespace {
 
 // Reads a 2-D dataset as row-major Scalar values (memType) after checking
 // its shape against the expected one (-1 = any).
@@ -207,75 +194,79 @@ Eigen::Matrix<Scalar, Eigen::Dynamic, Eigen::Dynamic> readMatrixAs(hid_t ds, con
     return rm;
 }
 
-}  // namespace
-
-Eigen::MatrixXd ModelReader::readMatrix(const std::string& path, int rows, int cols) const
+Eigen::MatrixXd Hdf5Reader::readMatrix(const std::string& path, int rows, int cols) const
 {
     std::vector<hsize_t> dims;
-    Handle ds = impl_->openDataset(path, dims);
-    return readMatrixAs<double>(ds, dims, impl_->path, path, rows, cols, H5T_NATIVE_DOUBLE);
+    Handle ds = openDataset(path, dims);
+    return readMatrixAs<double>(ds, dims, fileName_, path, rows, cols, H5T_NATIVE_DOUBLE);
 }
 
-Eigen::MatrixXf ModelReader::readMatrixFloat(const std::string& path, int rows, int cols) const
+Eigen::MatrixXf Hdf5Reader::readMatrixFloat(const std::string& path, int rows, int cols) const
 {
     std::vector<hsize_t> dims;
-    Handle ds = impl_->openDataset(path, dims);
-    return readMatrixAs<float>(ds, dims, impl_->path, path, rows, cols, H5T_NATIVE_FLOAT);
+    Handle ds = openDataset(path, dims);
+    return readMatrixAs<float>(ds, dims, fileName_, path, rows, cols, H5T_NATIVE_FLOAT);
 }
 
-Eigen::VectorXd ModelReader::readVector(const std::string& path, int size) const
+Eigen::VectorXd Hdf5Reader::readVector(const std::string& path, int size) const
 {
     std::vector<hsize_t> dims;
-    Handle ds = impl_->openDataset(path, dims);
+    Handle ds = openDataset(path, dims);
     if (dims.size() != 1)
-        throw FormatError(withPath(impl_->path, "dataset " + path + " should be a vector but has " +
+        throw FormatError(withPath(fileName_, "dataset " + path + " should be a vector but has " +
                                                     std::to_string(dims.size()) + " dimensions"));
     const auto n = static_cast<Eigen::Index>(dims[0]);
     if (size >= 0 && n != size)
-        throw FormatError(withPath(impl_->path, "dataset " + path + " has " + std::to_string(n) +
+        throw FormatError(withPath(fileName_, "dataset " + path + " has " + std::to_string(n) +
                                                     " values but " + std::to_string(size) + " were expected"));
     Eigen::VectorXd v(n);
     if (n > 0)
-        check(H5Dread(ds, H5T_NATIVE_DOUBLE, H5S_ALL, H5S_ALL, H5P_DEFAULT, v.data()), impl_->path,
+        check(H5Dread(ds, H5T_NATIVE_DOUBLE, H5S_ALL, H5S_ALL, H5P_DEFAULT, v.data()), fileName_,
               "cannot read dataset " + path + " (damaged or truncated file)");
     return v;
 }
 
-std::vector<int> ModelReader::readIntVector(const std::string& path) const
+std::vector<int> Hdf5Reader::readIntVector(const std::string& path) const
 {
     std::vector<hsize_t> dims;
-    Handle ds = impl_->openDataset(path, dims);
+    Handle ds = openDataset(path, dims);
     if (dims.size() != 1)
-        throw FormatError(withPath(impl_->path, "dataset " + path + " should be a list of integers"));
+        throw FormatError(withPath(fileName_, "dataset " + path + " should be a list of integers"));
     Handle type(H5Dget_type(ds), H5Tclose);
     if (H5Tget_class(type) != H5T_INTEGER)
-        throw FormatError(withPath(impl_->path, "dataset " + path + " should hold integers"));
+        throw FormatError(withPath(fileName_, "dataset " + path + " should hold integers"));
     std::vector<int> v(dims[0]);
     if (!v.empty())
-        check(H5Dread(ds, H5T_NATIVE_INT, H5S_ALL, H5S_ALL, H5P_DEFAULT, v.data()), impl_->path,
+        check(H5Dread(ds, H5T_NATIVE_INT, H5S_ALL, H5S_ALL, H5P_DEFAULT, v.data()), fileName_,
               "cannot read dataset " + path + " (damaged or truncated file)");
     return v;
 }
 
-std::string ModelReader::stringAttribute(const std::string& object, const std::string& name) const
+std::string Hdf5Reader::stringAttribute(const std::string& object, const std::string& name) const
 {
-    return detail::readStringAttribute(impl_->file, object, name, impl_->path);
+    return readStringAttribute(file_, object, name, fileName_);
 }
 
-double ModelReader::doubleAttribute(const std::string& object, const std::string& name) const
+double Hdf5Reader::doubleAttribute(const std::string& object, const std::string& name) const
 {
-    return impl_->readScalarAttribute<double>(object, name, H5T_NATIVE_DOUBLE, H5T_FLOAT);
+    return readScalarAttribute<double>(object, name, H5T_NATIVE_DOUBLE, H5T_FLOAT);
 }
 
-std::int64_t ModelReader::intAttribute(const std::string& object, const std::string& name) const
+std::int64_t Hdf5Reader::intAttribute(const std::string& object, const std::string& name) const
 {
-    return impl_->readScalarAttribute<std::int64_t>(object, name, H5T_NATIVE_INT64, H5T_INTEGER);
+    return readScalarAttribute<std::int64_t>(object, name, H5T_NATIVE_INT64, H5T_INTEGER);
 }
 
-bool ModelReader::hasAttribute(const std::string& object, const std::string& name) const
+bool Hdf5Reader::hasAttribute(const std::string& object, const std::string& name) const
 {
-    return detail::objectExists(impl_->file, object) &&
-           H5Aexists_by_name(impl_->file, object.c_str(), name.c_str(), H5P_DEFAULT) > 0;
+    return objectExists(file_, object) && H5Aexists_by_name(file_, object.c_str(), name.c_str(), H5P_DEFAULT) > 0;
 }
 
-}  // namespace hf::io
+}  // namespace
+
+std::unique_ptr<ReaderBackend> openHdf5Reader(const std::string& path)
+{
+    return std::make_unique<Hdf5Reader>(path);
+}
+
+}  // namespace hf::io::detail

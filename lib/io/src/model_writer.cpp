@@ -1,7 +1,8 @@
-#include "hierface/io/model_file.hpp"
-
+// The HDF5 back-end of ModelWriter (in the libhierface-hdf5.so module).
 #include "hdf5_handle.hpp"
 #include "hierface/core/error.hpp"
+#include "hierface/io/model_file.hpp"
+#include "model_backend.hpp"
 
 #include <unistd.h>
 
@@ -15,10 +16,7 @@
 
 namespace fsys = std::filesystem;
 
-namespace hf::io {
-
-using detail::check;
-using detail::Handle;
+namespace hf::io::detail {
 
 namespace {
 
@@ -47,16 +45,21 @@ std::string parentOf(const std::string& path)
     return slash == 0 || slash == std::string::npos ? "/" : path.substr(0, slash);
 }
 
-}  // namespace
+std::string tempPathFor(const std::string& target)
+{
+    std::random_device rd;
+    std::ostringstream s;
+    s << target << ".tmp-" << ::getpid() << '-' << std::hex << rd();
+    return s.str();
+}
 
-struct ModelWriter::Impl {
-    std::string target;
-    std::string tmp;
-    std::string modelId;
-    Handle file;
-    bool committed = false;
-
-    ~Impl()
+class Hdf5Writer final : public WriterBackend {
+public:
+    Hdf5Writer(const std::string& target, const std::string& modelId)
+        : target(target), tmp(tempPathFor(target)), modelId_(modelId)
+    {
+    }
+    ~Hdf5Writer() override
     {
         file.reset();
         if (!committed && !tmp.empty()) {
@@ -65,11 +68,25 @@ struct ModelWriter::Impl {
         }
     }
 
-    const std::string& name() const { return target; }
+    void resetGroup(const std::string& group) override;
+    void writeMatrix(const std::string& path, const Eigen::MatrixXd& m, bool asFloat32) override;
+    void writeVector(const std::string& path, const Eigen::VectorXd& v, bool asFloat32) override;
+    void writeIntVector(const std::string& path, const std::vector<int>& v) override;
+    void setAttribute(const std::string& object, const std::string& name, const std::string& value) override;
+    void setAttribute(const std::string& object, const std::string& name, double value) override;
+    void setAttribute(const std::string& object, const std::string& name, std::int64_t value) override;
+    const std::string& modelId() const override { return modelId_; }
+    void commit() override;
+
+    std::string target;
+    std::string tmp;
+    std::string modelId_;
+    Handle file;
+    bool committed = false;
 
     void ensureGroup(const std::string& group)
     {
-        if (detail::objectExists(file, group)) return;
+        if (objectExists(file, group)) return;
         Handle lcpl(H5Pcreate(H5P_LINK_CREATE), H5Pclose);
         H5Pset_create_intermediate_group(lcpl, 1);
         Handle g(check(H5Gcreate2(file, group.c_str(), lcpl, H5P_DEFAULT, H5P_DEFAULT), target,
@@ -79,7 +96,7 @@ struct ModelWriter::Impl {
 
     void removeIfPresent(const std::string& path)
     {
-        if (detail::objectExists(file, path))
+        if (objectExists(file, path))
             check(H5Ldelete(file, path.c_str(), H5P_DEFAULT), target, "cannot replace " + path);
     }
 
@@ -115,7 +132,7 @@ struct ModelWriter::Impl {
 
     Handle openObject(const std::string& object)
     {
-        if (!detail::objectExists(file, object)) ensureGroup(object);
+        if (!objectExists(file, object)) ensureGroup(object);
         return Handle(check(H5Oopen(file, object.c_str(), H5P_DEFAULT), target, "cannot open " + object),
                       H5Oclose);
     }
@@ -133,28 +150,12 @@ struct ModelWriter::Impl {
     }
 };
 
-ModelWriter::ModelWriter(std::unique_ptr<Impl> impl) : impl_(std::move(impl)) {}
-ModelWriter::ModelWriter(ModelWriter&&) noexcept = default;
-ModelWriter& ModelWriter::operator=(ModelWriter&&) noexcept = default;
-ModelWriter::~ModelWriter() = default;
-
-namespace {
-std::string tempPathFor(const std::string& target)
-{
-    std::random_device rd;
-    std::ostringstream s;
-    s << target << ".tmp-" << ::getpid() << '-' << std::hex << rd();
-    return s.str();
-}
 }  // namespace
 
-ModelWriter ModelWriter::create(const std::string& path, const std::string& modelId)
+std::unique_ptr<WriterBackend> createHdf5Writer(const std::string& path, const std::string& modelId)
 {
-    detail::silenceHdf5Errors();
-    auto impl = std::make_unique<Impl>();
-    impl->target = path;
-    impl->tmp = tempPathFor(path);
-    impl->modelId = modelId.empty() ? newModelId() : modelId;
+    silenceHdf5Errors();
+    auto impl = std::make_unique<Hdf5Writer>(path, modelId.empty() ? newModelId() : modelId);
     // The 1.8+ file format: superblock v2 and v2 object headers carry
     // checksums, so a damaged file is refused by the checksum check instead
     // of being parsed (libhdf5 1.10 can crash on corrupt v0/v1 metadata —
@@ -164,98 +165,87 @@ ModelWriter ModelWriter::create(const std::string& path, const std::string& mode
     const hid_t f = H5Fcreate(impl->tmp.c_str(), H5F_ACC_TRUNC, H5P_DEFAULT, fapl);
     if (f < 0) throw IoError(withPath(path, "cannot create model file (is the folder writable?)"));
     impl->file = Handle(f, H5Fclose);
-    detail::writeStringAttribute(f, "/", "magic", kModelMagic, path);
+    writeStringAttribute(f, "/", "magic", kModelMagic, path);
     const std::int64_t version = kModelFormatVersion;
     impl->writeScalarAttribute("/", "format_version", H5T_NATIVE_INT64, &version);
-    detail::writeStringAttribute(f, "/", "model_id", impl->modelId, path);
-    detail::writeStringAttribute(f, "/", "created", timestampUtc(), path);
-    return ModelWriter(std::move(impl));
+    writeStringAttribute(f, "/", "model_id", impl->modelId(), path);
+    writeStringAttribute(f, "/", "created", timestampUtc(), path);
+    return impl;
 }
 
-ModelWriter ModelWriter::update(const std::string& path)
+std::unique_ptr<WriterBackend> updateHdf5Writer(const std::string& path)
 {
     // Validate first: we refuse to modify a file that is not ours.
-    const std::string id = ModelReader(path).modelId();
-    auto impl = std::make_unique<Impl>();
-    impl->target = path;
-    impl->tmp = tempPathFor(path);
-    impl->modelId = id;
+    auto impl = std::make_unique<Hdf5Writer>(path, openHdf5Reader(path)->modelId());
     std::error_code ec;
     fsys::copy_file(path, impl->tmp, fsys::copy_options::overwrite_existing, ec);
     if (ec) throw IoError(withPath(path, "cannot copy model for update: " + ec.message()));
     const hid_t f = H5Fopen(impl->tmp.c_str(), H5F_ACC_RDWR, H5P_DEFAULT);
     if (f < 0) throw IoError(withPath(path, "cannot open model file for update"));
     impl->file = Handle(f, H5Fclose);
-    detail::writeStringAttribute(f, "/", "modified", timestampUtc(), path);
-    return ModelWriter(std::move(impl));
+    writeStringAttribute(f, "/", "modified", timestampUtc(), path);
+    return impl;
 }
 
-void ModelWriter::resetGroup(const std::string& group)
+void Hdf5Writer::resetGroup(const std::string& group)
 {
-    if (group.empty() || group[0] != '/' || group == "/")
-        throw InvalidArgument("model group paths are absolute and not the root: '" + group + "'");
-    impl_->removeIfPresent(group);
-    impl_->ensureGroup(group);
+    removeIfPresent(group);
+    ensureGroup(group);
 }
 
-void ModelWriter::writeMatrix(const std::string& path, const Eigen::MatrixXd& m, bool asFloat32)
+void Hdf5Writer::writeMatrix(const std::string& path, const Eigen::MatrixXd& m, bool asFloat32)
 {
     // HDF5 is row-major: store the rows of m as rows so h5py sees shape (rows, cols).
     const Eigen::Matrix<double, Eigen::Dynamic, Eigen::Dynamic, Eigen::RowMajor> rm = m;
-    impl_->writeArray(path, {static_cast<hsize_t>(m.rows()), static_cast<hsize_t>(m.cols())}, rm.data(),
+    writeArray(path, {static_cast<hsize_t>(m.rows()), static_cast<hsize_t>(m.cols())}, rm.data(),
                       asFloat32);
 }
 
-void ModelWriter::writeVector(const std::string& path, const Eigen::VectorXd& v, bool asFloat32)
+void Hdf5Writer::writeVector(const std::string& path, const Eigen::VectorXd& v, bool asFloat32)
 {
-    impl_->writeArray(path, {static_cast<hsize_t>(v.size())}, v.data(), asFloat32);
+    writeArray(path, {static_cast<hsize_t>(v.size())}, v.data(), asFloat32);
 }
 
-void ModelWriter::writeIntVector(const std::string& path, const std::vector<int>& v)
+void Hdf5Writer::writeIntVector(const std::string& path, const std::vector<int>& v)
 {
-    impl_->ensureGroup(parentOf(path));
-    impl_->removeIfPresent(path);
+    ensureGroup(parentOf(path));
+    removeIfPresent(path);
     const hsize_t n = v.size();
     Handle space(H5Screate_simple(1, &n, nullptr), H5Sclose);
-    Handle ds(check(H5Dcreate2(impl_->file, path.c_str(), H5T_STD_I32LE, space, H5P_DEFAULT, H5P_DEFAULT,
+    Handle ds(check(H5Dcreate2(file, path.c_str(), H5T_STD_I32LE, space, H5P_DEFAULT, H5P_DEFAULT,
                                H5P_DEFAULT),
-                    impl_->target, "cannot create dataset " + path),
+                    target, "cannot create dataset " + path),
               H5Dclose);
     if (n > 0)
-        check(H5Dwrite(ds, H5T_NATIVE_INT, H5S_ALL, H5S_ALL, H5P_DEFAULT, v.data()), impl_->target,
+        check(H5Dwrite(ds, H5T_NATIVE_INT, H5S_ALL, H5S_ALL, H5P_DEFAULT, v.data()), target,
               "cannot write dataset " + path);
 }
 
-void ModelWriter::setAttribute(const std::string& object, const std::string& name, const std::string& value)
+void Hdf5Writer::setAttribute(const std::string& object, const std::string& name, const std::string& value)
 {
-    impl_->openObject(object);
-    detail::writeStringAttribute(impl_->file, object, name, value, impl_->target);
+    openObject(object);
+    writeStringAttribute(file, object, name, value, target);
 }
 
-void ModelWriter::setAttribute(const std::string& object, const std::string& name, double value)
+void Hdf5Writer::setAttribute(const std::string& object, const std::string& name, double value)
 {
-    impl_->writeScalarAttribute(object, name, H5T_NATIVE_DOUBLE, &value);
+    writeScalarAttribute(object, name, H5T_NATIVE_DOUBLE, &value);
 }
 
-void ModelWriter::setAttribute(const std::string& object, const std::string& name, std::int64_t value)
+void Hdf5Writer::setAttribute(const std::string& object, const std::string& name, std::int64_t value)
 {
-    impl_->writeScalarAttribute(object, name, H5T_NATIVE_INT64, &value);
+    writeScalarAttribute(object, name, H5T_NATIVE_INT64, &value);
 }
 
-const std::string& ModelWriter::modelId() const
+void Hdf5Writer::commit()
 {
-    return impl_->modelId;
+    if (committed) throw InvalidArgument("model writer for " + target + " already committed");
+    if (H5Fflush(file, H5F_SCOPE_GLOBAL) < 0)
+        throw IoError(withPath(target, "cannot flush model file (disk full?)"));
+    file.reset();
+    if (std::rename(tmp.c_str(), target.c_str()) != 0)
+        throw IoError(withPath(target, std::string("cannot replace model file: ") + std::strerror(errno)));
+    committed = true;
 }
 
-void ModelWriter::commit()
-{
-    if (impl_->committed) throw InvalidArgument("model writer for " + impl_->target + " already committed");
-    if (H5Fflush(impl_->file, H5F_SCOPE_GLOBAL) < 0)
-        throw IoError(withPath(impl_->target, "cannot flush model file (disk full?)"));
-    impl_->file.reset();
-    if (std::rename(impl_->tmp.c_str(), impl_->target.c_str()) != 0)
-        throw IoError(withPath(impl_->target, std::string("cannot replace model file: ") + std::strerror(errno)));
-    impl_->committed = true;
-}
-
-}  // namespace hf::io
+}  // namespace hf::io::detail

@@ -10,6 +10,11 @@
 // target and renames it over the target in commit(); a writer destroyed
 // without commit() leaves the target untouched.
 //
+// The HDF5 code lives in a module of its own (libhierface-hdf5.so, beside
+// libhierface) loaded the first time a model is opened, so processes that
+// never open one do not load libhdf5 and its ~35 libraries; if the module
+// is missing, opening a model throws hf::IoError naming it.
+//
 // Thread safety: HDF5 (Debian's serial build) is not thread-safe; use one
 // reader or writer at a time per process.
 #pragma once
@@ -21,6 +26,11 @@
 #include <vector>
 
 namespace hf::io {
+
+namespace detail {
+class ReaderBackend;
+class WriterBackend;
+}  // namespace detail
 
 constexpr const char* kModelMagic = "hierface-model";
 constexpr int kModelFormatVersion = 1;
@@ -57,9 +67,8 @@ public:
     void commit();
 
 private:
-    struct Impl;
-    explicit ModelWriter(std::unique_ptr<Impl> impl);
-    std::unique_ptr<Impl> impl_;
+    explicit ModelWriter(std::unique_ptr<detail::WriterBackend> impl);
+    std::unique_ptr<detail::WriterBackend> impl_;
 };
 
 class ModelReader {
@@ -95,8 +104,7 @@ public:
     bool hasAttribute(const std::string& object, const std::string& name) const;
 
 private:
-    struct Impl;
-    std::unique_ptr<Impl> impl_;
+    std::unique_ptr<detail::ReaderBackend> impl_;
 };
 
 }  // namespace hf::io
