@@ -1,11 +1,17 @@
 # One GstHarness + GoogleTest executable per element: tests/elements/<element>.cpp.
+# The tests that make their model with build/tools/hierface
+# (test::buildToolModel) depend on it as well as on the plugin.
 element_test_exes = {}
+element_test_depends = {}
+elements_using_tool = ['states', 'keyframesrc', 'hierrecon']
 foreach e : ['mfcc', 'clipsrc', 'states', 'landmarktrack', 'keyframesrc', 'hierrecon', 'bgcompose']
   src = e + '.cpp'
   exe = executable('test_element_' + e, src,
     dependencies: [test_common_dep, gst_dep, gstcheck_dep, gstaudio_dep, gstvideo_dep, gstapp_dep, hierface_gst_dep])
-  test('elements/' + e, exe, env: test_env, timeout: 600, suite: 'elements', depends: [hierface_plugin])
+  depends = e in elements_using_tool ? [hierface_plugin, hierface_tool] : [hierface_plugin]
+  test('elements/' + e, exe, env: test_env, timeout: 600, suite: 'elements', depends: depends)
   element_test_exes += {e: exe}
+  element_test_depends += {e: depends}
 endforeach
 
 # landmarktrack under valgrind, on the tests that read landmark files (dlib
@@ -33,7 +39,7 @@ if valgrind.found() and 'mfcc' in element_test_exes
 endif
 
 # hierrecon under valgrind on a few fast tests (≈1 min: loading the model
-# dominates, ≈10 s per harness; the ten-minute timing tests are left out).
+# dominates, ≈10 s per harness; the timing and pipeline tests are left out).
 if valgrind.found() and 'hierrecon' in element_test_exes
   test('valgrind/hierrecon', valgrind,
     args: ['--error-exitcode=1', '--leak-check=full', '--errors-for-leak-kinds=definite',
@@ -41,14 +47,15 @@ if valgrind.found() and 'hierrecon' in element_test_exes
            '--suppressions=' + meson.current_source_dir() / 'valgrind.supp',
            element_test_exes['hierrecon'],
            '--gtest_filter=*NonFinite*:*BadKeyframe*:*EosFlushes*'],
-    env: test_env, timeout: 600, suite: 'valgrind', depends: [hierface_plugin])
+    env: test_env, timeout: 600, suite: 'valgrind', depends: element_test_depends['hierrecon'])
 endif
 
 # keyframesrc and bgcompose under valgrind, on the tests that run their
-# streaming paths (start/stop, seeks, errors; formats, face EOS).
+# streaming paths (start/stop, seeks, errors; formats, face EOS, the I420
+# plane helpers).
 valgrind_filters = {
   'keyframesrc': '*BufferCount*:*Seek*:*BadFiles*',
-  'bgcompose': '*FaceEosHoldAndStop*:*CapsAndBitIdenticalPassThrough/4:*FaceCompositedWhereExpected/1',
+  'bgcompose': '*FaceEosHoldAndStop*:*CapsAndBitIdenticalPassThrough/4:*FaceCompositedWhereExpected/1:I420Frame.*',
 }
 foreach e, filter : valgrind_filters
   if valgrind.found() and e in element_test_exes
@@ -57,6 +64,6 @@ foreach e, filter : valgrind_filters
              '--suppressions=/usr/share/glib-2.0/valgrind/glib.supp',
              '--suppressions=' + meson.current_source_dir() / 'valgrind.supp',
              element_test_exes[e], '--gtest_filter=' + filter],
-      env: test_env, timeout: 900, suite: 'valgrind', depends: [hierface_plugin])
+      env: test_env, timeout: 900, suite: 'valgrind', depends: element_test_depends[e])
   endif
 endforeach

@@ -1,6 +1,6 @@
 # One GoogleTest executable per lib module: tests/lib/test_<module>.cpp.
-foreach m : ['core', 'stats', 'io', 'audio', 'synthetic', 'shape', 'track', 'texture', 'warp',
-     'model', 'eval', 'animation', 'render', 'reconstruct', 'png']
+foreach m : ['core', 'stats', 'gmm', 'hmm', 'io', 'audio', 'synthetic', 'shape', 'track', 'texture', 'warp',
+     'model', 'eval', 'animation', 'params_timeline', 'speech2face', 'render', 'reconstruct', 'png']
   src = 'test_' + m + '.cpp'
   # test_png decodes with OpenCV's imgcodecs, the independent reference.
   extra = m == 'png' ? [hierface_png_dep, opencv_imgcodecs_dep] : []
