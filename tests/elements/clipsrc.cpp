@@ -3,6 +3,7 @@
 // made on the fly, errors for missing and foreign files.
 #include "hierface/core/error.hpp"
 #include "hierface/gst/media_reader.hpp"
+#include "hierface/gst/media_writer.hpp"
 #include "test_support.hpp"
 
 #include <gst/app/gstappsink.h>
@@ -287,6 +288,42 @@ TEST(ClipSrc, TimestampJumpIsReported)
     ASSERT_EQ(w.size(), 1u);
     EXPECT_NE(w[0].find("jump"), std::string::npos) << w[0];
     EXPECT_NE(w[0].find("jump.mkv"), std::string::npos) << w[0];
+}
+
+// The MPEG-PS files hf::gst::MediaWriter makes (the synthetic corpus) come
+// out of mpegpsdemux with a segment time a few µs below zero; clipsrc's first
+// frame must still have stream time 0, or landmarktrack finds no landmark
+// file frame for it.
+TEST(ClipSrc, FirstFrameOfOurMpegPsHasStreamTimeZero)
+{
+    const std::string clip = hf::test::scratchDir("clipsrc-stream-time") + "/writer.mpg";
+    {
+        hf::gst::MediaWriterOptions o;
+        o.width = 160;
+        o.height = 120;
+        hf::gst::MediaWriter w(clip, o);
+        const cv::Mat frame(120, 160, CV_8UC3, cv::Scalar(40, 90, 160));
+        const std::vector<float> silence(2 * 1764, 0.0f);
+        for (int k = 0; k < 10; ++k) {
+            w.writeVideo(frame);
+            w.writeAudio(silence.data(), 1764);
+        }
+        w.finish();
+    }
+    GstElement* pipe = gst_parse_launch(("clipsrc location=" + clip + " name=c c.video ! appsink name=out sync=false").c_str(),
+                                        nullptr);
+    ASSERT_NE(pipe, nullptr);
+    GstElement* sink = gst_bin_get_by_name(GST_BIN(pipe), "out");
+    gst_element_set_state(pipe, GST_STATE_PLAYING);
+    GstSample* first = gst_app_sink_try_pull_sample(GST_APP_SINK(sink), 30 * GST_SECOND);
+    ASSERT_NE(first, nullptr);
+    const GstSegment* seg = gst_sample_get_segment(first);
+    const GstClockTime st = gst_segment_to_stream_time(seg, GST_FORMAT_TIME, GST_BUFFER_PTS(gst_sample_get_buffer(first)));
+    EXPECT_LT(st, 1 * GST_MSECOND) << "segment time " << seg->time << ", start " << seg->start;
+    gst_sample_unref(first);
+    gst_element_set_state(pipe, GST_STATE_NULL);
+    gst_object_unref(sink);
+    gst_object_unref(pipe);
 }
 
 std::string gridClip()

@@ -109,10 +109,27 @@ static GstPadProbeReturn check_timestamps(GstPad*, GstPadProbeInfo* info, gpoint
     auto* check = static_cast<StreamCheck*>(data);
     ClipSrcPrivate* priv = check->owner->priv;
     if (info->type & GST_PAD_PROBE_TYPE_EVENT_BOTH) {
-        const GstEventType t = GST_EVENT_TYPE(GST_PAD_PROBE_INFO_EVENT(info));
+        GstEvent* event = GST_PAD_PROBE_INFO_EVENT(info);
+        const GstEventType t = GST_EVENT_TYPE(event);
         if (t == GST_EVENT_FLUSH_STOP || t == GST_EVENT_SEGMENT) {
             std::lock_guard<std::mutex> g(priv->lock);
             check->expected = GST_CLOCK_TIME_NONE;
+        }
+        if (t == GST_EVENT_SEGMENT) {
+            // mpegpsdemux gives the MPEG-PS files our media writer makes a
+            // segment time a few µs below zero, wrapped: the first frame's
+            // stream time would be ≈2^64 ns (no landmark-file match).
+            const GstSegment* seg = nullptr;
+            gst_event_parse_segment(event, &seg);
+            if (seg->format == GST_FORMAT_TIME && GST_CLOCK_TIME_IS_VALID(seg->time) && seg->time > guint64(G_MAXINT64)) {
+                GstSegment fixed;
+                gst_segment_copy_into(seg, &fixed);
+                fixed.time = 0;
+                GstEvent* replaced = gst_event_new_segment(&fixed);
+                gst_event_set_seqnum(replaced, gst_event_get_seqnum(event));
+                gst_event_unref(event);
+                GST_PAD_PROBE_INFO_DATA(info) = replaced;
+            }
         }
         return GST_PAD_PROBE_OK;
     }
