@@ -3,15 +3,22 @@
 // synthetic face composited onto tracked footage — a GRID clip when GRID is
 // present, else a synthetic clip. The model is a small model 1 built from a
 // synthetic corpus with the `hierface` tool (ground-truth landmarks).
+#include "hierface/core/landmark_scheme.hpp"
+#include "hierface/gst/landmarks_meta.h"
 #include "hierface/gst/media_reader.hpp"
 #include "launch_runner.hpp"
 #include "test_support.hpp"
 
 #include <gst/gst.h>
+#include <gst/video/video.h>
 #include <gtest/gtest.h>
+#include <opencv2/imgproc.hpp>
 
+#include <algorithm>
+#include <cstdio>
 #include <cstdlib>
 #include <filesystem>
+#include <vector>
 
 namespace {
 
@@ -38,6 +45,12 @@ long runCounting(const std::string& line)
 {
     return hf::test::runCounting(line, 120);
 }
+
+// Least mean change (grey levels) of a composited mouth box against the
+// background: a frame passed through unchanged differs by 0; measured 14.0
+// (synthetic footage, the face of the speaker the model was built from) and
+// 25.8 (GRID bbaf2n).
+constexpr double kMinMouthChange = 5.0;
 
 std::string expressions()
 {
@@ -72,16 +85,103 @@ TEST(RenderLine, ExpressionsScriptWritesAPlayableVideo)
     EXPECT_GT(frames, 25);  // the file's keyframes span seconds, at >= 25 fps
 }
 
-// Face from keyframes pasted onto tracked footage (dlib, or the clip's
-// landmark file) through bgcompose; every
-// background frame comes out (face-eos=hold keeps the last face).
-long composeOnto(const std::string& clip, const std::string& model, const std::string& track)
+// A BGR frame of the buffer at `pad` (copied) and its landmarks meta.
+struct SeenFrame {
+    cv::Mat bgr;
+    std::string method;  // of its HfLandmarksMeta, "" without one
+    hf::Landmarks points = hf::Landmarks::Zero();
+};
+
+hf::test::BufferSeen collectFrames(std::vector<SeenFrame>& frames)
 {
-    const std::string line = "clipsrc location=" + clip + " name=c c.video ! videoconvert ! landmarktrack " + track +
-                             " ! bgcompose name=mix face-eos=hold ! videoconvert ! fakesink name=out "
+    return [&frames](GstPad* pad, GstBuffer* buf) {
+        GstCaps* caps = gst_pad_get_current_caps(pad);
+        GstVideoInfo info;
+        const bool ok = caps && gst_video_info_from_caps(&info, caps) && GST_VIDEO_INFO_FORMAT(&info) == GST_VIDEO_FORMAT_BGR;
+        if (caps) gst_caps_unref(caps);
+        ASSERT_TRUE(ok) << "the line must end in BGR video";
+        GstVideoFrame f;
+        ASSERT_TRUE(gst_video_frame_map(&f, &info, buf, GST_MAP_READ));
+        SeenFrame seen;
+        seen.bgr = cv::Mat(GST_VIDEO_INFO_HEIGHT(&info), GST_VIDEO_INFO_WIDTH(&info), CV_8UC3,
+                           GST_VIDEO_FRAME_PLANE_DATA(&f, 0), size_t(GST_VIDEO_FRAME_PLANE_STRIDE(&f, 0)))
+                       .clone();
+        gst_video_frame_unmap(&f);
+        if (const HfLandmarksMeta* m = hf_buffer_get_landmarks_meta(buf)) {
+            seen.method = g_quark_to_string(m->method);
+            for (guint i = 0; i < m->n_points && i < guint(hf::kNumLandmarks); ++i)
+                seen.points.row(i) << m->points[2 * i], m->points[2 * i + 1];
+        }
+        frames.push_back(std::move(seen));
+    };
+}
+
+// The clip's video frames as BGR.
+std::vector<SeenFrame> backgroundFrames(const std::string& clip)
+{
+    std::vector<SeenFrame> frames;
+    hf::test::runLine("clipsrc location=" + clip + " name=c c.video ! videoconvert ! video/x-raw,format=BGR ! fakesink name=out",
+                      120, collectFrames(frames), {});
+    return frames;
+}
+
+struct Composed {
+    long frames = -1;              // output frames
+    guint64 passedThrough = ~0ull; // bgcompose's counter at EOS
+    long withFittedShape = 0;      // frames whose meta is bgcompose's fitted face shape
+    double meanMouthChange = 0;    // mean |output - background| in the mouth box (grey levels, BGR mean)
+    double leastMouthChange = 0;   // the same for the frame that changed least
+};
+
+// Face from keyframes pasted onto tracked footage (dlib, or the clip's
+// landmark file) through bgcompose (face-eos=hold keeps the last face), and
+// how much the output differs from the footage inside the composited
+// mouth's bounding box (iBUG points 48-67 of the fitted shape).
+Composed composeOnto(const std::string& clip, const std::string& model, const std::string& track)
+{
+    const std::string line = "clipsrc location=" + clip + " name=c c.video ! videoconvert ! video/x-raw,format=BGR ! landmarktrack " +
+                             track + " ! bgcompose name=mix face-eos=hold ! fakesink name=out "
                              "keyframesrc model=" + model + " keyframes=" + expressions() + " duration=1 ! hierrecon model=" +
                              model + " ! mix.face";
-    return runCounting(line);
+    Composed c;
+    std::vector<SeenFrame> out;
+    c.frames = hf::test::runLine(line, 120, collectFrames(out), [&c](GstElement* pipe) {
+        GstElement* mix = gst_bin_get_by_name(GST_BIN(pipe), "mix");
+        g_object_get(mix, "passed-through", &c.passedThrough, nullptr);
+        gst_object_unref(mix);
+    });
+    const std::vector<SeenFrame> bg = backgroundFrames(clip);
+    EXPECT_EQ(bg.size(), out.size()) << "the output has one frame per background frame";
+    c.leastMouthChange = 1e9;
+    for (size_t k = 0; k < out.size() && k < bg.size(); ++k) {
+        if (out[k].method != "bgcompose") continue;
+        ++c.withFittedShape;
+        std::vector<cv::Point2f> mouth;
+        for (int i = 48; i < hf::kNumLandmarks; ++i)
+            mouth.emplace_back(float(out[k].points(i, 0)), float(out[k].points(i, 1)));
+        const cv::Rect box = cv::boundingRect(mouth) & cv::Rect(0, 0, bg[k].bgr.cols, bg[k].bgr.rows);
+        cv::Mat diff;
+        cv::absdiff(out[k].bgr(box), bg[k].bgr(box), diff);
+        const cv::Scalar m = cv::mean(diff);
+        const double change = box.area() > 0 ? (m[0] + m[1] + m[2]) / 3 : 0.0;
+        c.meanMouthChange += change;
+        c.leastMouthChange = std::min(c.leastMouthChange, change);
+    }
+    if (c.withFittedShape > 0) c.meanMouthChange /= double(c.withFittedShape);
+    std::printf("composed %ld frames (%ld with the fitted shape, %llu passed through): mouth box changed by %.2f "
+                "grey levels on average, %.2f at least\n",
+                c.frames, c.withFittedShape, static_cast<unsigned long long>(c.passedThrough), c.meanMouthChange,
+                c.leastMouthChange);
+    return c;
+}
+
+// Every background frame comes out with the face composited into it.
+void expectComposited(const Composed& c, long backgroundFrames)
+{
+    EXPECT_EQ(c.frames, backgroundFrames);
+    EXPECT_EQ(c.passedThrough, 0u) << "bgcompose passed background frames through unchanged";
+    EXPECT_EQ(c.withFittedShape, backgroundFrames) << "frames without bgcompose's fitted face shape";
+    EXPECT_GT(c.leastMouthChange, kMinMouthChange) << "a frame's mouth box is (nearly) the background's";
 }
 
 TEST(RenderLine, FaceOntoSyntheticFootage)
@@ -97,7 +197,7 @@ TEST(RenderLine, FaceOntoSyntheticFootage)
     double pts = 0;
     long frames = 0;
     while (reader.next(frame, pts)) ++frames;
-    EXPECT_EQ(composeOnto(clip, f.path, "landmark-file=" + truth), frames);
+    expectComposited(composeOnto(clip, f.path, "landmark-file=" + truth), frames);
 }
 
 TEST(RenderLine, FaceOntoGridFootage)
@@ -107,7 +207,7 @@ TEST(RenderLine, FaceOntoGridFootage)
     ASSERT_TRUE(f.error.empty()) << f.error;
     const std::string clip = hf::test::gridDir() + "/video/bbaf2n.mpg";
     HF_REQUIRE_FILE(clip);
-    EXPECT_EQ(composeOnto(clip, f.path, "method=dlib"), 75);
+    expectComposited(composeOnto(clip, f.path, "method=dlib"), 75);
 }
 
 }  // namespace
