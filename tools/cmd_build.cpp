@@ -43,10 +43,11 @@ private:
     std::unique_ptr<gst::VideoReader> reader_;
 };
 
-// Landmarks of every clip: --landmarks DIR, else the tracker's cache (any
-// method), else dlib now (cached for next time).
+// Landmarks of every clip: --landmarks DIR, else an up-to-date file of
+// `hierface track` (any method; the user cache, then beside the clip), else
+// dlib now, written to `place` for next time.
 std::vector<model::TrainingClip> landmarksFor(const std::vector<ClipEntry>& clips, const std::string& dir,
-                                              const std::string& predictor, int& tracked)
+                                              const LandmarkPlace& place, const std::string& predictor, int& tracked)
 {
     std::vector<model::TrainingClip> out;
     std::vector<size_t> todo;  // indices into clips/out still to track
@@ -58,12 +59,11 @@ std::vector<model::TrainingClip> landmarksFor(const std::vector<ClipEntry>& clip
             out.push_back({c.id, readLandmarkFile(path)});
             continue;
         }
-        const std::string path = landmarkPathFor(c, {});
-        if (auto t = cachedTrack(path, c, {})) {
-            out.push_back({c.id, std::move(*t)});
+        if (auto known = knownTrack(c)) {
+            out.push_back({c.id, std::move(*known)});
         } else {
             todo.push_back(out.size());
-            todoPath.push_back(path);
+            todoPath.push_back(landmarkPathFor(c, place));
             out.push_back({c.id, {}});
         }
     }
@@ -97,8 +97,9 @@ int runBuild(int argc, char** argv)
     ArgParser p("build", "CORPUS_DIR|CLIP... -o MODEL [--layout model1|model2|FILE] [--energy E] [--clips LIST]",
                 "Builds the hierarchical appearance model (every node of the layout: PDM, appearance, Y/I/Q\n"
                 "models, colour look-up table) from the clips. Landmarks come from --landmarks DIR, else from\n"
-                "up-to-date landmark files (see `hierface track`), else dlib tracks the clip now and caches the\n"
-                "result. An existing model file keeps its other groups (/speech, /tracker, /synth).");
+                "up-to-date landmark files of `hierface track` (in the user cache, or beside the clip), else dlib\n"
+                "tracks the clip now and writes the result into the user cache (beside the clip with\n"
+                "--beside-clips). An existing model file keeps its other groups (/speech, /tracker, /synth).");
     p.option("out", "MODEL", "model file to write (.hface)");
     p.option("layout", "L", "node layout: model1, model2 or a layout file", "model2");
     p.option("energy", "E", "variance kept by every model", "0.98");
@@ -106,6 +107,7 @@ int runBuild(int argc, char** argv)
     p.option("landmarks", "DIR", "folder of <id>.landmarks files to use (e.g. a synthetic corpus' truth/)");
     p.option("predictor", "FILE", "dlib 68-point shape predictor for clips without landmarks",
              track::kDefaultPredictorPath);
+    p.flag("beside-clips", "write the landmark files of clips tracked now beside the clips, not in the user cache");
     p.option("threads", "N", "worker threads", "2");
     p.option("scratch", "DIR", "folder for the temporary texture files (default $TMPDIR or /tmp)");
     p.option("min-confidence", "C", "skip frames tracked with less confidence", "0");
@@ -129,7 +131,8 @@ int runBuild(int argc, char** argv)
     const auto t0 = std::chrono::steady_clock::now();
     const std::vector<ClipEntry> clips = resolveClips(p.args(), p.get("clips"));
     int tracked = 0;
-    const std::vector<model::TrainingClip> training = landmarksFor(clips, p.get("landmarks"), p.get("predictor"), tracked);
+    const std::vector<model::TrainingClip> training = landmarksFor(clips, p.get("landmarks"), LandmarkPlace{{}, p.has("beside-clips")},
+                                                                 p.get("predictor"), tracked);
     std::fprintf(stderr, "build: %zu clips (%d tracked now), layout %s (%zu nodes)\n", clips.size(), tracked,
                  o.layout.c_str(), layout.nodes.size());
 

@@ -120,14 +120,16 @@ track::DsmModel bootstrapModel(const std::vector<ClipEntry>& clips, int n, const
 int runTrack(int argc, char** argv)
 {
     ArgParser p("track",
-                "CLIP|DIR... [--method dlib|dsm|hybrid] [--out DIR] [--model M] [--overlay] "
+                "CLIP|DIR... [--method dlib|dsm|hybrid] [--out DIR | --beside-clips] [--model M] [--overlay] "
                 "[--detect-interval N] [--bootstrap N]",
                 "Finds the 68 iBUG landmarks in every frame of the clips and writes one landmark file per clip\n"
-                "(docs/file-formats.md): into --out DIR when given, else beside the clip when its folder is\n"
-                "writable, else in the user cache folder. Up-to-date files (newer than the clip, same method or\n"
-                "corrected by hand) are kept. Prints a summary with the least confident frames.");
+                "(docs/file-formats.md): into --out DIR when given, beside each clip with --beside-clips, else\n"
+                "into the user cache folder (~/.cache/hierface/landmarks or $XDG_CACHE_HOME/hierface/landmarks,\n"
+                "where `hierface build` finds them). Up-to-date files (newer than the clip, same method or corrected by hand) are kept.\n"
+                "Prints a summary with the least confident frames and the folder of the files.");
     p.option("method", "METHOD", "dlib (bootstrap), dsm (thesis tracker) or hybrid", "dlib");
     p.option("out", "DIR", "folder for the landmark files (and overlays)");
+    p.flag("beside-clips", "write each landmark file beside its clip (<clip folder>/<id>.landmarks)");
     p.option("model", "M", "speaker model with a /tracker group (dsm, hybrid; written by --bootstrap)");
     p.option("predictor", "FILE", "dlib 68-point shape predictor", track::kDefaultPredictorPath);
     p.option("detect-interval", "N", "run the face detector every N frames", std::to_string(track::DlibOptions{}.detectInterval));
@@ -148,6 +150,9 @@ int runTrack(int argc, char** argv)
         throw UsageError("--method " + method + " needs --model (a model with a /tracker group, or --bootstrap N)");
     if (p.has("bootstrap") && opt.method == track::TrackMethod::Dlib)
         throw UsageError("--bootstrap trains the dsm tracker; use it with --method dsm or hybrid");
+
+    const LandmarkPlace place{p.get("out"), p.has("beside-clips")};
+    if (!place.outDir.empty() && place.besideClips) throw UsageError("--out and --beside-clips exclude each other");
 
     const std::vector<ClipEntry> clips = resolveClips(p.args(), p.get("ids"));
     std::optional<track::LandmarkTracker> tracker;
@@ -170,7 +175,7 @@ int runTrack(int argc, char** argv)
     long total = 0, known = 0;
     const bool force = p.has("force"), overlay = p.has("overlay");
     for (const auto& c : clips) {
-        Job j{&c, landmarkPathFor(c, p.get("out")), std::nullopt, 0};
+        Job j{&c, landmarkPathFor(c, place), std::nullopt, 0};
         if (!force && !p.has("bootstrap")) j.cached = cachedTrack(j.lmPath, c, method);
         if (!j.cached || overlay) {
             // MPEG-PS durations are often unknown before decoding: those

@@ -15,27 +15,44 @@ namespace fsys = std::filesystem;
 
 namespace hf::cli {
 
-// Where a clip's landmark file lives: --out when given, else beside the
-// clip when that folder is writable, else the user cache (one subfolder per
-// source folder, so equal ids of different speakers do not collide).
-std::string landmarkPathFor(const ClipEntry& clip, const std::string& outDir)
+namespace {
+
+std::string clipFolder(const ClipEntry& clip)
 {
-    const fsys::path video(clip.videoPath);
-    std::string dir = outDir;
-    if (dir.empty()) {
-        const std::string parent = video.parent_path().empty() ? "." : video.parent_path().string();
-        if (isWritableDir(parent)) {
-            dir = parent;
-        } else {
-            std::error_code ec;
-            const std::string key = fsys::weakly_canonical(fsys::absolute(parent), ec).string();
-            char hex[17];
-            std::snprintf(hex, sizeof hex, "%016zx", std::hash<std::string>{}(key));
-            dir = userCacheDir() + "/landmarks/" + hex;
-        }
-    }
-    fsys::create_directories(dir);
+    const fsys::path parent = fsys::path(clip.videoPath).parent_path();
+    return parent.empty() ? std::string(".") : parent.string();
+}
+
+// The cache folder of the clip's folder (one per source folder, so equal
+// ids of different speakers do not collide).
+std::string cacheFolder(const ClipEntry& clip)
+{
+    std::error_code ec;
+    const std::string key = fsys::weakly_canonical(fsys::absolute(clipFolder(clip)), ec).string();
+    char hex[17];
+    std::snprintf(hex, sizeof hex, "%016zx", std::hash<std::string>{}(key));
+    return userCacheDir() + "/landmarks/" + hex;
+}
+
+std::string fileIn(const std::string& dir, const ClipEntry& clip)
+{
     return (fsys::path(dir) / (clip.id + ".landmarks")).string();
+}
+
+}  // namespace
+
+std::string landmarkPathFor(const ClipEntry& clip, const LandmarkPlace& place)
+{
+    const std::string dir = !place.outDir.empty() ? place.outDir
+                            : place.besideClips   ? clipFolder(clip)
+                                                  : cacheFolder(clip);
+    fsys::create_directories(dir);
+    return fileIn(dir, clip);
+}
+
+std::vector<std::string> knownLandmarkPaths(const ClipEntry& clip)
+{
+    return {fileIn(cacheFolder(clip), clip), fileIn(clipFolder(clip), clip)};
 }
 
 // Up to date: newer than the clip, readable, about this clip, and every
@@ -54,6 +71,13 @@ std::optional<LandmarkTrack> cachedTrack(const std::string& lmPath, const ClipEn
     } catch (const Error&) {
         return std::nullopt;  // unreadable: track again
     }
+}
+
+std::optional<LandmarkTrack> knownTrack(const ClipEntry& clip)
+{
+    for (const auto& path : knownLandmarkPaths(clip))
+        if (auto t = cachedTrack(path, clip, {})) return t;
+    return std::nullopt;
 }
 
 // Reads the clip once: tracks it (or takes `cached`) and writes the overlay.

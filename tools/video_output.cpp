@@ -25,10 +25,10 @@ std::vector<Landmarks> clipLandmarks(const ClipEntry& clip, const std::string& d
         if (!fsys::exists(path)) throw IoError("no landmark file " + path + " for clip " + clip.videoPath + ".");
         track = readLandmarkFile(path);
     } else {
-        const std::string path = landmarkPathFor(clip, {});
-        if (auto t = cachedTrack(path, clip, {})) {
+        if (auto t = knownTrack(clip)) {
             track = std::move(*t);
         } else {
+            const std::string path = landmarkPathFor(clip, {});
             std::fprintf(stderr, "landmarks: tracking %s with dlib (cached as %s)\n", clip.videoPath.c_str(), path.c_str());
             track::TrackerOptions opt;
             opt.dlib.predictorPath = predictor;

@@ -1,8 +1,9 @@
 // `hierface build` and `hierface inspect` run as a user would, on a small
 // synthetic corpus with exact landmarks: the written model reads back with
 // inspect and h5py, other groups of an existing model are kept, bad input
-// fails with one sentence and leaves no file behind; and on GRID when the
-// corpus is present.
+// fails with one sentence and leaves no file behind; landmarks tracked now go
+// to the user cache (beside the clips only with --beside-clips) and are
+// reused; and on GRID when the corpus is present.
 #include "hierface/io/model_file.hpp"
 #include "hierface/model/speaker_model.hpp"
 #include "test_support.hpp"
@@ -64,6 +65,37 @@ TEST_F(BuildTool, WritesAModelThatInspectAndH5pyRead)
     const std::string text((std::istreambuf_iterator<char>(o)), {});
     EXPECT_EQ(st, 0) << text;
     EXPECT_NE(text.find("ok hierface-model"), std::string::npos) << text;
+}
+
+// The landmark files beside the clips of corpus/video.
+int filesBesideTheClips(const std::string& corpus)
+{
+    int n = 0;
+    for (const auto& e : fsys::directory_iterator(corpus + "/video")) n += e.path().extension() == ".landmarks";
+    return n;
+}
+
+TEST_F(BuildTool, TrackedLandmarksGoToTheUserCacheUnlessAsked)
+{
+    const std::string cached = dir_ + "/cached", beside = dir_ + "/beside";
+    for (const auto& [corpus, seed] : {std::pair{cached, "6"}, std::pair{beside, "7"}}) {
+        const auto r = runTool("synthetic " + corpus + " --clips 1 --seed " + seed, dir_);
+        ASSERT_EQ(r.status, 0) << r.err;
+    }
+    auto r = runTool("build " + cached + " --layout model1 -o " + dir_ + "/c.hface", dir_);
+    ASSERT_EQ(r.status, 0) << r.err;
+    EXPECT_NE(r.err.find("1 clips (1 tracked now)"), std::string::npos) << r.err;
+    EXPECT_EQ(filesBesideTheClips(cached), 0) << "build wrote into the user's corpus";
+    r = runTool("build " + cached + " --layout model1 -o " + dir_ + "/c.hface", dir_);
+    ASSERT_EQ(r.status, 0) << r.err;
+    EXPECT_NE(r.err.find("1 clips (0 tracked now)"), std::string::npos) << "the cached file was not reused: " << r.err;
+
+    r = runTool("build " + beside + " --layout model1 --beside-clips -o " + dir_ + "/b.hface", dir_);
+    ASSERT_EQ(r.status, 0) << r.err;
+    EXPECT_EQ(filesBesideTheClips(beside), 1);
+    r = runTool("build " + beside + " --layout model1 -o " + dir_ + "/b.hface", dir_);
+    ASSERT_EQ(r.status, 0) << r.err;
+    EXPECT_NE(r.err.find("1 clips (0 tracked now)"), std::string::npos) << "the file beside the clip was not read: " << r.err;
 }
 
 TEST_F(BuildTool, KeepsTheOtherGroupsOfAnExistingModel)

@@ -1,6 +1,8 @@
-// `hierface track` run as a user would: landmark files beside a synthetic
-// clip (checked against the exact truth), the up-to-date skip, --out,
-// overlays, clear errors; and on 20 GRID clips when the corpus is present.
+// `hierface track` run as a user would: landmark files of a synthetic clip
+// (checked against the exact truth) in the user cache, never beside the clip
+// unless asked (--beside-clips, --out), one cache file per clip folder, the
+// up-to-date skip, overlays, clear errors; and on 20 GRID clips when the
+// corpus is present.
 #include "hierface/core/landmark_file.hpp"
 #include "hierface/core/paths.hpp"
 #include "hierface/gst/media_reader.hpp"
@@ -65,15 +67,33 @@ protected:
 std::string TrackTool::dir_;
 std::vector<hf::Landmarks> TrackTool::truth_;
 
-TEST_F(TrackTool, WritesLandmarksBesideTheClipAndSkipsUpToDateOnes)
+// The folder named by the summary's "landmark files: DIR" line.
+std::string landmarkFolder(const Result& r)
 {
-    const std::string lm = dir_ + "/clips/bbaf2n.landmarks";
-    fsys::remove(lm);
-    Result r = run("track " + dir_ + "/clips --detect-interval 5", dir_);
+    const std::string key = "landmark files: ";
+    const size_t at = r.out.find(key);
+    if (at == std::string::npos) return {};
+    const size_t end = r.out.find('\n', at);
+    return r.out.substr(at + key.size(), end == std::string::npos ? std::string::npos : end - at - key.size());
+}
+
+std::string userLandmarkCache()
+{
+    const char* xdg = std::getenv("XDG_CACHE_HOME");  // meson test sets it inside the build folder
+    return (xdg ? std::string(xdg) : std::string(std::getenv("HOME")) + "/.cache") + "/hierface/landmarks/";
+}
+
+TEST_F(TrackTool, WritesLandmarksToTheUserCacheAndSkipsUpToDateOnes)
+{
+    Result r = run("track " + dir_ + "/clips --detect-interval 5 --force", dir_);
     ASSERT_EQ(r.status, 0) << r.err;
     EXPECT_NE(r.out.find("1 clips (0 up to date, 0 failed), 50 frames, 50 faces found"), std::string::npos) << r.out;
     EXPECT_NE(r.out.find("worst frames: bbaf2n:"), std::string::npos) << r.out;
     EXPECT_NE(r.err.find("frames/s"), std::string::npos) << "no progress with a rate: " << r.err;
+    EXPECT_FALSE(fsys::exists(dir_ + "/clips/bbaf2n.landmarks")) << "a file the user did not ask for beside the clip";
+    const std::string folder = landmarkFolder(r);
+    EXPECT_EQ(folder.rfind(userLandmarkCache(), 0), 0u) << folder << " is not in " << userLandmarkCache();
+    const std::string lm = folder + "/bbaf2n.landmarks";
 
     const hf::LandmarkTrack t = hf::readLandmarkFile(lm);
     EXPECT_EQ(t.clip, "bbaf2n.mp4");
@@ -102,6 +122,42 @@ TEST_F(TrackTool, WritesLandmarksBesideTheClipAndSkipsUpToDateOnes)
     ASSERT_EQ(r.status, 0) << r.err;
     EXPECT_NE(r.out.find("(0 up to date"), std::string::npos) << r.out;
     EXPECT_NE(fsys::last_write_time(lm), stamp);
+}
+
+TEST_F(TrackTool, BesideTheClipsOnlyWhenAsked)
+{
+    const std::string lm = dir_ + "/clips/bbaf2n.landmarks";
+    Result r = run("track " + dir_ + "/clips --beside-clips", dir_);
+    ASSERT_EQ(r.status, 0) << r.err;
+    EXPECT_EQ(hf::readLandmarkFile(lm).facesFound(), 50);
+    EXPECT_EQ(fsys::path(landmarkFolder(r)), fsys::path(dir_ + "/clips"));
+    fsys::remove(lm);
+    r = run("track " + dir_ + "/clips --beside-clips --out " + dir_ + "/out", dir_);
+    EXPECT_EQ(r.status, 2);
+    EXPECT_NE(r.err.find("--beside-clips"), std::string::npos) << r.err;
+}
+
+TEST_F(TrackTool, EqualIdsInTwoFoldersKeepTwoCacheFiles)
+{
+    // Another speaker's clip with the same id: a black 2-s clip.
+    fsys::create_directories(dir_ + "/other");
+    {
+        hf::gst::MediaWriterOptions o;
+        o.channels = 0;
+        o.container = hf::gst::Container::Mp4;
+        hf::gst::MediaWriter w(dir_ + "/other/bbaf2n.mp4", o);
+        const cv::Mat black(288, 360, CV_8UC3, cv::Scalar::all(0));
+        for (int k = 0; k < 50; ++k) w.writeVideo(black);
+        w.finish();
+    }
+    const Result a = run("track " + dir_ + "/clips", dir_);
+    ASSERT_EQ(a.status, 0) << a.err;
+    const Result b = run("track " + dir_ + "/other", dir_);
+    ASSERT_EQ(b.status, 0) << b.err;
+    EXPECT_NE(b.out.find("1 clips (0 up to date, 0 failed), 50 frames, 0 faces found"), std::string::npos) << b.out;
+    ASSERT_NE(landmarkFolder(a), landmarkFolder(b));
+    EXPECT_EQ(hf::readLandmarkFile(landmarkFolder(a) + "/bbaf2n.landmarks").facesFound(), 50);
+    EXPECT_EQ(hf::readLandmarkFile(landmarkFolder(b) + "/bbaf2n.landmarks").facesFound(), 0);
 }
 
 TEST_F(TrackTool, OutFolderAndOverlay)
