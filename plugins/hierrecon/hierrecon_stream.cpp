@@ -115,8 +115,9 @@ static gboolean set_sink_caps(GstHierRecon* self, GstCaps* caps)
 {
     HierReconPrivate* p = self->priv;
     hf::gst::ParamsFormat f;
-    if (!hf::gst::parseParamsCaps(caps, f)) {
-        GST_ELEMENT_ERROR(self, CORE, NEGOTIATION, ("The parameter caps are incomplete or inconsistent."),
+    std::string why;
+    if (!hf::gst::parseParamsCaps(caps, f, &why)) {
+        GST_ELEMENT_ERROR(self, CORE, NEGOTIATION, ("The parameter caps are refused: %s.", why.c_str()),
                           ("%" GST_PTR_FORMAT, caps));
         return FALSE;
     }

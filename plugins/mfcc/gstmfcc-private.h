@@ -20,8 +20,9 @@ struct Settings {
 };
 
 struct MfccPrivate {
-    std::mutex lock;    // guards `settings` only
+    std::mutex lock;    // guards `settings` and `lastRefusedCaps` only
     Settings settings;  // property values, read at caps and READY→PAUSED
+    std::string lastRefusedCaps;  // of the last refused ACCEPT_CAPS query (its warning is posted once)
 
     // Streaming state: used with the sink pad's stream lock held (chain,
     // serialized events) or in change_state while the pads are inactive.

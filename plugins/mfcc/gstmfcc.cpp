@@ -109,7 +109,7 @@ static gboolean set_caps(GstMfcc* self, GstCaps* caps)
 {
     MfccPrivate* p = self->priv;
     GstAudioInfo info;
-    if (!gst_audio_info_from_caps(&info, caps)) return FALSE;
+    if (!gst_audio_info_from_caps(&info, caps)) return FALSE;  // cannot happen within the template
     const int rate = GST_AUDIO_INFO_RATE(&info);
     if (p->stream && p->samples > 0) gst_mfcc_end_run(self);  // a rate change ends the run
     Settings s;
@@ -180,19 +180,74 @@ static gboolean gst_mfcc_sink_event(GstPad* pad, GstObject* parent, GstEvent* ev
     return gst_pad_event_default(pad, parent, event);
 }
 
+// The audio the sink pad takes: the template, at the model's rate when a
+// model is loaded (it fixes the analysis rate).
+static GstCaps* sink_caps(GstMfcc* self, GstPad* pad)
+{
+    GstCaps* caps = gst_pad_get_pad_template_caps(pad);
+    if (const auto& model = self->priv->model.model) {
+        caps = gst_caps_make_writable(caps);
+        gst_caps_set_simple(caps, "rate", G_TYPE_INT, model->mfccOptions().sampleRate, nullptr);
+    }
+    return caps;
+}
+
+// Why fixed `caps` lie outside `allowed` (one structure): the media type or
+// the first field that is missing or out of range; "" when they do not.
+static std::string refusal(const GstCaps* caps, const GstCaps* allowed)
+{
+    const GstStructure* s = gst_caps_get_structure(caps, 0);
+    const GstStructure* a = gst_caps_get_structure(allowed, 0);
+    if (!gst_structure_has_name(s, gst_structure_get_name(a)))
+        return std::string(gst_structure_get_name(s)) + " is not " + gst_structure_get_name(a);
+    for (int i = 0; i < gst_structure_n_fields(a); ++i) {
+        const char* field = gst_structure_nth_field_name(a, guint(i));
+        const GValue* want = gst_structure_get_value(a, field);
+        const GValue* have = gst_structure_get_value(s, field);
+        if (!have) return std::string("the field ") + field + " is missing";
+        if (gst_value_intersect(nullptr, have, want)) continue;  // `have` is fixed: it lies inside `want`
+        gchar* h = gst_value_serialize(have);
+        gchar* w = gst_value_serialize(want);
+        const std::string why = std::string(field) + "=" + (h ? h : "?") + " is outside " + (w ? w : "?");
+        g_free(h);
+        g_free(w);
+        return why;
+    }
+    return {};
+}
+
 static gboolean gst_mfcc_sink_query(GstPad* pad, GstObject* parent, GstQuery* query)
 {
     auto* self = GST_MFCC(parent);
-    if (GST_QUERY_TYPE(query) == GST_QUERY_CAPS) {
-        GstCaps* caps = gst_pad_get_pad_template_caps(pad);
-        if (const auto& model = self->priv->model.model) {  // a model fixes the analysis rate
-            caps = gst_caps_make_writable(caps);
-            gst_caps_set_simple(caps, "rate", G_TYPE_INT, model->mfccOptions().sampleRate, nullptr);
-        }
-        return hf_answer_caps_query(query, caps);
-    }
+    if (GST_QUERY_TYPE(query) == GST_QUERY_CAPS) return hf_answer_caps_query(query, sink_caps(self, pad));
     if (GST_QUERY_TYPE(query) == GST_QUERY_ALLOCATION) return FALSE;  // our output is not audio
-    return gst_pad_query_default(pad, parent, query);
+    const gboolean ok = gst_pad_query_default(pad, parent, query);
+    if (GST_QUERY_TYPE(query) == GST_QUERY_ACCEPT_CAPS) {
+        // The default answer stands; a refusal also says why, once per caps
+        // (the core drops a refused CAPS event without telling us).
+        gboolean accepted = TRUE;
+        gst_query_parse_accept_caps_result(query, &accepted);
+        GstCaps* caps = nullptr;
+        gst_query_parse_accept_caps(query, &caps);
+        if (!accepted && caps && gst_caps_is_fixed(caps)) {
+            GstCaps* allowed = sink_caps(self, pad);
+            const std::string why = refusal(caps, allowed);
+            gst_caps_unref(allowed);
+            gchar* text = gst_caps_to_string(caps);
+            bool first;
+            {
+                std::lock_guard<std::mutex> g(self->priv->lock);
+                first = self->priv->lastRefusedCaps != text;
+                self->priv->lastRefusedCaps = text;
+            }
+            if (first)
+                GST_ELEMENT_WARNING(self, CORE, NEGOTIATION, ("mfcc refuses the caps %s: %s.", text, why.c_str()),
+                                    ("mfcc takes mono F32 interleaved audio at 8000-96000 Hz, at the model's rate "
+                                     "when model is set"));
+            g_free(text);
+        }
+    }
+    return ok;
 }
 
 static gboolean gst_mfcc_src_query(GstPad* pad, GstObject* parent, GstQuery* query)

@@ -263,47 +263,4 @@ TEST(KeyframeSrc, BadFilesAreErrorsNamingTheLine)
     EXPECT_NE(e.find("\"nose\""), std::string::npos) << e;
 }
 
-TEST(ParamsCaps, RoundTripAndValidation)
-{
-    hf::gst::ParamsFormat f;
-    f.nodes = {{"eye_l", 4}, {"eye_r", 3}};
-    f.modelId = "abc";
-    GstCaps* caps = hf::gst::makeParamsCaps(f);
-    ASSERT_NE(caps, nullptr);
-    const GstStructure* s = gst_caps_get_structure(caps, 0);
-    EXPECT_STREQ(gst_structure_get_string(s, "nodes"), "eye_l,eye_r");
-    EXPECT_STREQ(gst_structure_get_string(s, "node-dims"), "4,3");
-    int dims = 0;
-    EXPECT_TRUE(gst_structure_get_int(s, "dims", &dims));
-    EXPECT_EQ(dims, 7);
-    hf::gst::ParamsFormat g;
-    EXPECT_TRUE(hf::gst::parseParamsCaps(caps, g));
-    EXPECT_TRUE(g == f);
-    EXPECT_EQ(g.offset("eye_r"), 4);
-    EXPECT_EQ(g.offset("mouth"), -1);
-    gst_caps_unref(caps);
-    // Inconsistent fields are rejected.
-    for (const char* bad : {
-             "application/x-hierface-params, nodes=(string)\"eye_l,eye_r\", node-dims=(string)\"4\", dims=(int)4, rate=(fraction)50/1",
-             "application/x-hierface-params, nodes=(string)\"eye_l,eye_r\", node-dims=(string)\"4,3\", dims=(int)8, rate=(fraction)50/1",
-             "application/x-hierface-params, nodes=(string)\"eye_l,eye_l\", node-dims=(string)\"4,3\", dims=(int)7, rate=(fraction)50/1",
-             "application/x-hierface-params, nodes=(string)\"eye_l\", node-dims=(string)\"0\", dims=(int)0, rate=(fraction)50/1",
-             "application/x-hierface-params, nodes=(string)\"eye_l\", node-dims=(string)\"4x\", dims=(int)4, rate=(fraction)50/1",
-             "application/x-hierface-features, nodes=(string)\"eye_l\", node-dims=(string)\"4\", dims=(int)4, rate=(fraction)50/1"}) {
-        GstCaps* c = gst_caps_from_string(bad);
-        ASSERT_NE(c, nullptr) << bad;
-        hf::gst::ParamsFormat h = f;
-        EXPECT_FALSE(hf::gst::parseParamsCaps(c, h)) << bad;
-        EXPECT_TRUE(h == f) << "format changed on failure";
-        gst_caps_unref(c);
-    }
-    // Rates compare as fractions; node order matters.
-    hf::gst::ParamsFormat r = f;
-    r.rateNum = 100;
-    r.rateDen = 2;
-    EXPECT_TRUE(r == f);
-    std::swap(r.nodes[0], r.nodes[1]);
-    EXPECT_TRUE(r != f);
-}
-
 }  // namespace

@@ -1,10 +1,11 @@
-# One GstHarness + GoogleTest executable per element: tests/elements/<element>.cpp.
+# One GstHarness + GoogleTest executable per element: tests/elements/<element>.cpp
+# (stream_caps: the params and features stream formats of plugins/common).
 # The tests that make their model with build/tools/hierface
 # (test::buildToolModel) depend on it as well as on the plugin.
 element_test_exes = {}
 element_test_depends = {}
 elements_using_tool = ['states', 'keyframesrc', 'hierrecon']
-foreach e : ['mfcc', 'clipsrc', 'states', 'landmarktrack', 'keyframesrc', 'hierrecon', 'bgcompose']
+foreach e : ['mfcc', 'clipsrc', 'states', 'landmarktrack', 'keyframesrc', 'hierrecon', 'bgcompose', 'stream_caps']
   src = e + '.cpp'
   exe = executable('test_element_' + e, src,
     dependencies: [test_common_dep, gst_dep, gstcheck_dep, gstaudio_dep, gstvideo_dep, gstapp_dep, hierface_gst_dep])

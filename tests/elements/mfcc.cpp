@@ -254,14 +254,41 @@ TEST(Mfcc, NonFiniteInputFlagsGapAndWarnsOnce)
     EXPECT_EQ(gst_bus_pop_filtered(t.bus, GST_MESSAGE_WARNING), nullptr) << "warned twice";
 }
 
-TEST(Mfcc, UnsupportedCapsAreRefused)
+// The text of the first message of `type` on the harness' bus, "" if none.
+std::string messageText(Harness& t, GstMessageType type)
 {
-    for (const char* caps : {"audio/x-raw,format=S16LE,channels=1,rate=16000,layout=interleaved",
-                             "audio/x-raw,format=F32LE,channels=2,rate=16000,layout=interleaved",
-                             "audio/x-raw,format=F32LE,channels=1,rate=4000,layout=interleaved"}) {
-        Harness t("mfcc", caps);
+    GstMessage* m = gst_bus_pop_filtered(t.bus, type);
+    if (!m) return {};
+    GError* e = nullptr;
+    if (type == GST_MESSAGE_WARNING)
+        gst_message_parse_warning(m, &e, nullptr);
+    else
+        gst_message_parse_error(m, &e, nullptr);
+    const std::string text = e->message;
+    g_error_free(e);
+    gst_message_unref(m);
+    return text;
+}
+
+TEST(Mfcc, UnsupportedCapsAreRefusedWithAWarningSayingWhy)
+{
+    const struct {
+        const char* caps;
+        const char* why;
+    } cases[] = {
+        {"audio/x-raw,format=S16LE,channels=1,rate=16000,layout=interleaved", "format=S16LE is outside F32LE"},
+        {"audio/x-raw,format=F32LE,channels=2,rate=16000,layout=interleaved", "channels=2 is outside 1"},
+        {"audio/x-raw,format=F32LE,channels=1,rate=4000,layout=interleaved", "rate=4000 is outside [ 8000, 96000 ]"},
+        {"audio/x-raw,format=F32LE,channels=1,rate=16000", "the field layout is missing"},
+        {"video/x-raw,format=GRAY8,width=4,height=4,framerate=25/1", "video/x-raw is not audio/x-raw"},
+    };
+    for (const auto& c : cases) {
+        Harness t("mfcc", c.caps);
         const std::vector<float> x(640, 0.1f);
-        EXPECT_EQ(t.push(x, 640), GST_FLOW_NOT_NEGOTIATED) << caps;
+        EXPECT_EQ(t.push(x, 640), GST_FLOW_NOT_NEGOTIATED) << c.caps;
+        const std::string warning = messageText(t, GST_MESSAGE_WARNING);
+        EXPECT_NE(warning.find(c.why), std::string::npos) << c.caps << ": " << warning;
+        EXPECT_EQ(messageText(t, GST_MESSAGE_WARNING), "") << "one warning per refused caps";
     }
 }
 
@@ -341,6 +368,20 @@ std::string writeSpeechModel(const std::string& dir, std::string& modelId, hf::a
     w.commit();
     model = fitted;
     return path;
+}
+
+TEST(Mfcc, OtherRatesThanTheModelsAreRefusedNamingTheRate)
+{
+    std::string id;
+    hf::audio::SpeechModel model;
+    const std::string path = writeSpeechModel(hf::test::scratchDir("mfcc-model-rate"), id, model);
+    Harness t(("mfcc model=" + path).c_str(), nullptr);
+    gst_harness_play(t.h);
+    gst_harness_set_src_caps_str(t.h, "audio/x-raw,format=F32LE,channels=1,rate=22050,layout=interleaved");
+    const std::vector<float> x(640, 0.1f);
+    EXPECT_EQ(t.push(x, 640), GST_FLOW_NOT_NEGOTIATED);
+    const std::string warning = messageText(t, GST_MESSAGE_WARNING);
+    EXPECT_NE(warning.find("rate=22050 is outside 16000"), std::string::npos) << warning;
 }
 
 TEST(Mfcc, ModelGivesSpeechPca)

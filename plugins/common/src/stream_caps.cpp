@@ -28,26 +28,42 @@ GstCaps* makeFeaturesCaps(const FeaturesFormat& format)
     return caps;
 }
 
-bool parseFeaturesCaps(const GstCaps* caps, FeaturesFormat& format)
+namespace {
+
+// Sets *why (when asked) and returns false, for parseFeaturesCaps.
+bool refuse(std::string* why, const std::string& reason)
 {
-    if (!caps || !gst_caps_is_fixed(caps)) return false;
+    if (why) *why = reason;
+    return false;
+}
+
+}  // namespace
+
+bool parseFeaturesCaps(const GstCaps* caps, FeaturesFormat& format, std::string* why)
+{
+    if (!caps || gst_caps_is_empty(caps)) return refuse(why, "there are no caps");
+    if (!gst_caps_is_fixed(caps)) return refuse(why, "the caps are not fixed");
     const GstStructure* s = gst_caps_get_structure(caps, 0);
-    if (!gst_structure_has_name(s, HF_FEATURES_MEDIA_TYPE)) return false;
+    if (!gst_structure_has_name(s, HF_FEATURES_MEDIA_TYPE))
+        return refuse(why, std::string("the media type is ") + gst_structure_get_name(s) + ", not " HF_FEATURES_MEDIA_TYPE);
     FeaturesFormat f;
     const char* kind = gst_structure_get_string(s, "kind");
     const char* cmn = gst_structure_get_string(s, "cmn");
-    if (!kind || !cmn) return false;
+    if (!kind) return refuse(why, "the string field kind is missing");
+    if (!cmn) return refuse(why, "the string field cmn is missing");
     if (!std::strcmp(kind, "mfcc"))
         f.kind = FeatureKind::Mfcc;
     else if (!std::strcmp(kind, "speech-pca"))
         f.kind = FeatureKind::SpeechPca;
     else
-        return false;
+        return refuse(why, "kind \"" + std::string(kind) + "\" is neither mfcc nor speech-pca");
     f.cmn = cmn;
-    if (!gst_structure_get_int(s, "dims", &f.dims) || f.dims < 1) return false;
-    if (!gst_structure_get_fraction(s, "rate", &f.rateNum, &f.rateDen) || f.rateNum <= 0 ||
-        f.rateDen <= 0)
-        return false;
+    if (!gst_structure_get_int(s, "dims", &f.dims)) return refuse(why, "the int field dims is missing");
+    if (f.dims < 1) return refuse(why, "dims " + std::to_string(f.dims) + " is not at least 1");
+    if (!gst_structure_get_fraction(s, "rate", &f.rateNum, &f.rateDen))
+        return refuse(why, "the fraction field rate is missing");
+    if (f.rateNum <= 0 || f.rateDen <= 0)
+        return refuse(why, "rate " + std::to_string(f.rateNum) + "/" + std::to_string(f.rateDen) + " is not positive");
     if (const char* id = gst_structure_get_string(s, "model-id")) f.modelId = id;
     format = f;
     return true;

@@ -57,7 +57,10 @@ const char* featureKindName(FeatureKind kind);  // "mfcc" | "speech-pca"
 GstCaps* makeFeaturesCaps(const FeaturesFormat& format);
 
 // Reads fixed features caps. Returns false (leaving `format` untouched)
-// when the caps are not fixed, not features, or miss a required field.
-bool parseFeaturesCaps(const GstCaps* caps, FeaturesFormat& format);
+// when the caps are not fixed, not features, or miss a required field or
+// hold a value outside the format; then `why`, when given, says which field
+// and value in one phrase without a final full stop (e.g. "kind \"lpc\" is
+// neither mfcc nor speech-pca").
+bool parseFeaturesCaps(const GstCaps* caps, FeaturesFormat& format, std::string* why = nullptr);
 
 }  // namespace hf::gst

@@ -66,7 +66,9 @@ GstCaps* makeParamsCaps(const ParamsFormat& format);
 // Reads fixed params caps. Returns false (leaving `format` untouched) when
 // the caps are not fixed, not params, miss a required field, or the fields
 // disagree (node and node-dims counts differ, dims is not their sum, a name
-// is empty or repeated).
-bool parseParamsCaps(const GstCaps* caps, ParamsFormat& format);
+// is empty or repeated); then `why`, when given, says which field and value
+// in one phrase without a final full stop (e.g. "dims is 8 but node-dims
+// \"4,3\" add up to 7").
+bool parseParamsCaps(const GstCaps* caps, ParamsFormat& format, std::string* why = nullptr);
 
 }  // namespace hf::gst
