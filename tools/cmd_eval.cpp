@@ -202,6 +202,10 @@ int runEval(int argc, char** argv)
     vit.hmcm.search = speech2face::TrellisSearch::Viterbi;
     vit.hmcm.viterbi = def.hmcm.viterbi;
     configs.push_back({"hmcm-viterbi", "HMCM, Viterbi over the trellis, post-filter", fromSynth(vit)});
+    speech2face::SynthesisOptions nn;
+    nn.method = speech2face::Method::Nn;
+    nn.neighbours = def.neighbours;
+    configs.push_back({"nn", "nearest speech context over the HMCM candidates, mean of k, post-filter", fromSynth(nn)});
     if (synth.sam) {
         speech2face::SynthesisOptions sam;
         sam.method = speech2face::Method::Sam;

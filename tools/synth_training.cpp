@@ -98,7 +98,8 @@ void addSynthOptions(ArgParser& p)
     p.option("clusters", "K", "SAM clusters", std::to_string(d.sam.clusters));
     p.option("context", "N", "speech context: neighbour frames on each side", std::to_string(d.context.frames));
     p.option("context-step", "N", "speech context: frames between neighbours", std::to_string(d.context.step));
-    p.option("default-method", "M", "method synthesis uses by default: hmcm or sam",
+    p.option("neighbours", "K", "method nn: training frames averaged", std::to_string(d.defaults.neighbours));
+    p.option("default-method", "M", "method synthesis uses by default: hmcm, sam or nn",
              speech2face::methodName(d.defaults.method));
     p.option("default-search", "S", "HMCM search used by default: thesis or viterbi",
              speech2face::searchName(d.defaults.hmcm.search));
@@ -119,6 +120,8 @@ speech2face::SynthTrainingOptions synthOptionsFrom(const ArgParser& p)
     o.defaults.method = speech2face::parseMethod(p.get("default-method"));
     o.defaults.hmcm.search = speech2face::parseSearch(p.get("default-search"));
     o.defaults.hmcm.viterbi.joinWeight = p.getDouble("join-weight");
+    o.defaults.neighbours = p.getInt("neighbours");
+    if (o.defaults.neighbours < 1) throw UsageError("--neighbours must be at least 1");
     o.trainSam = !p.has("no-sam");
     o.hmcm.validate();
     o.sam.validate();

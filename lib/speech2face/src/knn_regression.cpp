@@ -9,9 +9,21 @@ namespace hf::speech2face {
 
 KnnRegression::KnnRegression(const std::vector<Utterance>& utterances, int k) : k_(k)
 {
-    if (k < 1) throw InvalidArgument("k-NN regression needs k >= 1.");
     stackValidFrames(utterances, &speech_, &appearance_);
-    if (speech_.rows() < k) throw DataError("k-NN regression needs at least k training frames.");
+    prepare();
+}
+
+KnnRegression::KnnRegression(Eigen::MatrixXd speech, Eigen::MatrixXd appearance, int k)
+    : k_(k), speech_(std::move(speech)), appearance_(std::move(appearance))
+{
+    if (speech_.rows() != appearance_.rows()) throw InvalidArgument("k-NN regression: speech and appearance rows differ.");
+    prepare();
+}
+
+void KnnRegression::prepare()
+{
+    if (k_ < 1) throw InvalidArgument("k-NN regression needs k >= 1.");
+    if (speech_.rows() < k_) throw DataError("k-NN regression needs at least k training frames.");
     mean_ = speech_.colwise().mean();
     const Eigen::RowVectorXd sd = ((speech_.rowwise() - mean_).colwise().squaredNorm() / double(speech_.rows())).cwiseSqrt();
     invSd_ = sd.unaryExpr([](double v) { return v > 1e-12 ? 1.0 / v : 1.0; });

@@ -11,13 +11,22 @@
 
 namespace hf::speech2face {
 
-const char* methodName(Method m) { return m == Method::Sam ? "sam" : "hmcm"; }
+const char* methodName(Method m)
+{
+    switch (m) {
+    case Method::Sam: return "sam";
+    case Method::Nn: return "nn";
+    case Method::Hmcm: break;
+    }
+    return "hmcm";
+}
 
 Method parseMethod(const std::string& name)
 {
     if (name == "hmcm") return Method::Hmcm;
     if (name == "sam") return Method::Sam;
-    throw InvalidArgument("Unknown synthesis method '" + name + "' (use hmcm or sam).");
+    if (name == "nn") return Method::Nn;
+    throw InvalidArgument("Unknown synthesis method '" + name + "' (use hmcm, sam or nn).");
 }
 
 std::vector<int> speechDrivenNodes(const model::SpeakerModel& model)
@@ -83,6 +92,7 @@ void SynthModel::save(io::ModelWriter& w) const
     w.setAttribute(g, "default_join_weight", defaults.hmcm.viterbi.joinWeight);
     w.setAttribute(g, "default_beam", std::int64_t(defaults.hmcm.viterbi.beam));
     w.setAttribute(g, "default_post_filter", std::int64_t(defaults.postFilter ? 1 : 0));
+    w.setAttribute(g, "default_neighbours", std::int64_t(defaults.neighbours));
     if (hmcm) hmcm->save(w, g + "/hmcm");
     if (sam) sam->save(w, g + "/sam");
 }
@@ -114,6 +124,10 @@ SynthModel SynthModel::load(const io::ModelReader& r, const audio::SpeechModel& 
     m.defaults.hmcm.viterbi.joinWeight = r.doubleAttribute(g, "default_join_weight");
     m.defaults.hmcm.viterbi.beam = static_cast<int>(r.intAttribute(g, "default_beam"));
     m.defaults.postFilter = r.intAttribute(g, "default_post_filter") != 0;
+    // Optional: files written before method nn existed use the default k.
+    if (r.hasAttribute(g, "default_neighbours"))
+        m.defaults.neighbours = static_cast<int>(r.intAttribute(g, "default_neighbours"));
+    if (m.defaults.neighbours < 1) throw fail("default_neighbours must be at least 1.");
     const double now = speech2face::speechFingerprint(speech);
     if (std::abs(now - m.speechFingerprint) > 1e-6 * (1.0 + std::abs(now)))
         throw fail("it was trained with another speech model than this file's /speech (refitted since?): retrain "

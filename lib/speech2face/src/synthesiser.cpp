@@ -32,13 +32,19 @@ Synthesiser::Synthesiser(const SynthModel& model, const audio::SpeechModel& spee
         throw InvalidArgument("This model's /synth has no HMCM; use method sam.");
     if (options_.method == Method::Sam && !model_.sam)
         throw InvalidArgument("This model's /synth has no SAM; use method hmcm.");
+    if (options_.method == Method::Nn) {
+        if (!model_.hmcm) throw InvalidArgument("Method nn searches the HMCM's candidate frames; this /synth has no HMCM.");
+        nn_ = std::make_shared<KnnRegression>(model_.hmcm->candidateSpeech(),
+                                              model_.hmcm->candidateAppearance().cast<double>(), options_.neighbours);
+    }
     if (options_.hmcm.viterbi.beam < 1 || !(options_.hmcm.viterbi.joinWeight >= 0.0))
         throw InvalidArgument("The Viterbi search needs a beam >= 1 and a join weight >= 0.");
 }
 
 Eigen::MatrixXd Synthesiser::decode(const Eigen::MatrixXd& speech) const
 {
-    Eigen::MatrixXd c = options_.method == Method::Sam ? model_.sam->synthesise(speech)
+    Eigen::MatrixXd c = options_.method == Method::Sam  ? model_.sam->synthesise(speech)
+                        : options_.method == Method::Nn ? nn_->predict(speech)
                                                         : model_.hmcm->synthesise(speech, options_.hmcm);
     if (options_.postFilter) c = render::inverseSdFilter(c);
     return c;

@@ -77,6 +77,9 @@ public:
     const std::vector<stats::Gaussian>& speechGaussians() const { return speechStates_; }
     const HmcmOptions& options() const { return options_; }
     double trainingLogLikelihood() const { return logLikelihood_; }
+    // Every training frame: its speech vector (N × S) and full c (N × d).
+    const Eigen::MatrixXd& candidateSpeech() const { return candidateS_; }
+    const Eigen::MatrixXf& candidateAppearance() const { return candidateC_; }
 
     // speech: T × S (finite rows). Returns T × d. `statesOut` receives the
     // λ_M Viterbi states when not null.

@@ -19,11 +19,14 @@ public:
     // Utterances' speech must already carry its context. Requires k >= 1 and
     // at least k valid frames (hf::InvalidArgument / hf::DataError).
     KnnRegression(const std::vector<Utterance>& utterances, int k);
+    // From stacked training frames (N × S speech, N × d appearance).
+    KnnRegression(Eigen::MatrixXd speech, Eigen::MatrixXd appearance, int k);
 
     // speech: T × S (finite). Returns T × d.
     Eigen::MatrixXd predict(const Eigen::MatrixXd& speech) const;
 
 private:
+    void prepare();  // standardises the speech table
     int k_;
     Eigen::RowVectorXd mean_, invSd_;
     Eigen::MatrixXd speech_;      // N × S standardised

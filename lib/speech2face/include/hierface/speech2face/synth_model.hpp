@@ -30,8 +30,12 @@ namespace hf::speech2face {
 constexpr const char* kSynthGroup = "/synth";
 constexpr int kSynthVersion = 1;
 
-enum class Method { Hmcm, Sam };
-const char* methodName(Method m);             // "hmcm" | "sam"
+// hmcm, sam: the thesis's models. nn: beyond the thesis, the mean c of the
+// k training frames whose speech context is nearest the input's
+// (standardised Euclidean distance over the HMCM's candidate frames), then
+// the post-filter.
+enum class Method { Hmcm, Sam, Nn };
+const char* methodName(Method m);             // "hmcm" | "sam" | "nn"
 Method parseMethod(const std::string& name);  // hf::InvalidArgument otherwise
 
 // What synthesis does with speech unless told otherwise.
@@ -39,6 +43,7 @@ struct SynthesisOptions {
     Method method = Method::Hmcm;
     HmcmSearchOptions hmcm;
     bool postFilter = true;  // the inverse-s.d. filter of thesis §8.3 on the output
+    int neighbours = 10;     // method nn: k
 };
 
 struct SynthTrainingOptions {

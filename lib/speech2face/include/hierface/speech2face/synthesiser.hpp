@@ -9,10 +9,12 @@
 #pragma once
 
 #include "hierface/audio/speech_pca.hpp"
+#include "hierface/speech2face/knn_regression.hpp"
 #include "hierface/speech2face/synth_model.hpp"
 
 #include <Eigen/Core>
 
+#include <memory>
 #include <vector>
 
 namespace hf::speech2face {
@@ -54,6 +56,7 @@ private:
     const SynthModel& model_;
     const audio::SpeechModel& speech_;
     SynthesisOptions options_;
+    std::shared_ptr<const KnnRegression> nn_;  // method nn
 };
 
 }  // namespace hf::speech2face
