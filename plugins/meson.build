@@ -16,7 +16,7 @@ hierface_gst_dep = declare_dependency(link_with: hierface_gst,
 # option is enabled.
 plugin_sources = files('plugin.cpp')
 plugin_cpp_args = ['-DPACKAGE="hierface"', '-DVERSION="' + meson.project_version() + '"']
-foreach e : ['clipsrc', 'mfcc', 'landmarktrack', 'keyframesrc', 'hierrecon', 'bgcompose']
+foreach e : ['clipsrc', 'mfcc', 'landmarktrack', 'keyframesrc', 'hierrecon', 'bgcompose', 'hmcmsynth']
   if not get_option(e).disabled()
     subdir(e)
     plugin_cpp_args += '-DHF_HAVE_' + e.to_upper()

@@ -23,6 +23,9 @@ GST_ELEMENT_REGISTER_DECLARE(hierrecon);
 #ifdef HF_HAVE_BGCOMPOSE
 GST_ELEMENT_REGISTER_DECLARE(bgcompose);
 #endif
+#ifdef HF_HAVE_HMCMSYNTH
+GST_ELEMENT_REGISTER_DECLARE(hmcmsynth);
+#endif
 
 static gboolean plugin_init(GstPlugin* plugin)
 {
@@ -44,6 +47,9 @@ static gboolean plugin_init(GstPlugin* plugin)
 #endif
 #ifdef HF_HAVE_BGCOMPOSE
     ok |= GST_ELEMENT_REGISTER(bgcompose, plugin);
+#endif
+#ifdef HF_HAVE_HMCMSYNTH
+    ok |= GST_ELEMENT_REGISTER(hmcmsynth, plugin);
 #endif
     return ok;
 }

@@ -11,6 +11,7 @@ hf_lib_sources += files(
   'src/sam.cpp',
   'src/sam_io.cpp',
   'src/speech_context.cpp',
+  'src/streaming_decoder.cpp',
   'src/synth_model.cpp',
   'src/synthesiser.cpp',
   'src/training_set.cpp',

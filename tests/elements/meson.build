@@ -1,6 +1,6 @@
 # One GstHarness + GoogleTest executable per element: tests/elements/<element>.cpp.
 element_test_exes = {}
-foreach e : ['mfcc', 'clipsrc', 'states', 'landmarktrack', 'keyframesrc', 'hierrecon', 'bgcompose']
+foreach e : ['mfcc', 'clipsrc', 'states', 'landmarktrack', 'keyframesrc', 'hierrecon', 'bgcompose', 'hmcmsynth']
   src = e + '.cpp'
   exe = executable('test_element_' + e, src,
     dependencies: [test_common_dep, gst_dep, gstcheck_dep, gstaudio_dep, gstvideo_dep, gstapp_dep, hierface_gst_dep])
@@ -44,11 +44,13 @@ if valgrind.found() and 'hierrecon' in element_test_exes
     env: test_env, timeout: 600, suite: 'valgrind', depends: [hierface_plugin])
 endif
 
-# keyframesrc and bgcompose under valgrind, on the tests that run their
-# streaming paths (start/stop, seeks, errors; formats, face EOS).
+# keyframesrc, bgcompose and hmcmsynth under valgrind, on the tests that run
+# their streaming paths (start/stop, seeks, errors; formats, face EOS;
+# segmentation, GAP, flushing).
 valgrind_filters = {
   'keyframesrc': '*BufferCount*:*Seek*:*BadFiles*',
   'bgcompose': '*FaceEosHoldAndStop*:*CapsAndBitIdenticalPassThrough/4:*FaceCompositedWhereExpected/1',
+  'hmcmsynth': '*Refuses*:*ResourceError*:*LongInput*:*GapFrames*:*Flush*',
 }
 foreach e, filter : valgrind_filters
   if valgrind.found() and e in element_test_exes

@@ -7,8 +7,11 @@
 #include "hierface/shape/procrustes.hpp"
 #include "hierface/texture/forehead.hpp"
 
+#include <opencv2/imgproc.hpp>
+
 #include <algorithm>
 #include <cmath>
+#include <sstream>
 #include <string>
 
 namespace hf::render {
@@ -72,6 +75,54 @@ shape::Similarity fitFaceShape(const Landmarks& faceShape, const Landmarks& back
 
 namespace {
 
+// One landmark index of a region item, or -1 when `text` is not all digits.
+int regionIndex(const std::string& text)
+{
+    if (text.empty() || text.size() > 3 || !std::all_of(text.begin(), text.end(), [](char c) { return c >= '0' && c <= '9'; }))
+        return -1;
+    return std::stoi(text);
+}
+
+}  // namespace
+
+std::vector<int> parseRegion(const std::string& text)
+{
+    std::vector<int> out;
+    if (text.empty() || text == "face") return out;
+    std::string spaced = text;
+    std::replace(spaced.begin(), spaced.end(), ',', ' ');
+    std::istringstream items(spaced);
+    for (std::string it; items >> it;) {
+        const size_t dash = it.find('-');
+        const int lo = regionIndex(it.substr(0, dash));
+        const int hi = dash == std::string::npos ? lo : regionIndex(it.substr(dash + 1));
+        if (lo < 0 || hi < 0) throw InvalidArgument("Region item '" + it + "' is not a landmark index or a range like 48-67.");
+        if (hi >= kNumLandmarks || lo > hi)
+            throw InvalidArgument("Region item '" + it + "' is not within the landmark indices 0..67.");
+        for (int i = lo; i <= hi; ++i) {
+            if (std::find(out.begin(), out.end(), i) != out.end())
+                throw InvalidArgument("Region lists landmark " + std::to_string(i) + " twice.");
+            out.push_back(i);
+        }
+    }
+    if (out.size() < 3) throw InvalidArgument("Region '" + text + "' needs at least 3 landmarks.");
+    return out;
+}
+
+std::string regionText(const std::vector<int>& region)
+{
+    std::string out;
+    for (size_t i = 0; i < region.size();) {
+        size_t j = i;
+        while (j + 1 < region.size() && region[j + 1] == region[j] + 1) ++j;
+        out += (out.empty() ? "" : ",") + std::to_string(region[i]) + (j > i ? "-" + std::to_string(region[j]) : "");
+        i = j + 1;
+    }
+    return out;
+}
+
+namespace {
+
 void checkOptions(const CompositorOptions& o)
 {
     if (o.feather < 0) throw InvalidArgument("Compositor: feather " + std::to_string(o.feather) + " is negative.");
@@ -85,6 +136,27 @@ void checkOptions(const CompositorOptions& o)
     if (p.front() < 0 || p.back() >= kNumLandmarks)
         throw InvalidArgument("Compositor: fitPoints index " + std::to_string(p.front() < 0 ? p.front() : p.back()) +
                               " is not an iBUG-68 index.");
+    if (!o.region.empty()) parseRegion(regionText(o.region));  // the same checks as the text form
+}
+
+// faceRgba with alpha zeroed outside the convex hull of `region`'s points
+// of `shape` (face-image pixels), into `out`.
+void cutToRegion(const cv::Mat& faceRgba, const Landmarks& shape, const std::vector<int>& region, cv::Mat& mask,
+                 cv::Mat& alpha, cv::Mat& out)
+{
+    std::vector<cv::Point2f> pts, hull;
+    for (int i : region) pts.emplace_back(float(shape(i, 0)), float(shape(i, 1)));
+    cv::convexHull(pts, hull);
+    constexpr int kShift = 4;  // sub-pixel vertices
+    std::vector<cv::Point> poly;
+    for (const auto& p : hull) poly.emplace_back(int(std::lround(p.x * (1 << kShift))), int(std::lround(p.y * (1 << kShift))));
+    mask.create(faceRgba.size(), CV_8UC1);
+    mask.setTo(0);
+    cv::fillConvexPoly(mask, poly, cv::Scalar(255), cv::LINE_8, kShift);
+    faceRgba.copyTo(out);
+    cv::extractChannel(out, alpha, 3);
+    cv::bitwise_and(alpha, mask, alpha);
+    cv::insertChannel(alpha, out, 3);
 }
 
 bool overlaps(const cv::Mat& a, const cv::Mat& b)
@@ -143,7 +215,13 @@ ComposeResult Compositor::compose(const cv::Mat& background, const Landmarks& ba
     if (opt_.warpBackground) {
         const cv::Rect2d ring = warpRing(backgroundLandmarks, r.shape, opt_.ringMargin);
         const WarpShape from = warpShape(backgroundLandmarks, ring);
-        const WarpShape to = warpShape(r.shape, ring);
+        // With a region only its landmarks move; the footage keeps the rest.
+        Landmarks target = r.shape;
+        if (!opt_.region.empty()) {
+            target = backgroundLandmarks;
+            for (int i : opt_.region) target.row(i) = r.shape.row(i);
+        }
+        const WarpShape to = warpShape(target, ring);
         if (triangles_.empty()) triangles_ = shape::delaunay(from);
         if (warpFolds(from, to, triangles_)) {
             r.folded = true;
@@ -160,7 +238,12 @@ ComposeResult Compositor::compose(const cv::Mat& background, const Landmarks& ba
 
     cv::Mat view;
     cv::Point origin;
-    if (detail::prepareFace(faceRgba, opt_.feather, alpha_, mask_, dist_, premultiplied_, view, origin)) {
+    const cv::Mat* face = &faceRgba;
+    if (!opt_.region.empty()) {
+        cutToRegion(faceRgba, faceShape, opt_.region, regionMask_, regionAlpha_, regionFace_);
+        face = &regionFace_;
+    }
+    if (detail::prepareFace(*face, opt_.feather, alpha_, mask_, dist_, premultiplied_, view, origin)) {
         const cv::Rect pasted = detail::pasteFace(view, origin, r.transform, order, out);
         r.touched = r.touched.empty() ? pasted : (pasted.empty() ? r.touched : (r.touched | pasted));
     }

@@ -49,28 +49,66 @@ Eigen::MatrixXd Synthesiser::fromSpeechPca(const Eigen::MatrixXd& bm) const
     return decodeAll(bm, Eigen::VectorXd::Zero(bm.rows()));
 }
 
-Eigen::MatrixXd Synthesiser::decodeAll(const Eigen::MatrixXd& bm, const Eigen::VectorXd& energy) const
+Eigen::MatrixXd Synthesiser::speechVectors(const Eigen::MatrixXd& bm) const
 {
     const Eigen::Index T = bm.rows();
     if (bm.cols() != speech_.modes())
         throw InvalidArgument("Speech-PCA input has " + std::to_string(bm.cols()) + " values per frame; the model's "
                               "speech PCA has " + std::to_string(speech_.modes()) + ".");
-    Eigen::MatrixXd out = Eigen::MatrixXd::Zero(T, outputDims());
     // GAP / non-finite frames take the nearest valid frame's speech.
     std::vector<Eigen::Index> valid;
     for (Eigen::Index t = 0; t < T; ++t)
         if (bm.row(t).allFinite()) valid.push_back(t);
-    if (valid.empty()) return out;
+    if (valid.empty()) return {};
     Eigen::MatrixXd filled(T, bm.cols());
     size_t k = 0;
     for (Eigen::Index t = 0; t < T; ++t) {
         while (k + 1 < valid.size() && std::abs(valid[k + 1] - t) <= std::abs(valid[k] - t)) ++k;
         filled.row(t) = bm.row(valid[k]);
     }
-    const Eigen::MatrixXd withCtx = withContext(filled, model_.context);
+    return withContext(filled, model_.context);
+}
+
+Eigen::MatrixXd Synthesiser::decodeAll(const Eigen::MatrixXd& bm, const Eigen::VectorXd& energy) const
+{
+    Eigen::MatrixXd out = Eigen::MatrixXd::Zero(bm.rows(), outputDims());
+    const Eigen::MatrixXd withCtx = speechVectors(bm);
+    if (withCtx.rows() == 0) return out;
     for (const Segment& s : segmentAtSilences(energy, maxSegmentFrames))
         out.middleRows(s.begin, s.end - s.begin) = decode(withCtx.middleRows(s.begin, s.end - s.begin));
     return out;
+}
+
+Eigen::MatrixXd Synthesiser::decodeCore(const Eigen::MatrixXd& bm, Segment core) const
+{
+    if (core.begin < 0 || core.end <= core.begin || core.end > bm.rows())
+        throw InvalidArgument("The frames to decode (" + std::to_string(core.begin) + ".." + std::to_string(core.end) +
+                              ") are not within the " + std::to_string(bm.rows()) + " frames given.");
+    const Eigen::MatrixXd withCtx = speechVectors(bm);
+    if (withCtx.rows() == 0) return Eigen::MatrixXd::Zero(core.end - core.begin, outputDims());
+    return decode(withCtx.middleRows(core.begin, core.end - core.begin));
+}
+
+Eigen::MatrixXd Synthesiser::speechPca(const Eigen::MatrixXf& features) const
+{
+    // Row by row: a batched product rounds a row differently depending on
+    // its position in the batch, and decoding in windows must give exactly
+    // the whole utterance's values.
+    if (features.cols() != speech_.featureDims()) return speech_.apply(features);  // throws, naming both
+    const Eigen::Matrix<float, Eigen::Dynamic, Eigen::Dynamic, Eigen::RowMajor> rows = features;
+    Eigen::Matrix<double, Eigen::Dynamic, Eigen::Dynamic, Eigen::RowMajor> bm(features.rows(), speech_.modes());
+    for (Eigen::Index t = 0; t < features.rows(); ++t) speech_.applyFrame(rows.row(t).data(), bm.row(t).data());
+    return bm;
+}
+
+Eigen::MatrixXd Synthesiser::fromFeatures(const Eigen::MatrixXf& features, Segment core) const
+{
+    return decodeCore(speechPca(features), core);
+}
+
+Eigen::MatrixXd Synthesiser::fromSpeechPca(const Eigen::MatrixXd& bm, Segment core) const
+{
+    return decodeCore(bm, core);
 }
 
 Eigen::MatrixXd Synthesiser::fromFeatures(const Eigen::MatrixXf& features) const
@@ -78,7 +116,7 @@ Eigen::MatrixXd Synthesiser::fromFeatures(const Eigen::MatrixXf& features) const
     // c0 (log energy) places the cuts in pauses.
     Eigen::VectorXd energy = Eigen::VectorXd::Zero(features.rows());
     if (features.cols() > 0) energy = features.col(0).cast<double>();
-    return decodeAll(speech_.apply(features), energy);
+    return decodeAll(speechPca(features), energy);
 }
 
 }  // namespace hf::speech2face

@@ -15,6 +15,10 @@
 //     linear feather: weight = alpha/255 · min(1, d/feather), d the Euclidean
 //     distance (face-image pixels) to the nearest pixel outside the mask
 //     (alpha = 0, or outside the face image).
+//  With a `region` (landmark indices, e.g. the speech-driven mouth node's
+//  points) only the convex hull of those points of the face shape is pasted
+//  (feathered from the hull's edge inwards) and the warp moves only those
+//  landmarks: the footage keeps its own eyes, blinks and brows.
 //
 // Pixel (x, y) has its centre at coordinates (x, y), as landmarks do.
 //
@@ -30,6 +34,7 @@
 #include <opencv2/core.hpp>
 
 #include <cstdint>
+#include <string>
 #include <vector>
 
 namespace hf::render {
@@ -87,7 +92,16 @@ struct CompositorOptions {
     bool scaleFit = false;       // also fit scale (footage at another zoom)
     std::vector<int> fitPoints = stableFitPoints();  // >= 2 distinct indices < 68
     double ringMargin = 0.25;    // warp ring margin (fraction of the face box), > 0
+    std::vector<int> region;     // iBUG-68 indices pasted (convex hull), >= 3 distinct; empty = whole face mask
 };
+
+// "48-67,31-35,4-12" (commas and/or spaces, ranges inclusive) → indices in
+// the order given; "" or "face" → empty (the whole face). Throws
+// hf::InvalidArgument naming the bad item (not a number, outside 0..67, a
+// repeat, fewer than 3 points).
+std::vector<int> parseRegion(const std::string& text);
+// The inverse: ranges of consecutive indices joined by commas ("" when empty).
+std::string regionText(const std::vector<int>& region);
 
 struct ComposeResult {
     shape::Similarity transform;  // face-image pixels -> background pixels
@@ -131,6 +145,7 @@ private:
     std::int64_t frames_ = 0, folded_ = 0;
     // Scratch reused across frames (see compositor_kernels.hpp).
     cv::Mat alpha_, mask_, dist_, premultiplied_;
+    cv::Mat regionFace_, regionMask_, regionAlpha_;  // region: the face with alpha cut to the hull
 };
 
 }  // namespace hf::render

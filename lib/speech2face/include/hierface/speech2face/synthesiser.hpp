@@ -40,14 +40,32 @@ public:
     // replaced by the nearest finite row; all-invalid input gives the mean
     // mouth (c = 0). Returns T × outputDims().
     Eigen::MatrixXd fromFeatures(const Eigen::MatrixXf& features) const;
+    // Rows [core.begin, core.end) of `features` decoded as ONE segment (no
+    // cut inside it, the post-filter over it alone); the rows around the
+    // core serve only as speech context and to fill GAP rows. Decoding an
+    // utterance core by core with contextFrames() rows on each side gives
+    // exactly fromFeatures' output (StreamingDecoder, streaming_decoder.hpp). Requires
+    // 0 <= begin < end <= rows (hf::InvalidArgument). Returns
+    // (end − begin) × outputDims().
+    Eigen::MatrixXd fromFeatures(const Eigen::MatrixXf& features, Segment core) const;
+    // The same for b_m rows (fromSpeechPca's input).
+    Eigen::MatrixXd fromSpeechPca(const Eigen::MatrixXd& speech, Segment core) const;
+    // Frames each side of a frame that its speech vector includes.
+    int contextFrames() const { return model_.context.frames * model_.context.step; }
     // The same from b_m (T × speech-PCA modes); long input is cut at fixed
     // positions (there is no energy to find pauses by).
     Eigen::MatrixXd fromSpeechPca(const Eigen::MatrixXd& speech) const;
 
-    int maxSegmentFrames = 1500;  // 30 s at 50 Hz
+    static constexpr int kDefaultMaxSegmentFrames = 1500;  // 30 s at 50 Hz
+    int maxSegmentFrames = kDefaultMaxSegmentFrames;
 
 private:
     Eigen::MatrixXd decode(const Eigen::MatrixXd& speechWithContext) const;
+    // b_m with gaps filled and context added; empty when no row is valid.
+    Eigen::MatrixXd speechVectors(const Eigen::MatrixXd& bm) const;
+    Eigen::MatrixXd decodeCore(const Eigen::MatrixXd& bm, Segment core) const;
+    // b_m of every row, each row computed on its own (SpeechModel::applyFrame).
+    Eigen::MatrixXd speechPca(const Eigen::MatrixXf& features) const;
     // b_m with gaps filled, context added, cut where `energy` is lowest.
     Eigen::MatrixXd decodeAll(const Eigen::MatrixXd& bm, const Eigen::VectorXd& energy) const;
 

@@ -1,0 +1,192 @@
+// lib/speech2face StreamingDecoder (the hmcmsynth element's algorithm):
+// frames pushed one at a time, segments decoded as soon as the cut and its
+// context are known, output bit-equal to whole-utterance decoding
+// (Synthesiser::fromFeatures / fromSpeechPca) with the same segment length,
+// memory bounded by the segment length. The model is trained here on a
+// known source: a hidden phone sequence sets both MFCC-like features and a
+// 5-value mouth, with silent (low c0) phones where cuts should go.
+#include "hierface/audio/speech_pca.hpp"
+#include "hierface/core/error.hpp"
+#include "hierface/speech2face/streaming_decoder.hpp"
+#include "hierface/speech2face/synth_model.hpp"
+
+#include <gtest/gtest.h>
+
+#include <cmath>
+#include <limits>
+#include <map>
+#include <random>
+
+using namespace hf;
+using namespace hf::speech2face;
+
+namespace {
+
+const audio::MfccOptions kMfcc;
+
+// T frames of D = kMfcc.outputDims() features and 5 mouth values from a
+// 4-phone source (phone 0 is silence: c0 far lower).
+void phoneStream(int frames, std::uint64_t seed, Eigen::MatrixXf& features, Eigen::MatrixXd& mouth)
+{
+    std::mt19937_64 rng(seed);
+    std::normal_distribution<double> noise(0.0, 1.0);
+    std::uniform_int_distribution<int> dur(4, 12), next(0, 3);
+    const int d = kMfcc.outputDims();
+    features.resize(frames, d);
+    mouth.resize(frames, 5);
+    int p = 0, left = 0;
+    for (int t = 0; t < frames; ++t) {
+        if (left-- <= 0) {
+            p = next(rng);
+            left = dur(rng);
+        }
+        for (int j = 0; j < d; ++j)
+            features(t, j) = float((j == 0 ? (p == 0 ? -8.0 : 2.0 + p) : std::sin(1.3 * p * (j + 1))) + 0.3 * noise(rng));
+        for (int j = 0; j < 5; ++j) mouth(t, j) = (p == 0 ? 0.0 : std::cos(0.7 * p * (j + 2)) * 4.0) + 0.2 * noise(rng);
+    }
+}
+
+struct Trained {
+    audio::SpeechModel speech;
+    SynthModel synth;
+};
+
+// context: neighbour frames each side of the speech vectors.
+const Trained& trained(int context)
+{
+    static std::map<int, Trained> cache;
+    auto it = cache.find(context);
+    if (it != cache.end()) return it->second;
+    std::vector<Eigen::MatrixXf> feats;
+    std::vector<Eigen::MatrixXd> mouths;
+    for (int s = 0; s < 12; ++s) {
+        Eigen::MatrixXf f;
+        Eigen::MatrixXd m;
+        phoneStream(90, 100 + std::uint64_t(s), f, m);
+        feats.push_back(f);
+        mouths.push_back(m);
+    }
+    Trained t;
+    t.speech = audio::SpeechModel::fit(feats, kMfcc, audio::CmnMode::Utterance, 0.98,
+                                       audio::RunningCmn::kDefaultWindowFrames, true);
+    std::vector<Utterance> utts;
+    for (size_t s = 0; s < feats.size(); ++s)
+        utts.push_back({"u" + std::to_string(s), t.speech.apply(feats[s]), mouths[s]});
+    SynthTrainingOptions o;
+    o.context.frames = context;
+    o.hmcm.states = 6;
+    o.hmcm.restarts = 1;
+    o.hmcm.iterations = 8;
+    o.sam.clusters = 4;
+    o.sam.restarts = 1;
+    o.sam.iterations = 10;
+    t.synth = trainSynthModel(utts, {"mouth"}, {5}, t.speech, o);
+    return cache.emplace(context, std::move(t)).first->second;
+}
+
+// Pushes every row, taking the output as it comes; checks the memory bound.
+Eigen::MatrixXd streamed(StreamingDecoder& dec, const Eigen::MatrixXf& input, int bound, int* decodedEarly = nullptr)
+{
+    Eigen::MatrixXd out(input.rows(), dec.outputDims());
+    Eigen::Index done = 0;
+    const Eigen::Matrix<float, Eigen::Dynamic, Eigen::Dynamic, Eigen::RowMajor> rows = input;
+    for (Eigen::Index t = 0; t < input.rows(); ++t) {
+        const bool gap = !input.row(t).allFinite();
+        dec.push(gap ? nullptr : rows.row(t).data());
+        EXPECT_LE(dec.held(), bound) << "frame " << t;
+        const Eigen::MatrixXd c = dec.take();
+        out.middleRows(done, c.rows()) = c;
+        done += c.rows();
+    }
+    if (decodedEarly) *decodedEarly = int(done);
+    dec.finish();
+    const Eigen::MatrixXd c = dec.take();
+    out.middleRows(done, c.rows()) = c;
+    EXPECT_EQ(done + c.rows(), input.rows());
+    return out;
+}
+
+}  // namespace
+
+TEST(StreamingDecoder, EqualsWholeUtteranceDecodingAcrossCuts)
+{
+    for (const int context : {0, 3}) {
+        const Trained& t = trained(context);
+        for (const Method method : {Method::Hmcm, Method::Sam}) {
+            SynthesisOptions so = t.synth.defaults;
+            so.method = method;
+            Synthesiser syn(t.synth, t.speech, so);
+            syn.maxSegmentFrames = 40;
+            Eigen::MatrixXf f;
+            Eigen::MatrixXd m;
+            phoneStream(333, 7, f, m);
+            const Eigen::MatrixXd whole = syn.fromFeatures(f);
+            StreamingDecoder dec(syn, SpeechInput::Features, f.cols());
+            int early = 0;
+            const Eigen::MatrixXd got = streamed(dec, f, 40 + syn.contextFrames(), &early);
+            EXPECT_GT(early, 250) << "segments are decoded while the stream runs";
+            EXPECT_TRUE(got == whole) << "context " << context << " " << methodName(method) << ": max difference "
+                                      << (got - whole).cwiseAbs().maxCoeff();
+        }
+    }
+}
+
+TEST(StreamingDecoder, SpeechPcaInputCutsLikeFromSpeechPca)
+{
+    const Trained& t = trained(2);
+    Synthesiser syn(t.synth, t.speech, t.synth.defaults);
+    syn.maxSegmentFrames = 32;
+    Eigen::MatrixXf f;
+    Eigen::MatrixXd m;
+    phoneStream(150, 9, f, m);
+    const Eigen::MatrixXf bm = t.speech.apply(f).cast<float>();
+    StreamingDecoder dec(syn, SpeechInput::SpeechPca, bm.cols());
+    const Eigen::MatrixXd got = streamed(dec, bm, 32 + syn.contextFrames());
+    EXPECT_TRUE(got == syn.fromSpeechPca(bm.cast<double>()));
+}
+
+TEST(StreamingDecoder, GapFramesAreFilledAndAllGapGivesTheMeanMouth)
+{
+    const Trained& t = trained(0);
+    Synthesiser syn(t.synth, t.speech, t.synth.defaults);
+    syn.maxSegmentFrames = 60;
+    Eigen::MatrixXf f;
+    Eigen::MatrixXd m;
+    phoneStream(100, 3, f, m);
+    f.row(10).setConstant(std::numeric_limits<float>::quiet_NaN());  // far from the cut (45..59)
+    f.row(11).setConstant(std::numeric_limits<float>::quiet_NaN());
+    StreamingDecoder dec(syn, SpeechInput::Features, f.cols());
+    const Eigen::MatrixXd got = streamed(dec, f, 60);
+    EXPECT_TRUE(got.allFinite());
+    EXPECT_TRUE(got == syn.fromFeatures(f));
+    EXPECT_TRUE(dec.anyValid());
+
+    dec.reset();
+    EXPECT_FALSE(dec.anyValid());
+    Eigen::MatrixXf gaps = Eigen::MatrixXf::Constant(20, f.cols(), std::numeric_limits<float>::quiet_NaN());
+    const Eigen::MatrixXd none = streamed(dec, gaps, 60);
+    EXPECT_FALSE(dec.anyValid());
+    EXPECT_TRUE(none.isZero(0.0));
+}
+
+TEST(StreamingDecoder, ResetDropsHeldFramesAndRejectsBadSettings)
+{
+    const Trained& t = trained(0);
+    Synthesiser syn(t.synth, t.speech, t.synth.defaults);
+    Eigen::MatrixXf f;
+    Eigen::MatrixXd m;
+    phoneStream(30, 5, f, m);
+    const Eigen::Matrix<float, Eigen::Dynamic, Eigen::Dynamic, Eigen::RowMajor> rows = f;
+    StreamingDecoder dec(syn, SpeechInput::Features, f.cols());
+    for (int r = 0; r < 10; ++r) dec.push(rows.row(r).data());
+    EXPECT_EQ(dec.held(), 10);
+    dec.reset();
+    EXPECT_EQ(dec.held(), 0);
+    for (int r = 10; r < 30; ++r) dec.push(rows.row(r).data());
+    dec.finish();
+    EXPECT_TRUE(dec.take() == syn.fromFeatures(f.bottomRows(20)));  // nothing of the first 10 frames remains
+    EXPECT_THROW(StreamingDecoder(syn, SpeechInput::Features, 0), InvalidArgument);
+    syn.maxSegmentFrames = 4;
+    EXPECT_THROW(StreamingDecoder(syn, SpeechInput::Features, f.cols()), InvalidArgument);
+    EXPECT_THROW(syn.fromFeatures(f, Segment{5, 5}), InvalidArgument);
+}
