@@ -26,6 +26,10 @@
  * background warp would fold a triangle is composited without the warp and
  * counted in `folded-frames`.
  *
+ * `region` (landmark indices, e.g. "48-67,31-35,4-12") pastes only the
+ * convex hull of those face points and warps only those landmarks, so the
+ * footage keeps its own eyes, blinks and brows (hf::render::CompositorOptions).
+ *
  * `face-eos` sets what happens when the face stream ends before the
  * background: `hold` keeps compositing the last face frame until the
  * background ends; `stop` ends the output (EOS) with the face. The output
@@ -57,7 +61,7 @@ GST_DEBUG_CATEGORY_STATIC(bg_compose_debug);
 namespace {
 
 enum { PROP_0, PROP_FEATHER, PROP_WARP_BACKGROUND, PROP_SCALE_FIT, PROP_FACE_EOS, PROP_PASSED_THROUGH,
-       PROP_FOLDED_FRAMES };
+       PROP_FOLDED_FRAMES, PROP_REGION };
 
 enum class FaceEos { Hold = 0, Stop = 1 };
 
@@ -86,6 +90,7 @@ GType bg_compose_face_eos_get_type()
 struct Settings {
     hf::render::CompositorOptions compositor;  // feather, warpBackground, scaleFit
     FaceEos faceEos = FaceEos::Hold;
+    std::string region;  // the `region` property's text; parsed into compositor.region in start()
 };
 
 struct BgComposePrivate {
@@ -186,6 +191,7 @@ static void gst_bg_compose_set_property(GObject* object, guint id, const GValue*
         s.faceEos = static_cast<FaceEos>(g_value_get_enum(value));
         g_object_set(self->face, "repeat-after-eos", s.faceEos == FaceEos::Hold, nullptr);
         break;
+    case PROP_REGION: s.region = g_value_get_string(value) ? g_value_get_string(value) : ""; break;
     default: G_OBJECT_WARN_INVALID_PROPERTY_ID(object, id, pspec);
     }
 }
@@ -202,6 +208,7 @@ static void gst_bg_compose_get_property(GObject* object, guint id, GValue* value
     case PROP_FACE_EOS: g_value_set_enum(value, static_cast<gint>(s.faceEos)); break;
     case PROP_PASSED_THROUGH: g_value_set_uint64(value, p->passedThrough.load()); break;
     case PROP_FOLDED_FRAMES: g_value_set_uint64(value, p->folded.load()); break;
+    case PROP_REGION: g_value_set_string(value, s.region.c_str()); break;
     default: G_OBJECT_WARN_INVALID_PROPERTY_ID(object, id, pspec);
     }
 }
@@ -211,11 +218,12 @@ static gboolean gst_bg_compose_start(GstAggregator* agg)
     auto* self = GST_BG_COMPOSE(agg);
     auto* p = self->priv;
     hf::render::CompositorOptions o;
-    {
-        std::lock_guard<std::mutex> guard(p->lock);
-        o = p->settings.compositor;
-    }
     try {
+        {
+            std::lock_guard<std::mutex> guard(p->lock);
+            p->settings.compositor.region = hf::render::parseRegion(p->settings.region);
+            o = p->settings.compositor;
+        }
         p->compositor = std::make_unique<hf::render::Compositor>(o);
     } catch (const std::exception& e) {
         GST_ELEMENT_ERROR(self, LIBRARY, SETTINGS, ("%s", e.what()), (nullptr));
@@ -446,6 +454,12 @@ static void gst_bg_compose_class_init(GstBgComposeClass* klass)
         g_param_spec_enum("face-eos", "Face EOS", "What to do when the face stream ends before the background",
                           bg_compose_face_eos_get_type(), static_cast<gint>(FaceEos::Hold),
                           static_cast<GParamFlags>(flags | GST_PARAM_MUTABLE_READY)));
+    g_object_class_install_property(gobject, PROP_REGION,
+        g_param_spec_string("region", "Region",
+                            "Paste only the convex hull of these face landmarks and warp only them, e.g. "
+                            "\"48-67,31-35,4-12\" (model 2's mouth node; hierface redub --print-region prints a "
+                            "model's); empty or \"face\": the whole face", "",
+                            static_cast<GParamFlags>(flags | GST_PARAM_MUTABLE_READY)));
     g_object_class_install_property(gobject, PROP_PASSED_THROUGH,
         g_param_spec_uint64("passed-through", "Passed through",
                             "Background frames output unchanged (no landmarks, or no face at their time)", 0,

@@ -425,4 +425,50 @@ TEST_P(BgComposeRate, FaceFrameChosenByTimestampWithoutDrift)
 
 INSTANTIATE_TEST_SUITE_P(FaceRates, BgComposeRate, ::testing::Values(50, 30));
 
+// region=48-67: only the mouth's hull is pasted; the face covers the whole
+// frame, so everything outside the hull shows the footage is the region's
+// doing. A bad region fails the start with the library's sentence.
+TEST(BgCompose, RegionPastesOnlyItsHull)
+{
+    const int w = 96, h = 80;
+    const hf::Landmarks shape = smallShape(w, h);
+    const std::string bgCaps = videoCaps("BGRx", w, h, 25);
+    Maker bgMake = [&](int) {
+        GstBuffer* b = bufferFrom(cv::Mat(h, w, CV_8UC4, cv::Scalar::all(90)), bgCaps);
+        addLandmarks(b, shape);
+        return b;
+    };
+    Maker faceMake = [&](int) { return indexFace(200, w, h, shape); };
+    Pipeline p(bgCaps, videoCaps("RGBA", w, h, 25), "feather=0 region=48-67");
+    gchar* region = nullptr;
+    g_object_get(p.comp, "region", &region, nullptr);
+    EXPECT_STREQ(region, "48-67");
+    g_free(region);
+    const cv::Point mouth(int(std::lround(shape(66, 0))), int(std::lround(shape(66, 1)) - 1));
+    const cv::Point eye(int(std::lround(shape(37, 0))), int(std::lround(shape(37, 1))));
+    const int n = p.run(2, 25, bgMake, 2, 25, faceMake, [&](GstSample* s) {
+        GstVideoInfo info;
+        ASSERT_TRUE(gst_video_info_from_caps(&info, gst_sample_get_caps(s)));
+        GstVideoFrame f;
+        ASSERT_TRUE(gst_video_frame_map(&f, &info, gst_sample_get_buffer(s), GST_MAP_READ));
+        const cv::Mat view(h, w, CV_8UC4, GST_VIDEO_FRAME_PLANE_DATA(&f, 0), GST_VIDEO_FRAME_PLANE_STRIDE(&f, 0));
+        EXPECT_EQ(view.at<cv::Vec4b>(mouth)[2], 200) << "the face's colour (R = index) inside the mouth";
+        EXPECT_EQ(view.at<cv::Vec4b>(eye), cv::Vec4b(90, 90, 90, 90)) << "the footage at the eye";
+        gst_video_frame_unmap(&f);
+    });
+    EXPECT_EQ(n, 2);
+
+    Pipeline bad(bgCaps, videoCaps("RGBA", w, h, 25), "region=40-90");
+    EXPECT_EQ(gst_element_set_state(bad.pipe, GST_STATE_PAUSED), GST_STATE_CHANGE_FAILURE);
+    GstBus* bus = gst_element_get_bus(bad.pipe);
+    GstMessage* m = gst_bus_pop_filtered(bus, GST_MESSAGE_ERROR);
+    ASSERT_NE(m, nullptr);
+    GError* e = nullptr;
+    gst_message_parse_error(m, &e, nullptr);
+    EXPECT_NE(std::string(e->message).find("40-90"), std::string::npos) << e->message;
+    g_error_free(e);
+    gst_message_unref(m);
+    gst_object_unref(bus);
+}
+
 }  // namespace
