@@ -18,5 +18,6 @@ int runRender(int argc, char** argv);
 int runResynth(int argc, char** argv);
 int runSynth(int argc, char** argv);
 int runEval(int argc, char** argv);
+int runRedub(int argc, char** argv);
 
 }  // namespace hf::cli

@@ -28,6 +28,7 @@ const Command kCommands[] = {
     {"resynth", "re-render a clip from its own appearance parameters (upper bound of re-dubbing)", hf::cli::runResynth},
     {"synth", "train the speech-driven synthesis part (SAM, HMCM) of a model from its training clips", hf::cli::runSynth},
     {"eval", "evaluate speech-driven synthesis on held-out sentences against baselines (HTML report)", hf::cli::runEval},
+    {"redub", "re-dub footage with new speech: the model's mouth driven by it, pasted in, encoded with it", hf::cli::runRedub},
     {"judge", "lip-sync judge: mouth-opening correlation, lag and landmark distance of two videos", hf::cli::runJudge},
     {"synthetic", "generate a synthetic speaker corpus with exact landmarks", hf::cli::runSynthetic},
 };

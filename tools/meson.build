@@ -2,10 +2,14 @@
 # per subcommand; every command is a thin layer over lib/ and plugins/common.
 tool_sources = files('main.cpp', 'cli.cpp', 'audio_input.cpp', 'feature_output.cpp', 'landmark_cache.cpp', 'model_input.cpp', 'plot.cpp',
   'synth_training.cpp', 'eval_report.cpp', 'video_output.cpp')
+# hierface redub: the model side, the pipeline, the plugin in-process.
+tool_sources += files('redub_model.cpp', 'redub_pipeline.cpp', 'hierface_elements.cpp')
 foreach c : ['features', 'speech', 'synthetic', 'track', 'build', 'inspect', 'modes', 'analyse',
-          'judge', 'render', 'resynth', 'synth', 'eval']
+          'judge', 'render', 'resynth', 'synth', 'eval', 'redub']
   tool_sources += files('cmd_' + c + '.cpp')
 endforeach
 hierface_tool = executable('hierface', tool_sources,
   dependencies: [hierface_gst_dep, hierface_synthetic_dep],
+  # where an installed hierface finds its GStreamer plugin (hierface_elements.cpp)
+  cpp_args: ['-DHF_PLUGIN_INSTALL_DIR="' + (get_option('prefix') / get_option('libdir') / 'gstreamer-1.0') + '"'],
   install: true)

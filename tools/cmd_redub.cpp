@@ -1,0 +1,175 @@
+// hierface redub --model M --audio SPEECH --background VIDEO -o OUT.mp4:
+// the speech-driven mouth of a model, driven by new speech, pasted into
+// background footage, encoded with the new speech (redub.hpp has the
+// pipeline). --pairs FILE runs many jobs with one model.
+#include "cli.hpp"
+#include "commands.hpp"
+#include "redub.hpp"
+#include "video_output.hpp"
+
+#include "hierface/core/error.hpp"
+#include "hierface/track/landmark_tracker.hpp"
+
+#include <cstdio>
+#include <fstream>
+#include <sstream>
+#include <tuple>
+
+namespace hf::cli {
+
+namespace {
+
+struct PairRow {
+    int line = 0;
+    RedubJob job;
+};
+
+// "SPEECH BACKGROUND OUTPUT" per line; blank lines and # comments skipped.
+// A malformed line is kept with an empty job so it is reported in turn.
+std::vector<PairRow> readPairs(const std::string& path)
+{
+    std::ifstream in(path);
+    if (!in) throw IoError(withPath(path, "cannot be opened."));
+    std::vector<PairRow> rows;
+    std::string text;
+    for (int line = 1; std::getline(in, text); ++line) {
+        const size_t hash = text.find('#');
+        if (hash != std::string::npos) text.erase(hash);
+        std::istringstream fields(text);
+        std::vector<std::string> f;
+        for (std::string w; fields >> w;) f.push_back(w);
+        if (f.empty()) continue;
+        PairRow r;
+        r.line = line;
+        if (f.size() == 3) r.job = {f[0], f[1], f[2]};
+        rows.push_back(r);
+    }
+    return rows;
+}
+
+void printResult(const RedubJob& job, const RedubResult& r)
+{
+    for (const auto& w : r.warnings) std::fprintf(stderr, "hierface redub: warning: %s\n", w.c_str());
+    std::printf("redub: %s onto %s: %ld frames (%.2f s; speech %.2f s; %ld without a face) in %.1f s -> %s\n",
+                job.speech.c_str(), job.background.c_str(), r.frames, r.outSeconds, r.speechSeconds, r.passedThrough,
+                r.wallSeconds, job.out.c_str());
+}
+
+}  // namespace
+
+int runRedub(int argc, char** argv)
+{
+    ArgParser p("redub", "--model MODEL --audio SPEECH --background VIDEO -o OUT.mp4 | --pairs FILE [options]",
+                "Re-dubs footage with new speech: the model's speech-driven nodes (hmcmsynth) follow SPEECH, the\n"
+                "rendered face (hierrecon) is pasted into VIDEO at its tracked landmarks (bgcompose), and OUT.mp4\n"
+                "holds that video (H.264) with SPEECH as its sound (AAC). By default only the region of the\n"
+                "speech-driven nodes is pasted (model 2: the mouth, jaw and nose base), so the footage keeps its own\n"
+                "eyes, blinks and brows; --region face replaces the whole face (animate its eyes with --keyframes\n"
+                "or --blink).\n"
+                "Lengths (--fit): hold (default) lasts as long as the speech, holding the background's last frame\n"
+                "when the speech is longer; loop lasts as long as the speech, starting the background again; trim\n"
+                "lasts as long as the shorter of the two (the sound is cut with it).\n"
+                "The background's landmarks come from --landmarks FILE, else the cache of hierface track, else dlib\n"
+                "(then cached). Warnings: a background without a face (it passes through unchanged), a face that\n"
+                "fits the model badly (its mouth-node residual above " +
+                    std::to_string(int(kBadFitRatio)) +
+                    " times the model's training residual), silent or clipped speech.\n"
+                "--pairs FILE runs one job per line \"SPEECH BACKGROUND OUTPUT\" (# comments) with one model load;\n"
+                "a bad line is reported by its number, the other lines are still done, and the exit status is 1.\n"
+                "Each output is written to a temporary file and renamed when complete.");
+    const RedubOptions d;
+    p.option("model", "MODEL", "speaker model with /speech and /synth (hierface build, hierface synth)");
+    p.option("audio", "SPEECH", "the new speech: any audio file or clip (any rate and channel count)");
+    p.option("background", "VIDEO", "the footage to re-dub");
+    p.option("out", "OUT.mp4", "output file (MP4)");
+    p.option("pairs", "FILE", "many jobs: lines of SPEECH BACKGROUND OUTPUT");
+    p.option("fit", "MODE", "hold, loop or trim (see above)", "hold");
+    p.option("region", "R", "mouth (the speech-driven nodes' region) or face", "mouth");
+    p.option("keyframes", "FILE", "keyframe file animating eyes and brows (docs/file-formats.md), for --region face");
+    p.flag("blink", "blink automatically (for --region face)");
+    p.option("landmarks", "FILE", "landmark file of the background (single job)");
+    p.option("predictor", "FILE", "dlib 68-point shape predictor", track::kDefaultPredictorPath);
+    p.option("quality", "Q", "x264 constant quantiser, 0-50, lower = better", std::to_string(kDefaultVideoQuantizer));
+    p.option("feather", "N", "blend width at the pasted region's border, pixels", std::to_string(d.feather));
+    p.flag("scale-fit", "also fit the face's scale (footage at another zoom than the model's)");
+    p.option("method", "M", "default (the model's), hmcm or sam", d.method);
+    p.option("search", "S", "default (the model's), thesis or viterbi", d.search);
+    p.option("post-filter", "F", "default (the model's), on or off", d.postFilter);
+    p.option("join-weight", "W", "Viterbi join weight (-1: the model's)", std::to_string(d.joinWeight));
+    p.option("beam", "N", "Viterbi beam (0: the model's)", std::to_string(d.beam));
+    p.option("max-segment", "N", "frames decoded at most at once (cut at a pause)", std::to_string(d.maxSegment));
+    p.flag("print-region", "print the model's speech-driven region (bgcompose region=...) and exit");
+    p.positionals(0, 0);
+    if (!p.parse(argc, argv)) return 0;
+    if (!p.has("model")) throw UsageError("--model MODEL is required");
+
+    RedubOptions o;
+    o.fit = parseFit(p.get("fit"));
+    const std::string region = p.get("region");
+    if (region != "mouth" && region != "face") throw UsageError("--region must be mouth or face, not '" + region + "'");
+    o.wholeFace = region == "face";
+    o.keyframes = p.get("keyframes");
+    o.blink = p.has("blink");
+    o.landmarks = p.get("landmarks");
+    o.predictor = p.get("predictor");
+    o.quality = p.getInt("quality");
+    if (o.quality < 0 || o.quality > 50) throw UsageError("--quality must be between 0 and 50");
+    o.feather = p.getInt("feather");
+    if (o.feather < 0) throw UsageError("--feather must be >= 0");
+    o.scaleFit = p.has("scale-fit");
+    o.method = p.get("method");
+    o.search = p.get("search");
+    o.postFilter = p.get("post-filter");
+    for (const auto& [name, value, allowed] :
+         {std::tuple<const char*, std::string, const char*>{"method", o.method, "default hmcm sam"},
+          {"search", o.search, "default thesis viterbi"}, {"post-filter", o.postFilter, "default on off"}})
+        if ((" " + std::string(allowed) + " ").find(" " + value + " ") == std::string::npos)
+            throw UsageError("--" + std::string(name) + " must be one of " + allowed + ", not '" + value + "'");
+    o.joinWeight = p.getDouble("join-weight");
+    o.beam = p.getInt("beam");
+    o.maxSegment = p.getInt("max-segment");
+    if (o.maxSegment < 8) throw UsageError("--max-segment must be at least 8");
+    if (o.beam < 0) throw UsageError("--beam must be >= 0");
+    if (o.joinWeight < 0 && o.joinWeight != -1.0) throw UsageError("--join-weight must be >= 0 (or -1)");
+
+    std::vector<PairRow> rows;
+    if (p.has("pairs")) {
+        if (p.has("audio") || p.has("background") || p.has("out") || p.has("landmarks"))
+            throw UsageError("--pairs replaces --audio, --background, -o and --landmarks");
+        rows = readPairs(p.get("pairs"));
+        if (rows.empty()) throw UsageError("--pairs " + p.get("pairs") + " lists no jobs");
+    } else if (!p.has("print-region")) {
+        if (!p.has("audio") || !p.has("background") || !p.has("out"))
+            throw UsageError("--audio SPEECH, --background VIDEO and -o OUT.mp4 are required (or --pairs FILE)");
+        rows.push_back({0, {p.get("audio"), p.get("background"), p.get("out")}});
+    }
+
+    const RedubModel model = loadRedubModel(p.get("model"));
+    if (p.has("print-region")) {
+        std::printf("%s\n", model.mouthRegion.c_str());
+        return 0;
+    }
+    if (!p.has("pairs")) {
+        printResult(rows.front().job, redub(model, rows.front().job, o));
+        return 0;
+    }
+    int failed = 0;
+    for (const PairRow& r : rows) {
+        const std::string where = p.get("pairs") + ":" + std::to_string(r.line);
+        if (r.job.out.empty()) {
+            std::fprintf(stderr, "hierface redub: %s: expected SPEECH BACKGROUND OUTPUT.\n", where.c_str());
+            ++failed;
+            continue;
+        }
+        try {
+            printResult(r.job, redub(model, r.job, o));
+        } catch (const std::exception& e) {
+            std::fprintf(stderr, "hierface redub: %s: %s\n", where.c_str(), e.what());
+            ++failed;
+        }
+    }
+    if (failed) std::fprintf(stderr, "hierface redub: %d of %zu jobs failed.\n", failed, rows.size());
+    return failed ? 1 : 0;
+}
+
+}  // namespace hf::cli
