@@ -4,8 +4,8 @@
 # (test::buildToolModel) depend on it as well as on the plugin.
 element_test_exes = {}
 element_test_depends = {}
-elements_using_tool = ['states', 'keyframesrc', 'hierrecon']
-foreach e : ['mfcc', 'clipsrc', 'states', 'landmarktrack', 'keyframesrc', 'hierrecon', 'bgcompose', 'stream_caps']
+elements_using_tool = ['states', 'keyframesrc', 'hierrecon', 'hmcmsynth']
+foreach e : ['mfcc', 'clipsrc', 'states', 'landmarktrack', 'keyframesrc', 'hierrecon', 'bgcompose', 'stream_caps', 'hmcmsynth']
   src = e + '.cpp'
   exe = executable('test_element_' + e, src,
     dependencies: [test_common_dep, gst_dep, gstcheck_dep, gstaudio_dep, gstvideo_dep, gstapp_dep, hierface_gst_dep])
@@ -51,12 +51,13 @@ if valgrind.found() and 'hierrecon' in element_test_exes
     env: test_env, timeout: 600, suite: 'valgrind', depends: element_test_depends['hierrecon'])
 endif
 
-# keyframesrc and bgcompose under valgrind, on the tests that run their
-# streaming paths (start/stop, seeks, errors; formats, face EOS, the I420
-# plane helpers).
+# keyframesrc, bgcompose and hmcmsynth under valgrind, on the tests that run
+# their streaming paths (start/stop, seeks, errors; formats, face EOS, the
+# I420 plane helpers; segmentation, GAP, flushing).
 valgrind_filters = {
   'keyframesrc': '*BufferCount*:*Seek*:*BadFiles*',
   'bgcompose': '*FaceEosHoldAndStop*:*CapsAndBitIdenticalPassThrough/4:*FaceCompositedWhereExpected/1:I420Frame.*',
+  'hmcmsynth': '*Refuses*:*ResourceError*:*LongInput*:*GapFrames*:*Flush*',
 }
 foreach e, filter : valgrind_filters
   if valgrind.found() and e in element_test_exes
