@@ -9,7 +9,7 @@ G_BEGIN_DECLS
 #define GST_TYPE_HMCM_SYNTH (gst_hmcm_synth_get_type())
 G_DECLARE_FINAL_TYPE(GstHmcmSynth, gst_hmcm_synth, GST, HMCM_SYNTH, GstElement)
 
-// The GTypes of the `method` (default | hmcm | sam), `search`
+// The GTypes of the `method` (default | hmcm | sam | nn), `search`
 // (default | thesis | viterbi) and `post-filter` (default | on | off)
 // properties; `default` = what the model file stores.
 #define GST_TYPE_HMCM_SYNTH_METHOD (gst_hmcm_synth_method_get_type())

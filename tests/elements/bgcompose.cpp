@@ -537,6 +537,7 @@ TEST(I420Frame, WriteBackTouchesOnlyTheRegionOfAnOddFrame)
     EXPECT_EQ(after, expect);
     EXPECT_LE(changed, 36 + 2 * 9);
     EXPECT_GT(changed, 36);  // the pattern differs from the colour almost everywhere
+}
 
 // region=48-67: only the mouth's hull is pasted; the face covers the whole
 // frame, so everything outside the hull shows the footage is the region's

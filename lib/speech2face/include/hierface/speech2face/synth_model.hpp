@@ -46,12 +46,16 @@ struct SynthesisOptions {
     int neighbours = 10;     // method nn: k
 };
 
+// Defaults = the best configuration measured on the GRID training split
+// (held-out tuning sentences, docs/method.md §9): ±4 frames (±80 ms) of
+// speech context and method nn. The thesis configuration is context 0,
+// method hmcm, search thesis.
 struct SynthTrainingOptions {
-    SpeechContext context;
+    SpeechContext context{4, 1};
     HmcmOptions hmcm;
     SamOptions sam;
     bool trainSam = true;
-    SynthesisOptions defaults;  // stored as the model's default configuration
+    SynthesisOptions defaults{Method::Nn, {}, true, 10};  // stored as the model's default configuration
 };
 
 // The nodes speech drives: animated nodes with a measured mouth-opening
