@@ -16,8 +16,9 @@ shift 5
 hf=$build/tools/hierface
 export GST_PLUGIN_PATH=$build/plugins
 mkdir -p "$work/redub" "$work/cross"
-"$hf" eval --corpus "$grid/video" --train "$grid/splits/train.txt" --test "$grid/splits/test.txt" \
-  --model "$model" --landmarks "$lm" --report "$work/eval" "$@"
+# SKIP_EVAL=1: keep the model's /synth and only re-dub and judge.
+[ "${SKIP_EVAL:-0}" = 1 ] || "$hf" eval --corpus "$grid/video" --train "$grid/splits/train.txt" \
+  --test "$grid/splits/test.txt" --model "$model" --landmarks "$lm" --report "$work/eval" "$@"
 
 ids=$(grep -v '^#' "$grid/splits/test.txt" | sed '/^$/d')
 : >"$work/redub/jobs.txt"; : >"$work/redub/pairs.txt"

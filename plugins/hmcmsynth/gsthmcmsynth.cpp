@@ -185,6 +185,9 @@ static void gst_hmcm_synth_stop(GstHmcmSynth* self)
 {
     HmcmSynthPrivate* p = self->priv;
     hmcm_synth_reset_stream(p);
+    // The decoder belongs to the negotiated format: forget both, so that the
+    // next start negotiates (and builds a decoder) again.
+    p->haveFormat = false;
     p->decoder.reset();
     p->synthesiser.reset();
     p->synth.reset();

@@ -4,12 +4,14 @@
 // twice inside a pipeline (as gst-plugins-good's generic/states.c does):
 // every state change must succeed and no ERROR may reach the bus. And the
 // plugin registers exactly our elements, each with its GST_DEBUG category.
+#include "test_support.hpp"
 #include "tool_model.hpp"
 
 #include <gst/gst.h>
 #include <gtest/gtest.h>
 
 #include <algorithm>
+#include <filesystem>
 #include <functional>
 #include <map>
 #include <set>
@@ -22,11 +24,29 @@ public:
 };
 const auto* const kEnv = ::testing::AddGlobalTestEnvironment(new GstEnv);
 
-const std::set<std::string> kOurElements = {"clipsrc", "mfcc", "landmarktrack", "keyframesrc", "hierrecon", "bgcompose"};
+const std::set<std::string> kOurElements = {"clipsrc",   "mfcc",      "landmarktrack", "keyframesrc",
+                                            "hierrecon", "bgcompose", "hmcmsynth"};
 
 const hf::test::LoadedToolModel& model()
 {
     return hf::test::loadedToolModel("states-model");
+}
+
+// hmcmsynth needs /synth: a copy of the model with a small one trained by
+// `hierface synth` (once per process; "" and a message on failure).
+const std::string& synthModelPath(std::string* error)
+{
+    static std::string failure;
+    static const std::string path = [] {
+        const std::string out = model().dir + "/with-synth.hface";
+        std::filesystem::copy_file(model().path, out, std::filesystem::copy_options::overwrite_existing);
+        const hf::test::ToolResult r = hf::test::runTool(
+            "synth " + out + " " + model().dir + "/corpus --states 8 --clusters 8 --restarts 1 --iterations 5", model().dir);
+        if (r.status != 0) failure = "hierface synth failed: " + r.err;
+        return r.status == 0 ? out : std::string();
+    }();
+    if (error) *error = failure;
+    return path;
 }
 
 // A launch line per element around the element under test, named
@@ -53,6 +73,11 @@ const std::map<std::string, std::function<std::string()>>& pipelines()
          [] {
              return "keyframesrc model=" + model().path + " blink=true ! hierrecon name=subject model=" + model().path +
                     " ! fakesink";
+         }},
+        {"hmcmsynth",
+         [] {
+             return "audiotestsrc num-buffers=60 ! audioconvert ! audioresample ! mfcc ! hmcmsynth name=subject model=" +
+                    synthModelPath(nullptr) + " ! fakesink";
          }},
         {"bgcompose",
          [] {
@@ -145,6 +170,10 @@ TEST_P(StateCycle, UpToPlayingAndDownTwice)
     ASSERT_NE(line, pipelines().end()) << element << " has no state-cycle pipeline in tests/elements/states.cpp";
     if (element != "mfcc" && element != "bgcompose") {
         HF_REQUIRE_TOOL_MODEL(model());
+    }
+    if (element == "hmcmsynth") {
+        std::string error;
+        ASSERT_FALSE(synthModelPath(&error).empty()) << error;
     }
     GError* err = nullptr;
     GstElement* pipe = gst_parse_launch(line->second().c_str(), &err);
