@@ -215,12 +215,15 @@ int runEval(int argc, char** argv)
     configs.push_back({"mean", "baseline: mean mouth (c = 0)", [&](size_t i) {
                            return Eigen::MatrixXd::Zero(static_cast<Eigen::Index>(sentences[i].truth.size()), d).eval();
                        }});
-    configs.push_back({"other-sentence", "baseline: another test sentence's real trajectory", [&](size_t i) {
-                           const Sentence& o = sentences[(i + 1) % sentences.size()];
-                           Eigen::MatrixXd c(static_cast<Eigen::Index>(sentences[i].truth.size()), d);
-                           for (Eigen::Index k = 0; k < c.rows(); ++k) c.row(k) = o.truthC.row(std::min(k, o.truthC.rows() - 1));
-                           return c;
-                       }});
+    // (Needs a second test sentence; a one-sentence test list skips it.)
+    if (sentences.size() > 1) {
+        configs.push_back({"other-sentence", "baseline: another test sentence's real trajectory", [&](size_t i) {
+                               const Sentence& o = sentences[(i + 1) % sentences.size()];
+                               Eigen::MatrixXd c(static_cast<Eigen::Index>(sentences[i].truth.size()), d);
+                               for (Eigen::Index k = 0; k < c.rows(); ++k) c.row(k) = o.truthC.row(std::min(k, o.truthC.rows() - 1));
+                               return c;
+                           }});
+    }
     configs.push_back({"loudness", "baseline: mouth opening follows loudness (linear in c0)", [&](size_t i) {
                            return eval::sampleAtVideoFrames(loudness.predict(sentences[i].features.col(0).cast<double>()), rate,
                                                             fps, static_cast<int>(sentences[i].truth.size()));
