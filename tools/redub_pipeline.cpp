@@ -14,6 +14,7 @@
 #include "hierface/track/landmark_tracker.hpp"
 
 #include <gst/app/gstappsrc.h>
+#include <gst/audio/audio.h>
 #include <gst/gst.h>
 #include <gst/video/video.h>
 
@@ -167,13 +168,27 @@ private:
     std::string error_;
 };
 
-// Drops the audio after `stop` (running time), clipping the buffer across it.
-GstPadProbeReturn trimAudio(GstPad*, GstPadProbeInfo* info, gpointer data)
+// Drops the audio after `stop` (stream time), cutting the buffer across it
+// at the sample.
+GstPadProbeReturn trimAudio(GstPad* pad, GstPadProbeInfo* info, gpointer data)
 {
     const auto stop = *static_cast<GstClockTime*>(data);
     GstBuffer* buf = GST_PAD_PROBE_INFO_BUFFER(info);
     if (!GST_BUFFER_PTS_IS_VALID(buf)) return GST_PAD_PROBE_OK;
-    if (GST_BUFFER_PTS(buf) >= stop) return GST_PAD_PROBE_DROP;
+    const GstClockTime pts = GST_BUFFER_PTS(buf);
+    if (pts >= stop) return GST_PAD_PROBE_DROP;
+    GstCaps* caps = gst_pad_get_current_caps(pad);
+    GstAudioInfo ai;
+    const bool ok = caps && gst_audio_info_from_caps(&ai, caps);
+    if (caps) gst_caps_unref(caps);
+    if (!ok || GST_AUDIO_INFO_BPF(&ai) <= 0) return GST_PAD_PROBE_OK;
+    const gsize keep = gsize(gst_util_uint64_scale(stop - pts, guint64(GST_AUDIO_INFO_RATE(&ai)), GST_SECOND)) *
+                       gsize(GST_AUDIO_INFO_BPF(&ai));
+    if (keep >= gst_buffer_get_size(buf)) return GST_PAD_PROBE_OK;
+    buf = gst_buffer_make_writable(buf);
+    gst_buffer_resize(buf, 0, gssize(keep));
+    GST_BUFFER_DURATION(buf) = stop - pts;
+    GST_PAD_PROBE_INFO_DATA(info) = buf;
     return GST_PAD_PROBE_OK;
 }
 
@@ -349,7 +364,18 @@ RedubResult redub(const RedubModel& m, const RedubJob& job, const RedubOptions& 
 
     std::string failure;
     GstBus* bus = gst_element_get_bus(pipe);
-    if (gst_element_set_state(pipe, GST_STATE_PLAYING) == GST_STATE_CHANGE_FAILURE) failure = "the pipeline did not start";
+    if (gst_element_set_state(pipe, GST_STATE_PLAYING) == GST_STATE_CHANGE_FAILURE) {
+        // The element that refused says why on the bus.
+        GstMessage* msg = gst_bus_pop_filtered(bus, GST_MESSAGE_ERROR);
+        failure = "the pipeline did not start";
+        if (msg) {
+            GError* e = nullptr;
+            gst_message_parse_error(msg, &e, nullptr);
+            failure = e->message;
+            g_error_free(e);
+            gst_message_unref(msg);
+        }
+    }
     long lastFrames = -1;
     auto lastProgress = std::chrono::steady_clock::now();
     while (failure.empty()) {
@@ -388,7 +414,7 @@ RedubResult redub(const RedubModel& m, const RedubJob& job, const RedubOptions& 
     gst_element_set_state(pipe, GST_STATE_NULL);
     gst_object_unref(bus);
     gst_object_unref(pipe);
-    for (const auto& w : feeder.warnings()) result.warnings.push_back(w);
+    for (const auto& w : feeder.warnings()) result.warnings.push_back(job.background + ": " + w);
     if (!failure.empty())
         throw DataError(job.speech + " onto " + job.background + ": " + sentence(failure));
 

@@ -1,0 +1,251 @@
+// `hierface redub` run as a user would, on a model-2 model of a synthetic
+// speaker (hierface synthetic, build, synth with small settings): the
+// output lasts as --fit says and carries the new speech; speech at another
+// rate and channel count, silent and clipped speech work; a background
+// without a face passes through with one warning; bad input fails with one
+// sentence and leaves no file; a pairs file with bad rows still does the
+// good ones and exits non-zero.
+#include "hierface/core/landmark_file.hpp"
+#include "hierface/gst/media_reader.hpp"
+#include "test_support.hpp"
+
+#include <gtest/gtest.h>
+#include <sndfile.h>
+
+#include <algorithm>
+#include <cmath>
+#include <filesystem>
+#include <fstream>
+#include <string>
+#include <vector>
+
+namespace fsys = std::filesystem;
+
+namespace {
+
+using hf::test::runTool;
+
+struct Fixture {
+    std::string dir, model, error;
+    std::vector<std::string> clips;  // corpus/video/*.mpg, sorted
+    std::string truth(const std::string& clip) const
+    {
+        return dir + "/corpus/truth/" + fsys::path(clip).stem().string() + ".landmarks";
+    }
+};
+
+const Fixture& fixture()
+{
+    static const Fixture f = [] {
+        Fixture r;
+        const hf::test::ToolModel m = hf::test::buildToolModel("redub-model", "model2");
+        r.dir = m.dir;
+        r.error = m.error;
+        if (!r.error.empty()) return r;
+        const auto t = runTool("synth " + m.path + " " + m.dir + "/corpus --states 8 --clusters 8 --restarts 1 --iterations 5",
+                               m.dir);
+        if (t.status != 0) {
+            r.error = "hierface synth failed: " + t.err;
+            return r;
+        }
+        r.model = m.path;
+        for (const auto& e : fsys::directory_iterator(m.dir + "/corpus/video")) r.clips.push_back(e.path().string());
+        std::sort(r.clips.begin(), r.clips.end());
+        return r;
+    }();
+    return f;
+}
+
+#define REQUIRE_FIXTURE() ASSERT_TRUE(fixture().error.empty()) << fixture().error
+
+void writeWav(const std::string& path, const std::vector<float>& mono, int rate, int channels)
+{
+    SF_INFO info = {};
+    info.samplerate = rate;
+    info.channels = channels;
+    info.format = SF_FORMAT_WAV | SF_FORMAT_PCM_16;
+    SNDFILE* f = sf_open(path.c_str(), SFM_WRITE, &info);
+    ASSERT_NE(f, nullptr) << sf_strerror(nullptr);
+    std::vector<float> inter;
+    for (float s : mono)
+        for (int c = 0; c < channels; ++c) inter.push_back(s);
+    sf_writef_float(f, inter.data(), sf_count_t(mono.size()));
+    sf_close(f);
+}
+
+// Speech of `seconds` at `rate`: the corpus clips' audio back to back.
+std::string speechWav(const std::string& name, double seconds, int rate, int channels)
+{
+    std::vector<float> s;
+    for (size_t k = 0; s.size() < size_t(seconds * rate); ++k) {
+        const auto a = hf::gst::readAudio(fixture().clips[k % fixture().clips.size()], rate);
+        s.insert(s.end(), a.begin(), a.end());
+    }
+    s.resize(size_t(seconds * rate));
+    const std::string path = hf::test::scratchDir("redub-speech-" + name) + "/" + name + ".wav";
+    writeWav(path, s, rate, channels);
+    return path;
+}
+
+long videoFrames(const std::string& path)
+{
+    hf::gst::VideoReader r(path);
+    cv::Mat f;
+    double pts;
+    long n = 0;
+    while (r.next(f, pts)) ++n;
+    return n;
+}
+
+double audioSeconds(const std::string& path)
+{
+    return double(hf::gst::readAudio(path, 16000).size()) / 16000.0;
+}
+
+std::string redubArgs(const std::string& speech, const std::string& bg, const std::string& out, const std::string& more = "")
+{
+    return "redub --model " + fixture().model + " --audio " + speech + " --background " + bg + " --landmarks " +
+           fixture().truth(bg) + " -o " + out + " " + more;
+}
+
+bool noPartFiles(const std::string& dir)
+{
+    for (const auto& e : fsys::directory_iterator(dir))
+        if (e.path().extension() == ".part") return false;
+    return true;
+}
+
+int lines(const std::string& s) { return int(std::count(s.begin(), s.end(), '\n')); }
+
+}  // namespace
+
+TEST(Redub, HoldLastsAsLongAsTheSpeechWithTheSpeechAsSound)
+{
+    REQUIRE_FIXTURE();
+    // 5 s of speech at 22.05 kHz stereo onto a 3 s background.
+    const std::string speech = speechWav("hold", 5.0, 22050, 2);
+    const std::string dir = hf::test::scratchDir("redub-hold"), out = dir + "/hold.mp4";
+    const auto r = runTool(redubArgs(speech, fixture().clips[1], out), dir);
+    ASSERT_EQ(r.status, 0) << r.err;
+    const hf::gst::ClipInfo info = hf::gst::probeClip(out);
+    EXPECT_TRUE(info.hasVideo);
+    ASSERT_TRUE(info.hasAudio) << "the new speech is the sound";
+    const long frames = videoFrames(out);
+    EXPECT_NEAR(double(frames), 5.0 * 25, 1.0);
+    EXPECT_NEAR(audioSeconds(out), 5.0, 0.06);
+    EXPECT_NEAR(audioSeconds(out), frames / 25.0, 0.06) << "sound and picture end together";
+    EXPECT_NE(r.out.find("redub:"), std::string::npos);
+    EXPECT_TRUE(noPartFiles(dir));
+}
+
+TEST(Redub, TrimCutsToTheShorterAndLoopRepeatsTheBackground)
+{
+    REQUIRE_FIXTURE();
+    const std::string speech = speechWav("trim", 5.0, 16000, 1);
+    const std::string dir = hf::test::scratchDir("redub-trim");
+    const long bgFrames = videoFrames(fixture().clips[0]);
+    ASSERT_GT(bgFrames, 50);
+    auto r = runTool(redubArgs(speech, fixture().clips[0], dir + "/trim.mp4", "--fit trim"), dir);
+    ASSERT_EQ(r.status, 0) << r.err;
+    EXPECT_NEAR(double(videoFrames(dir + "/trim.mp4")), double(bgFrames), 1.0);
+    EXPECT_NEAR(audioSeconds(dir + "/trim.mp4"), bgFrames / 25.0, 0.1) << "the sound is cut with the picture";
+    r = runTool(redubArgs(speech, fixture().clips[0], dir + "/loop.mp4", "--fit loop --region face --blink"), dir);
+    ASSERT_EQ(r.status, 0) << r.err;
+    EXPECT_NEAR(double(videoFrames(dir + "/loop.mp4")), 5.0 * 25, 1.0);
+}
+
+TEST(Redub, SilentAndClippedSpeechWorkAndAFacelessBackgroundPassesThrough)
+{
+    REQUIRE_FIXTURE();
+    const std::string dir = hf::test::scratchDir("redub-odd");
+    const std::string silent = dir + "/silent.wav", clipped = dir + "/clipped.wav";
+    writeWav(silent, std::vector<float>(32000, 0.0f), 16000, 1);
+    std::vector<float> square(48000);
+    for (size_t i = 0; i < square.size(); ++i) square[i] = (i / 40) % 2 ? 1.0f : -1.0f;
+    writeWav(clipped, square, 44100, 1);
+    auto r = runTool(redubArgs(silent, fixture().clips[0], dir + "/silent.mp4"), dir);
+    EXPECT_EQ(r.status, 0) << r.err;
+    EXPECT_NE(r.err.find("silent"), std::string::npos) << r.err;
+    EXPECT_NEAR(double(videoFrames(dir + "/silent.mp4")), 2.0 * 25, 1.0);
+    r = runTool(redubArgs(clipped, fixture().clips[0], dir + "/clipped.mp4"), dir);
+    EXPECT_EQ(r.status, 0) << r.err;
+    EXPECT_NE(r.err.find("clipped"), std::string::npos) << r.err;
+
+    // Landmarks without a face: one warning naming the clip, the footage unchanged.
+    hf::LandmarkTrack t = hf::readLandmarkFile(fixture().truth(fixture().clips[0]));
+    for (auto& f : t.frames) {
+        f.method = "none";
+        f.confidence = 0;
+        f.points.setConstant(std::nan(""));
+    }
+    hf::writeLandmarkFile(dir + "/none.landmarks", t);
+    r = runTool("redub --model " + fixture().model + " --audio " + silent + " --background " + fixture().clips[0] +
+                    " --landmarks " + dir + "/none.landmarks -o " + dir + "/none.mp4",
+                dir);
+    EXPECT_EQ(r.status, 0) << r.err;
+    const std::string warn = "no face found";
+    EXPECT_NE(r.err.find(warn), std::string::npos) << r.err;
+    EXPECT_NE(r.err.find(fixture().clips[0] + ": " + warn), std::string::npos) << "names the clip: " << r.err;
+    EXPECT_NE(r.out.find("50 without a face"), std::string::npos) << r.out;
+}
+
+TEST(Redub, BadInputFailsWithOneSentenceAndNoFile)
+{
+    REQUIRE_FIXTURE();
+    const std::string dir = hf::test::scratchDir("redub-bad");
+    const std::string speech = speechWav("bad", 1.0, 16000, 1);
+    // A model without /synth: the built model before `synth`.
+    const std::string noSynth = dir + "/plain.hface";
+    ASSERT_EQ(runTool("build " + fixture().dir + "/corpus -o " + noSynth + " --layout model2 --landmarks " +
+                          fixture().dir + "/corpus/truth",
+                      dir).status,
+              0);
+    struct Case {
+        std::string args, named;
+    };
+    const std::string bg = fixture().clips[0];
+    const std::vector<Case> cases = {
+        {redubArgs(dir + "/missing.wav", bg, dir + "/o1.mp4"), "missing.wav"},
+        {redubArgs(speech, speech, dir + "/o2.mp4"), "no video"},
+        {"redub --model " + noSynth + " --audio " + speech + " --background " + bg + " -o " + dir + "/o3.mp4", "/s"},
+        {redubArgs(speech, bg, dir + "/no/such/dir/o4.mp4"), "folder"},
+        {redubArgs(speech, bg, dir + "/o5.mp4", "--fit stretch"), "--fit"},
+    };
+    for (const Case& c : cases) {
+        const auto r = runTool(c.args, dir);
+        EXPECT_NE(r.status, 0) << c.args;
+        EXPECT_EQ(lines(r.err), 1) << r.err;
+        EXPECT_NE(r.err.find(c.named), std::string::npos) << r.err;
+    }
+    for (int k = 1; k <= 5; ++k) EXPECT_FALSE(fsys::exists(dir + "/o" + std::to_string(k) + ".mp4"));
+    EXPECT_TRUE(noPartFiles(dir));
+}
+
+TEST(Redub, PairsFileDoesTheGoodRowsAndNamesTheBadOnes)
+{
+    REQUIRE_FIXTURE();
+    const std::string dir = hf::test::scratchDir("redub-pairs");
+    const std::string speech = speechWav("pairs", 2.0, 16000, 1);
+    {
+        std::ofstream f(dir + "/pairs.txt");
+        f << "# speech background output\n"
+          << speech << " " << fixture().clips[0] << " " << dir << "/a.mp4\n"
+          << dir << "/nope.wav " << fixture().clips[1] << " " << dir << "/b.mp4\n"
+          << speech << " " << fixture().clips[2] << "\n"
+          << "\n"
+          << speech << " " << fixture().clips[2] << " " << dir << "/c.mp4   # last\n";
+    }
+    const auto r = runTool("redub --model " + fixture().model + " --pairs " + dir + "/pairs.txt", dir);
+    EXPECT_EQ(r.status, 1) << r.err;
+    EXPECT_TRUE(fsys::exists(dir + "/a.mp4"));
+    EXPECT_TRUE(fsys::exists(dir + "/c.mp4"));
+    EXPECT_FALSE(fsys::exists(dir + "/b.mp4"));
+    EXPECT_NE(r.err.find("pairs.txt:3:"), std::string::npos) << r.err;
+    EXPECT_NE(r.err.find("nope.wav"), std::string::npos) << r.err;
+    EXPECT_NE(r.err.find("pairs.txt:4:"), std::string::npos) << r.err;
+    EXPECT_NE(r.err.find("2 of 4 jobs failed"), std::string::npos) << r.err;
+
+    const auto region = runTool("redub --model " + fixture().model + " --print-region", dir);
+    EXPECT_EQ(region.status, 0);
+    EXPECT_EQ(region.out, "4-12,31-35,48-67\n");
+}
