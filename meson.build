@@ -30,7 +30,19 @@ endif
 # Third-party headers are "system" so their own warnings (Eigen + g++ 12
 # -Wmaybe-uninitialized, see docs/platform.md) do not drown ours.
 eigen_dep = dependency('eigen3', version: '>= 3.4', include_type: 'system')
-opencv_dep = dependency('opencv4', version: '>= 4.5', include_type: 'system')
+# OpenCV: only the modules lib/ uses (core, imgproc), not the whole opencv4
+# pkg-config set: on Debian its imgcodecs links GDAL and ~100 libraries more,
+# which every process loading libhierface (the plugin, the command line)
+# would pay for at start-up. Images are written through libpng (lib/png).
+opencv_pc = dependency('opencv4', version: '>= 4.5', include_type: 'system')
+opencv_libdir = opencv_pc.get_variable(pkgconfig: 'libdir')
+opencv_headers_dep = opencv_pc.partial_dependency(compile_args: true, includes: true)
+opencv_dep = declare_dependency(dependencies: [opencv_headers_dep,
+  cpp.find_library('opencv_core', dirs: [opencv_libdir]),
+  cpp.find_library('opencv_imgproc', dirs: [opencv_libdir])])
+# Only for test executables that decode PNGs as an independent check of lib/png.
+opencv_imgcodecs_dep = cpp.find_library('opencv_imgcodecs', dirs: [opencv_libdir],
+  required: get_option('tests').allowed())
 sndfile_dep = dependency('sndfile')
 hdf5_dep = dependency('hdf5', language: 'c', include_type: 'system')
 dlib_dep = dependency('dlib-1', required: false, include_type: 'system')
@@ -51,7 +63,8 @@ foreach m : ['core', 'stats', 'io', 'audio', 'shape', 'track', 'texture', 'model
   subdir('lib' / m)
 endforeach
 
-hf_lib_deps = [eigen_dep, opencv_dep, sndfile_dep, hdf5_dep, dlib_dep, threads_dep, json_dep]
+# No hdf5_dep here: lib/io's HDF5 code is the libhierface-hdf5 module below.
+hf_lib_deps = [eigen_dep, opencv_dep, sndfile_dep, dlib_dep, threads_dep, json_dep, dependency('dl')]
 libhierface = library('hierface', hf_lib_sources,
   include_directories: hf_lib_incdirs,
   dependencies: hf_lib_deps,
@@ -60,6 +73,17 @@ libhierface = library('hierface', hf_lib_sources,
 hierface_dep = declare_dependency(link_with: libhierface,
   include_directories: hf_lib_incdirs,
   dependencies: [eigen_dep, opencv_dep])
+
+# The model file's HDF5 back-end (lib/io/meson.build): loaded by libhierface
+# with dlopen the first time a model is opened, from the folder libhierface.so
+# is in, so it is built here (beside it) and installed beside it.
+hf_hdf5_module = shared_module('hierface-hdf5', hf_hdf5_backend_sources,
+  dependencies: [hierface_dep, hdf5_dep],
+  install: true,
+  install_dir: get_option('libdir'))
+
+# PNG writing (libpng) for the command line and the synthetic speaker.
+subdir('lib/png')
 
 # The synthetic speaker (test and demo data: rendered face + espeak-ng speech)
 # is not part of the installed core: its own library, linked by the command

@@ -8,8 +8,10 @@ foreach c : ['features', 'speech', 'synthetic', 'track', 'build', 'inspect', 'mo
           'judge', 'render', 'resynth', 'synth', 'eval', 'redub']
   tool_sources += files('cmd_' + c + '.cpp')
 endforeach
+# Figures go through lib/png (libpng); the tool links no OpenCV module
+# beyond libhierface's core + imgproc (tests/tools/test_linking.cpp).
 hierface_tool = executable('hierface', tool_sources,
-  dependencies: [hierface_gst_dep, hierface_synthetic_dep],
+  dependencies: [hierface_gst_dep, hierface_synthetic_dep, hierface_png_dep],
   # where an installed hierface finds its GStreamer plugin (hierface_elements.cpp)
   cpp_args: ['-DHF_PLUGIN_INSTALL_DIR="' + (get_option('prefix') / get_option('libdir') / 'gstreamer-1.0') + '"'],
   install: true)

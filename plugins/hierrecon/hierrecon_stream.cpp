@@ -5,6 +5,7 @@
 #include "gsthierrecon-private.h"
 
 #include "hierface/core/error.hpp"
+#include "hierface/core/landmark_playback.hpp"
 #include "hierface/gst/caps_query.h"
 #include "hierface/gst/frame_wrap.hpp"
 #include "hierface/gst/landmarks_meta.h"
@@ -88,7 +89,7 @@ static gboolean negotiate_output(GstHierRecon* self, int preferN = kHierReconDef
     } else {
         p->timeline.setRate(GST_VIDEO_INFO_FPS_N(&info), GST_VIDEO_INFO_FPS_D(&info));
         p->timeline.reset(p->segment.start, GST_CLOCK_TIME_IS_VALID(p->segment.stop) ? p->segment.stop
-                                                                                      : hf::gst::ReconTimeline::kNone);
+                                                                                      : hf::animation::ParamsTimeline::kNone);
     }
     p->negotiated = true;
     return TRUE;
@@ -115,8 +116,9 @@ static gboolean set_sink_caps(GstHierRecon* self, GstCaps* caps)
 {
     HierReconPrivate* p = self->priv;
     hf::gst::ParamsFormat f;
-    if (!hf::gst::parseParamsCaps(caps, f)) {
-        GST_ELEMENT_ERROR(self, CORE, NEGOTIATION, ("The parameter caps are incomplete or inconsistent."),
+    std::string why;
+    if (!hf::gst::parseParamsCaps(caps, f, &why)) {
+        GST_ELEMENT_ERROR(self, CORE, NEGOTIATION, ("The parameter caps are refused: %s.", why.c_str()),
                           ("%" GST_PTR_FORMAT, caps));
         return FALSE;
     }
@@ -154,12 +156,12 @@ static gboolean set_sink_caps(GstHierRecon* self, GstCaps* caps)
 static void add_landmarks(HierReconPrivate* p, GstBuffer* buf)
 {
     const cv::Size canvas = p->recon->canvasSize();
-    const double sx = double(p->outSize.width) / canvas.width, sy = double(p->outSize.height) / canvas.height;
+    const hf::Landmarks points =
+        hf::rescaleLandmarks(p->face.shape, canvas.width, canvas.height, p->outSize.width, p->outSize.height);
     gfloat xy[2 * hf::kNumLandmarks];
     for (int i = 0; i < hf::kNumLandmarks; ++i) {
-        // Pixel centres at integer coordinates, as cv::resize maps them.
-        xy[2 * i] = gfloat((p->face.shape(i, 0) + 0.5) * sx - 0.5);
-        xy[2 * i + 1] = gfloat((p->face.shape(i, 1) + 0.5) * sy - 0.5);
+        xy[2 * i] = gfloat(points(i, 0));
+        xy[2 * i + 1] = gfloat(points(i, 1));
     }
     hf_buffer_add_landmarks_meta(buf, xy, hf::kNumLandmarks, 1.0f, "ibug68", "synthetic");
 }
@@ -187,7 +189,7 @@ static void render_frame(GstHierRecon* self)
     p->last = buf;
 }
 
-static GstFlowReturn push_frame(GstHierRecon* self, const hf::gst::ReconTimeline::OutputFrame& f)
+static GstFlowReturn push_frame(GstHierRecon* self, const hf::animation::ParamsTimeline::OutputFrame& f)
 {
     HierReconPrivate* p = self->priv;
     try {
@@ -227,7 +229,7 @@ static GstFlowReturn produce(GstHierRecon* self, bool draining)
 {
     HierReconPrivate* p = self->priv;
     if (!p->negotiated) return GST_FLOW_OK;
-    hf::gst::ReconTimeline::OutputFrame f;
+    hf::animation::ParamsTimeline::OutputFrame f;
     if (!renegotiate_if_asked(self)) return GST_FLOW_NOT_NEGOTIATED;
     while (p->timeline.next(draining, f, p->values)) {
         const GstFlowReturn ret = push_frame(self, f);
@@ -272,7 +274,7 @@ static GstFlowReturn add_params(GstHierRecon* self, GstClockTime pts, GstClockTi
             if (!p->loggedClamp) {
                 p->loggedClamp = true;
                 GST_INFO_OBJECT(self, "parameters beyond ±%g s.d. at %" GST_TIME_FORMAT " clamped (counted in "
-                                "clamped-values)", kHierReconClampSd, GST_TIME_ARGS(pts));
+                                "clamped-values)", hf::animation::kParamLimitSd, GST_TIME_ARGS(pts));
             }
         }
     }
@@ -324,7 +326,7 @@ gboolean hier_recon_sink_event(GstPad* pad, GstObject* parent, GstEvent* event)
         }
         produce(self, true);  // a non-flushing segment change: the old segment's tail
         p->segment = seg;
-        p->timeline.reset(seg.start, GST_CLOCK_TIME_IS_VALID(seg.stop) ? seg.stop : hf::gst::ReconTimeline::kNone);
+        p->timeline.reset(seg.start, GST_CLOCK_TIME_IS_VALID(seg.stop) ? seg.stop : hf::animation::ParamsTimeline::kNone);
         p->nextPts = seg.start;
         p->discont = true;
         GST_DEBUG_OBJECT(self, "segment %" GST_SEGMENT_FORMAT, &seg);

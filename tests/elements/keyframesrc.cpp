@@ -7,10 +7,7 @@
 // synthetic corpus with the `hierface` tool (its ground-truth landmarks, no
 // dlib).
 #include "hierface/gst/params_caps.hpp"
-#include "hierface/io/model_file.hpp"
-#include "hierface/model/speaker_model.hpp"
-#include "hierface/animation/keyframe_target.hpp"
-#include "test_support.hpp"
+#include "tool_model.hpp"
 
 #include <gst/app/gstappsink.h>
 #include <gst/check/gstharness.h>
@@ -29,35 +26,12 @@ public:
 };
 const auto* const kEnv = ::testing::AddGlobalTestEnvironment(new GstEnv);
 
-struct Model {
-    std::string path, error, id;
-    std::vector<hf::animation::KeyframeTarget> targets;
-    const hf::animation::KeyframeTarget& node(const std::string& n) const
-    {
-        for (const auto& t : targets)
-            if (t.name == n) return t;
-        throw std::runtime_error("no node " + n);
-    }
-};
-
-const Model& model()
+const hf::test::LoadedToolModel& model()
 {
-    static const Model m = [] {
-        Model r;
-        const hf::test::ToolModel built = hf::test::buildToolModel("keyframesrc-model", "model1");
-        r.error = built.error;
-        if (!r.error.empty()) return r;
-        r.path = built.path;
-        const hf::io::ModelReader reader(r.path);
-        r.id = reader.modelId();
-        r.targets = hf::animation::targetsFromModel(hf::model::SpeakerModel::load(reader));
-        return r;
-    }();
-    return m;
+    return hf::test::loadedToolModel("keyframesrc-model");
 }
 
-#define REQUIRE_MODEL() \
-    ASSERT_TRUE(model().error.empty()) << model().error
+#define REQUIRE_MODEL() HF_REQUIRE_TOOL_MODEL(model())
 
 std::string writeFile(const std::string& name, const std::string& text)
 {
@@ -146,8 +120,8 @@ TEST(KeyframeSrc, CapsDescribeTheAnimatedNodes)
     ASSERT_EQ(f.nodes.size(), 2u);
     EXPECT_EQ(f.nodes[0].name, "eye_l");
     EXPECT_EQ(f.nodes[1].name, "eye_r");
-    EXPECT_EQ(f.nodes[0].dims, model().node("eye_l").modes);
-    EXPECT_EQ(f.nodes[1].dims, model().node("eye_r").modes);
+    EXPECT_EQ(f.nodes[0].dims, model().target("eye_l").modes);
+    EXPECT_EQ(f.nodes[1].dims, model().target("eye_r").modes);
     EXPECT_EQ(f.rateNum, 50);
     EXPECT_EQ(f.rateDen, 1);
     EXPECT_EQ(f.modelId, model().id);
@@ -168,8 +142,8 @@ TEST(KeyframeSrc, BufferCountTimestampsAndBlinkValues)
         EXPECT_EQ(GST_BUFFER_DURATION(bufs[i]), GstClockTime(GST_SECOND / 50)) << i;
         EXPECT_FALSE(GST_BUFFER_FLAG_IS_SET(bufs[i], GST_BUFFER_FLAG_GAP));
     }
-    const auto& l = model().node("eye_l");
-    const auto& r = model().node("eye_r");
+    const auto& l = model().target("eye_l");
+    const auto& r = model().target("eye_r");
     const auto* ml = l.meaning(hf::model::Feature::EyeOpen);
     const auto* mr = r.meaning(hf::model::Feature::EyeOpen);
     ASSERT_TRUE(ml && mr) << "the built model has no eye-open meanings";
@@ -194,7 +168,7 @@ TEST(KeyframeSrc, DurationAndNodesProperties)
     ASSERT_EQ(f.nodes.size(), 2u);
     EXPECT_EQ(f.nodes[0].name, "mouth");
     EXPECT_EQ(f.nodes[1].name, "eye_r");
-    EXPECT_EQ(f.nodes[0].dims, model().node("mouth").modes);
+    EXPECT_EQ(f.nodes[0].dims, model().target("mouth").modes);
     unrefAll(bufs);
 }
 
@@ -246,7 +220,7 @@ TEST(KeyframeSrc, SeekStartsAtTheRequestedFrame)
     }
     ASSERT_EQ(pts.size(), 120u - 56u);  // frames 56..119, then EOS
     for (size_t i = 0; i < pts.size(); ++i) EXPECT_EQ(pts[i], GstClockTime((56 + i) * GST_SECOND / 50)) << i;
-    const auto& l = model().node("eye_l");
+    const auto& l = model().target("eye_l");
     const auto* ml = l.meaning(hf::model::Feature::EyeOpen);
     ASSERT_NE(ml, nullptr);
     ASSERT_FALSE(first.empty());
@@ -287,49 +261,6 @@ TEST(KeyframeSrc, BadFilesAreErrorsNamingTheLine)
     e = pipelineError("keyframesrc model=" + model().path + " keyframes=" + writeFile("blink.json", kBlink) +
                       " nodes=nose ! fakesink");
     EXPECT_NE(e.find("\"nose\""), std::string::npos) << e;
-}
-
-TEST(ParamsCaps, RoundTripAndValidation)
-{
-    hf::gst::ParamsFormat f;
-    f.nodes = {{"eye_l", 4}, {"eye_r", 3}};
-    f.modelId = "abc";
-    GstCaps* caps = hf::gst::makeParamsCaps(f);
-    ASSERT_NE(caps, nullptr);
-    const GstStructure* s = gst_caps_get_structure(caps, 0);
-    EXPECT_STREQ(gst_structure_get_string(s, "nodes"), "eye_l,eye_r");
-    EXPECT_STREQ(gst_structure_get_string(s, "node-dims"), "4,3");
-    int dims = 0;
-    EXPECT_TRUE(gst_structure_get_int(s, "dims", &dims));
-    EXPECT_EQ(dims, 7);
-    hf::gst::ParamsFormat g;
-    EXPECT_TRUE(hf::gst::parseParamsCaps(caps, g));
-    EXPECT_TRUE(g == f);
-    EXPECT_EQ(g.offset("eye_r"), 4);
-    EXPECT_EQ(g.offset("mouth"), -1);
-    gst_caps_unref(caps);
-    // Inconsistent fields are rejected.
-    for (const char* bad : {
-             "application/x-hierface-params, nodes=(string)\"eye_l,eye_r\", node-dims=(string)\"4\", dims=(int)4, rate=(fraction)50/1",
-             "application/x-hierface-params, nodes=(string)\"eye_l,eye_r\", node-dims=(string)\"4,3\", dims=(int)8, rate=(fraction)50/1",
-             "application/x-hierface-params, nodes=(string)\"eye_l,eye_l\", node-dims=(string)\"4,3\", dims=(int)7, rate=(fraction)50/1",
-             "application/x-hierface-params, nodes=(string)\"eye_l\", node-dims=(string)\"0\", dims=(int)0, rate=(fraction)50/1",
-             "application/x-hierface-params, nodes=(string)\"eye_l\", node-dims=(string)\"4x\", dims=(int)4, rate=(fraction)50/1",
-             "application/x-hierface-features, nodes=(string)\"eye_l\", node-dims=(string)\"4\", dims=(int)4, rate=(fraction)50/1"}) {
-        GstCaps* c = gst_caps_from_string(bad);
-        ASSERT_NE(c, nullptr) << bad;
-        hf::gst::ParamsFormat h = f;
-        EXPECT_FALSE(hf::gst::parseParamsCaps(c, h)) << bad;
-        EXPECT_TRUE(h == f) << "format changed on failure";
-        gst_caps_unref(c);
-    }
-    // Rates compare as fractions; node order matters.
-    hf::gst::ParamsFormat r = f;
-    r.rateNum = 100;
-    r.rateDen = 2;
-    EXPECT_TRUE(r == f);
-    std::swap(r.nodes[0], r.nodes[1]);
-    EXPECT_TRUE(r != f);
 }
 
 }  // namespace

@@ -1,23 +1,32 @@
 #include "hierface/speech2face/synth_model.hpp"
 
 #include "hierface/core/error.hpp"
+#include "hierface/core/text.hpp"
 #include "hierface/io/model_file.hpp"
 #include "hierface/model/speaker_model.hpp"
 
 #include <chrono>
 #include <cstdio>
 #include <numeric>
-#include <sstream>
 
 namespace hf::speech2face {
 
-const char* methodName(Method m) { return m == Method::Sam ? "sam" : "hmcm"; }
+const char* methodName(Method m)
+{
+    switch (m) {
+    case Method::Sam: return "sam";
+    case Method::Nn: return "nn";
+    case Method::Hmcm: break;
+    }
+    return "hmcm";
+}
 
 Method parseMethod(const std::string& name)
 {
     if (name == "hmcm") return Method::Hmcm;
     if (name == "sam") return Method::Sam;
-    throw InvalidArgument("Unknown synthesis method '" + name + "' (use hmcm or sam).");
+    if (name == "nn") return Method::Nn;
+    throw InvalidArgument("Unknown synthesis method '" + name + "' (use hmcm, sam or nn).");
 }
 
 std::vector<int> speechDrivenNodes(const model::SpeakerModel& model)
@@ -66,15 +75,6 @@ std::string join(const std::vector<std::string>& v)
     return s;
 }
 
-std::vector<std::string> split(const std::string& s)
-{
-    std::vector<std::string> out;
-    std::stringstream in(s);
-    std::string item;
-    while (std::getline(in, item, ',')) out.push_back(item);
-    return out;
-}
-
 }  // namespace
 
 void SynthModel::save(io::ModelWriter& w) const
@@ -92,6 +92,7 @@ void SynthModel::save(io::ModelWriter& w) const
     w.setAttribute(g, "default_join_weight", defaults.hmcm.viterbi.joinWeight);
     w.setAttribute(g, "default_beam", std::int64_t(defaults.hmcm.viterbi.beam));
     w.setAttribute(g, "default_post_filter", std::int64_t(defaults.postFilter ? 1 : 0));
+    w.setAttribute(g, "default_neighbours", std::int64_t(defaults.neighbours));
     if (hmcm) hmcm->save(w, g + "/hmcm");
     if (sam) sam->save(w, g + "/sam");
 }
@@ -107,7 +108,7 @@ SynthModel SynthModel::load(const io::ModelReader& r, const audio::SpeechModel& 
     if (version != kSynthVersion)
         throw fail("unknown version " + std::to_string(version) + " (this build reads " + std::to_string(kSynthVersion) + ").");
     SynthModel m;
-    m.nodes = split(r.stringAttribute(g, "nodes"));
+    m.nodes = splitCommas(r.stringAttribute(g, "nodes"), EmptyFields::Skip);
     m.nodeDims = r.readIntVector(g + "/node_dims");
     if (m.nodes.empty() || m.nodes.size() != m.nodeDims.size()) throw fail("its node list and node sizes disagree.");
     m.context.frames = static_cast<int>(r.intAttribute(g, "context_frames"));
@@ -123,6 +124,10 @@ SynthModel SynthModel::load(const io::ModelReader& r, const audio::SpeechModel& 
     m.defaults.hmcm.viterbi.joinWeight = r.doubleAttribute(g, "default_join_weight");
     m.defaults.hmcm.viterbi.beam = static_cast<int>(r.intAttribute(g, "default_beam"));
     m.defaults.postFilter = r.intAttribute(g, "default_post_filter") != 0;
+    // Optional: files written before method nn existed use the default k.
+    if (r.hasAttribute(g, "default_neighbours"))
+        m.defaults.neighbours = static_cast<int>(r.intAttribute(g, "default_neighbours"));
+    if (m.defaults.neighbours < 1) throw fail("default_neighbours must be at least 1.");
     const double now = speech2face::speechFingerprint(speech);
     if (std::abs(now - m.speechFingerprint) > 1e-6 * (1.0 + std::abs(now)))
         throw fail("it was trained with another speech model than this file's /speech (refitted since?): retrain "

@@ -30,8 +30,12 @@ namespace hf::speech2face {
 constexpr const char* kSynthGroup = "/synth";
 constexpr int kSynthVersion = 1;
 
-enum class Method { Hmcm, Sam };
-const char* methodName(Method m);             // "hmcm" | "sam"
+// hmcm, sam: the thesis's models. nn: beyond the thesis, the mean c of the
+// k training frames whose speech context is nearest the input's
+// (standardised Euclidean distance over the HMCM's candidate frames), then
+// the post-filter.
+enum class Method { Hmcm, Sam, Nn };
+const char* methodName(Method m);             // "hmcm" | "sam" | "nn"
 Method parseMethod(const std::string& name);  // hf::InvalidArgument otherwise
 
 // What synthesis does with speech unless told otherwise.
@@ -39,14 +43,19 @@ struct SynthesisOptions {
     Method method = Method::Hmcm;
     HmcmSearchOptions hmcm;
     bool postFilter = true;  // the inverse-s.d. filter of thesis §8.3 on the output
+    int neighbours = 10;     // method nn: k
 };
 
+// Defaults = the best configuration measured on the GRID training split
+// (held-out tuning sentences, docs/method.md §9): ±4 frames (±80 ms) of
+// speech context and method nn. The thesis configuration is context 0,
+// method hmcm, search thesis.
 struct SynthTrainingOptions {
-    SpeechContext context;
+    SpeechContext context{4, 1};
     HmcmOptions hmcm;
     SamOptions sam;
     bool trainSam = true;
-    SynthesisOptions defaults;  // stored as the model's default configuration
+    SynthesisOptions defaults{Method::Nn, {}, true, 10};  // stored as the model's default configuration
 };
 
 // The nodes speech drives: animated nodes with a measured mouth-opening
