@@ -1,5 +1,5 @@
 # Command-line tests: run build/tools/hierface as a user would.
-foreach t : ['cli', 'track', 'build', 'judge', 'modes', 'render', 'linking']
+foreach t : ['cli', 'track', 'build', 'judge', 'modes', 'render', 'linking', 'redub']
   src = 'test_' + t + '.cpp'
   # modes and render check the tool's PNGs with cv::imread: an independent
   # decoder, so these two test executables (only) link OpenCV's imgcodecs.
