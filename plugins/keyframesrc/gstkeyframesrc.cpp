@@ -129,6 +129,13 @@ static void gst_keyframe_src_get_property(GObject* object, guint id, GValue* val
     }
 }
 
+// Start of frame i (also the stream time after i frames) at the params rate.
+static GstClockTime frame_start(gint64 i)
+{
+    return gst_util_uint64_scale(guint64(i) * guint64(hf::gst::kParamsRateDen), GST_SECOND,
+                                 guint64(hf::gst::kParamsRateNum));
+}
+
 // Loads the model and the keyframes into a player; throws hf::Error.
 static std::unique_ptr<hf::animation::KeyframePlayer> build_player(const Settings& s, std::string& modelId,
                                                                std::vector<std::string>& warnings)
@@ -147,6 +154,8 @@ static std::unique_ptr<hf::animation::KeyframePlayer> build_player(const Setting
     syn::KeyframePlayerOptions po;
     po.nodes = splitNodes(s.nodes);
     po.duration = s.duration;
+    po.rateNum = hf::gst::kParamsRateNum;
+    po.rateDen = hf::gst::kParamsRateDen;
     return std::make_unique<syn::KeyframePlayer>(std::move(kf), po);
 }
 
@@ -199,7 +208,7 @@ static gboolean gst_keyframe_src_start(GstBaseSrc* base)
     gst_caps_unref(caps);
     p->frame = 0;
     const gint64 n = p->player->frameCount();
-    base->segment.duration = n < 0 ? GST_CLOCK_TIME_NONE : gst_util_uint64_scale(guint64(n), GST_SECOND, 50);
+    base->segment.duration = n < 0 ? GST_CLOCK_TIME_NONE : frame_start(n);
     GST_DEBUG_OBJECT(self, "caps %" GST_PTR_FORMAT ", %" G_GINT64_FORMAT " frames", p->caps, n);
     return TRUE;
 }
@@ -238,7 +247,7 @@ static gboolean gst_keyframe_src_do_seek(GstBaseSrc* base, GstSegment* segment)
     KeyframeSrcPrivate* p = GST_KEYFRAME_SRC(base)->priv;
     if (segment->rate < 0 || !p->player) return FALSE;  // no reverse playback
     p->frame = p->player->frameAt(double(segment->start) / GST_SECOND);
-    segment->position = gst_util_uint64_scale(guint64(p->frame), GST_SECOND, 50);
+    segment->position = frame_start(p->frame);
     GST_DEBUG_OBJECT(base, "seek to frame %" G_GINT64_FORMAT, p->frame);
     return TRUE;
 }
@@ -249,7 +258,7 @@ static GstFlowReturn gst_keyframe_src_create(GstBaseSrc* base, guint64, guint, G
     KeyframeSrcPrivate* p = self->priv;
     if (!p->player) return GST_FLOW_FLUSHING;
     const gint64 n = p->player->frameCount();
-    const GstClockTime pts = gst_util_uint64_scale(guint64(p->frame), GST_SECOND, 50);
+    const GstClockTime pts = frame_start(p->frame);
     if ((n >= 0 && p->frame >= n) || (GST_CLOCK_TIME_IS_VALID(base->segment.stop) && pts >= base->segment.stop))
         return GST_FLOW_EOS;
     const int dims = p->player->dims();
@@ -266,7 +275,7 @@ static GstFlowReturn gst_keyframe_src_create(GstBaseSrc* base, guint64, guint, G
     }
     gst_buffer_unmap(buf, &map);
     GST_BUFFER_PTS(buf) = pts;
-    GST_BUFFER_DURATION(buf) = gst_util_uint64_scale(guint64(p->frame + 1), GST_SECOND, 50) - pts;
+    GST_BUFFER_DURATION(buf) = frame_start(p->frame + 1) - pts;
     GST_BUFFER_OFFSET(buf) = guint64(p->frame);
     GST_BUFFER_OFFSET_END(buf) = guint64(p->frame + 1);
     if (p->frame == 0) GST_BUFFER_FLAG_SET(buf, GST_BUFFER_FLAG_DISCONT);
@@ -283,7 +292,7 @@ static gboolean gst_keyframe_src_query(GstBaseSrc* base, GstQuery* query)
         gst_query_parse_duration(query, &fmt, nullptr);
         if (fmt == GST_FORMAT_TIME) {
             const gint64 n = p->player->frameCount();
-            gst_query_set_duration(query, fmt, n < 0 ? -1 : gint64(gst_util_uint64_scale(guint64(n), GST_SECOND, 50)));
+            gst_query_set_duration(query, fmt, n < 0 ? -1 : gint64(frame_start(n)));
             return TRUE;
         }
     }

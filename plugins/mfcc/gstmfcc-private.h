@@ -12,8 +12,11 @@
 #include <string>
 #include <vector>
 
+// The element's properties; their defaults (the GParamSpec defaults too)
+// are these: MfccOptions' and RunningCmn's, and utterance CMN as for
+// offline training.
 struct Settings {
-    hf::audio::MfccOptions mfcc;  // defaults from MfccOptions
+    hf::audio::MfccOptions mfcc;
     hf::audio::CmnMode cmn = hf::audio::CmnMode::Utterance;
     int cmnWindow = hf::audio::RunningCmn::kDefaultWindowFrames;
     std::string model;

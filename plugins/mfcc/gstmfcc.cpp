@@ -52,7 +52,7 @@ GST_DEBUG_CATEGORY(mfcc_debug);
 namespace {
 
 using hf::audio::CmnMode;
-const hf::audio::MfccOptions kDefaults;
+const Settings kDefaults;  // the property defaults (gstmfcc-private.h)
 
 enum {
     PROP_0, PROP_N_FILTERS, PROP_N_CEPS, PROP_LOW_FREQ, PROP_HIGH_FREQ, PROP_PRE_EMPHASIS,
@@ -396,23 +396,23 @@ static void gst_mfcc_class_init(GstMfccClass* klass)
     const auto flags = GParamFlags(G_PARAM_READWRITE | G_PARAM_STATIC_STRINGS | GST_PARAM_MUTABLE_READY);
     const auto add = [gc](guint id, GParamSpec* spec) { g_object_class_install_property(gc, id, spec); };
     add(PROP_N_FILTERS, g_param_spec_int("n-filters", "Mel filters", "Number of triangular mel filters", 1, 256,
-        kDefaults.numFilters, flags));
+        kDefaults.mfcc.numFilters, flags));
     add(PROP_N_CEPS, g_param_spec_int("n-ceps", "Cepstra", "Cepstra kept per frame, c0 included (<= n-filters)",
-        1, 256, kDefaults.numCeps, flags));
+        1, 256, kDefaults.mfcc.numCeps, flags));
     add(PROP_LOW_FREQ, g_param_spec_double("low-freq", "Low frequency", "Lowest mel filter edge in Hz",
-        0.0, 48000.0, kDefaults.lowFreq, flags));
+        0.0, 48000.0, kDefaults.mfcc.lowFreq, flags));
     add(PROP_HIGH_FREQ, g_param_spec_double("high-freq", "High frequency",
-        "Highest mel filter edge in Hz (0 = Nyquist)", 0.0, 48000.0, kDefaults.highFreq, flags));
+        "Highest mel filter edge in Hz (0 = Nyquist)", 0.0, 48000.0, kDefaults.mfcc.highFreq, flags));
     add(PROP_PRE_EMPHASIS, g_param_spec_double("pre-emphasis", "Pre-emphasis",
-        "Pre-emphasis coefficient k of y[n] = x[n] - k x[n-1] (0 = off)", 0.0, 1.0, kDefaults.preEmphasis, flags));
+        "Pre-emphasis coefficient k of y[n] = x[n] - k x[n-1] (0 = off)", 0.0, 1.0, kDefaults.mfcc.preEmphasis, flags));
     add(PROP_DELTAS, g_param_spec_boolean("deltas", "Deltas",
-        "Append deltas (regression over +-2 frames; delays output by 2 frames)", kDefaults.deltas, flags));
+        "Append deltas (regression over +-2 frames; delays output by 2 frames)", kDefaults.mfcc.deltas, flags));
     add(PROP_DELTA_DELTAS, g_param_spec_boolean("delta-deltas", "Delta-deltas",
-        "Also append delta-deltas (needs deltas; delays output by 4 frames)", kDefaults.deltaDeltas, flags));
+        "Also append delta-deltas (needs deltas; delays output by 4 frames)", kDefaults.mfcc.deltaDeltas, flags));
     add(PROP_CMN, g_param_spec_enum("cmn", "CMN", "Cepstral mean normalisation (utterance holds all frames until EOS)",
-        GST_TYPE_MFCC_CMN, int(CmnMode::Utterance), flags));
+        GST_TYPE_MFCC_CMN, int(kDefaults.cmn), flags));
     add(PROP_CMN_WINDOW, g_param_spec_int("cmn-window", "CMN window", "Frames averaged by cmn=running", 1, G_MAXINT,
-        hf::audio::RunningCmn::kDefaultWindowFrames, flags));
+        kDefaults.cmnWindow, flags));
     add(PROP_MODEL, g_param_spec_string("model", "Speech model",
         "Path of a .hface model: output its speech-PCA coefficients (kind=speech-pca) computed with the model's "
         "MFCC and CMN settings, which replace the properties above", nullptr, flags));

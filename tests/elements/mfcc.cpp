@@ -112,6 +112,36 @@ void expectMatrixNear(const Eigen::MatrixXf& a, const Eigen::MatrixXf& b, float 
             ASSERT_NEAR(a(r, c), b(r, c), tol * (1.0f + std::abs(b(r, c)))) << "frame " << r << " coeff " << c;
 }
 
+// The properties start at the library's defaults (MfccOptions, RunningCmn)
+// and say so in their specs (gst-inspect shows those).
+TEST(Mfcc, PropertyDefaultsAreTheLibrarysOptions)
+{
+    const hf::audio::MfccOptions o;
+    GstElement* e = gst_element_factory_make("mfcc", nullptr);
+    ASSERT_NE(e, nullptr);
+    gint nFilters = 0, nCeps = 0, window = 0, cmn = -1;
+    gdouble low = -1, high = -1, pre = -1;
+    gboolean deltas = TRUE, deltaDeltas = TRUE;
+    g_object_get(e, "n-filters", &nFilters, "n-ceps", &nCeps, "low-freq", &low, "high-freq", &high, "pre-emphasis", &pre,
+                 "deltas", &deltas, "delta-deltas", &deltaDeltas, "cmn", &cmn, "cmn-window", &window, nullptr);
+    EXPECT_EQ(nFilters, o.numFilters);
+    EXPECT_EQ(nCeps, o.numCeps);
+    EXPECT_EQ(low, o.lowFreq);
+    EXPECT_EQ(high, o.highFreq);
+    EXPECT_EQ(pre, o.preEmphasis);
+    EXPECT_EQ(bool(deltas), o.deltas);
+    EXPECT_EQ(bool(deltaDeltas), o.deltaDeltas);
+    EXPECT_EQ(cmn, int(hf::audio::CmnMode::Utterance));
+    EXPECT_EQ(window, hf::audio::RunningCmn::kDefaultWindowFrames);
+    GParamSpec* spec = g_object_class_find_property(G_OBJECT_GET_CLASS(e), "n-ceps");
+    ASSERT_NE(spec, nullptr);
+    EXPECT_EQ(G_PARAM_SPEC_INT(spec)->default_value, o.numCeps);
+    spec = g_object_class_find_property(G_OBJECT_GET_CLASS(e), "cmn-window");
+    ASSERT_NE(spec, nullptr);
+    EXPECT_EQ(G_PARAM_SPEC_INT(spec)->default_value, hf::audio::RunningCmn::kDefaultWindowFrames);
+    gst_object_unref(e);
+}
+
 TEST(Mfcc, PadTemplates)
 {
     GstElement* e = gst_element_factory_make("mfcc", nullptr);

@@ -37,6 +37,11 @@
 
 namespace hf::gst {
 
+// The rate of parameter streams: synthesis runs at 50 Hz (docs/method.md),
+// one frame per 20 ms MFCC hop. keyframesrc plays its keyframes at it.
+constexpr int kParamsRateNum = 50;
+constexpr int kParamsRateDen = 1;
+
 struct ParamsNode {
     std::string name;
     int dims = 0;  // length of the node's c
@@ -45,8 +50,8 @@ struct ParamsNode {
 
 struct ParamsFormat {
     std::vector<ParamsNode> nodes;  // buffer order
-    int rateNum = 50;               // frames per second as a fraction
-    int rateDen = 1;
+    int rateNum = kParamsRateNum;   // frames per second as a fraction
+    int rateDen = kParamsRateDen;
     std::string modelId;            // empty: no model-id field
 
     int dims() const;                               // sum of node dims
