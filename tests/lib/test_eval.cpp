@@ -304,7 +304,7 @@ TEST(JudgeJson, OneLineWithEveryFieldInOrder)
     r.lmd = 0.0089123;
     EXPECT_EQ(toJsonLine(r, "a \"b\"\\c.mpg", "s.mp4"),
               "{\"truth\":\"a \\\"b\\\"\\\\c.mpg\",\"synth\":\"s.mp4\",\"frames\":74,\"r0\":0.9346,\"lag\":-1,"
-              "\"r_lag\":0.9500,\"lmd\":0.008912,\"truth_frames\":75,\"synth_frames\":74,\"valid\":73,"
+              "\"r_lag\":0.95,\"lmd\":0.008912,\"truth_frames\":75,\"synth_frames\":74,\"valid\":73,"
               "\"eye_px\":61.23}");
     EXPECT_EQ(toJsonLine(r, "tab\there", "x").find('\t'), std::string::npos);
 }

@@ -3,6 +3,7 @@
 // place of videos, -o and --pairs, clear errors; and on GRID when present
 // (a clip against its x264 re-encode and against another sentence).
 #include "hierface/core/paths.hpp"
+#include "json_fields.hpp"
 #include "test_support.hpp"
 
 #include <gtest/gtest.h>
@@ -11,7 +12,6 @@
 #include <cmath>
 #include <cstdlib>
 #include <filesystem>
-#include <regex>
 #include <string>
 #include <vector>
 
@@ -26,12 +26,10 @@ Result run(const std::string& args, const std::string& dir)
     return hf::test::runTool(args, dir);
 }
 
-// The value of a numeric JSON field of one line; NaN for null or absent.
+// The value of a numeric JSON field of the first line; NaN for null or absent.
 double field(const std::string& json, const std::string& name)
 {
-    std::smatch m;
-    if (!std::regex_search(json, m, std::regex("\"" + name + "\":(-?[0-9.]+)"))) return std::nan("");
-    return std::stod(m[1]);
+    return hf::test::jsonField(json, name);
 }
 
 std::vector<std::string> lines(const std::string& text)
@@ -78,7 +76,7 @@ TEST_F(JudgeTool, SameClipTruthAndOtherClip)
         EXPECT_GT(field(l, "frames"), 20) << l;
         EXPECT_GT(field(l, "eye_px"), 20) << l;
     }
-    EXPECT_NE(out[0].find("\"truth\":\"" + video(0) + "\""), std::string::npos) << out[0];
+    EXPECT_EQ(hf::test::firstJsonLine(out[0])["truth"], video(0)) << out[0];
     EXPECT_GT(field(out[0], "r0"), 0.99) << out[0];
     EXPECT_LT(field(out[0], "lmd"), 0.003) << out[0];
     EXPECT_EQ(field(out[0], "lag"), 0) << out[0];
@@ -108,7 +106,7 @@ TEST_F(JudgeTool, LandmarkFilesOutputFileAndPairsList)
     ASSERT_EQ(r.status, 0) << r.err;
     EXPECT_TRUE(r.out.empty()) << r.out;
     const std::string json = hf::readTextFile(out);
-    EXPECT_NE(json.find("{\"truth\":\"a.mpg\",\"synth\":\"b.mpg\","), std::string::npos) << json;
+    EXPECT_EQ(json.find("{\"truth\":\"a.mpg\",\"synth\":\"b.mpg\","), 0u) << "the documented field order: " << json;
     EXPECT_DOUBLE_EQ(field(json, "r0"), 1.0) << json;
     EXPECT_DOUBLE_EQ(field(json, "lmd"), 0.0) << json;
 

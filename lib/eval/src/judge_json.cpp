@@ -1,54 +1,42 @@
 #include "hierface/eval/judge.hpp"
 
+#include <nlohmann/json.hpp>
+
 #include <cmath>
-#include <cstdio>
 
 namespace hf::eval {
 
 namespace {
 
-std::string jsonString(const std::string& s)
-{
-    std::string out = "\"";
-    for (const unsigned char c : s) {
-        if (c == '"' || c == '\\') {
-            out += '\\';
-            out += static_cast<char>(c);
-        } else if (c < 0x20) {
-            char buf[8];
-            std::snprintf(buf, sizeof buf, "\\u%04x", c);
-            out += buf;
-        } else {
-            out += static_cast<char>(c);
-        }
-    }
-    return out + "\"";
-}
+using Json = nlohmann::ordered_json;  // fields in the documented order
 
-// JSON has no NaN: an undefined figure is null.
-std::string number(double v, const char* format)
+// `v` rounded to `decimals` places (the figures the judge reports); JSON has
+// no NaN: an undefined figure is null.
+Json rounded(double v, int decimals)
 {
-    if (!std::isfinite(v)) return "null";
-    char buf[32];
-    std::snprintf(buf, sizeof buf, format, v);
-    return buf;
+    if (!std::isfinite(v)) return nullptr;
+    const double scale = std::pow(10.0, decimals);
+    return std::round(v * scale) / scale;
 }
 
 }  // namespace
 
 std::string toJsonLine(const JudgeResult& r, const std::string& truthName, const std::string& synthName)
 {
-    std::string s = "{\"truth\":" + jsonString(truthName) + ",\"synth\":" + jsonString(synthName);
-    s += ",\"frames\":" + std::to_string(r.frames);
-    s += ",\"r0\":" + number(r.r0, "%.4f");
-    s += ",\"lag\":" + (std::isnan(r.rLag) ? std::string("null") : std::to_string(r.lag));
-    s += ",\"r_lag\":" + number(r.rLag, "%.4f");
-    s += ",\"lmd\":" + number(r.lmd, "%.6f");
-    s += ",\"truth_frames\":" + std::to_string(r.truthFrames);
-    s += ",\"synth_frames\":" + std::to_string(r.synthFrames);
-    s += ",\"valid\":" + std::to_string(r.valid);
-    s += ",\"eye_px\":" + number(r.eyePx, "%.2f");
-    return s + "}";
+    Json j;
+    j["truth"] = truthName;
+    j["synth"] = synthName;
+    j["frames"] = r.frames;
+    j["r0"] = rounded(r.r0, 4);
+    j["lag"] = std::isnan(r.rLag) ? Json(nullptr) : Json(r.lag);
+    j["r_lag"] = rounded(r.rLag, 4);
+    j["lmd"] = rounded(r.lmd, 6);
+    j["truth_frames"] = r.truthFrames;
+    j["synth_frames"] = r.synthFrames;
+    j["valid"] = r.valid;
+    j["eye_px"] = rounded(r.eyePx, 2);
+    // File names need not be UTF-8: replace invalid bytes rather than throw.
+    return j.dump(-1, ' ', false, Json::error_handler_t::replace);
 }
 
 }  // namespace hf::eval
