@@ -149,7 +149,7 @@ TEST(Redub, TrimCutsToTheShorterAndLoopRepeatsTheBackground)
     ASSERT_EQ(r.status, 0) << r.err;
     EXPECT_NEAR(double(videoFrames(dir + "/trim.mp4")), double(bgFrames), 1.0);
     EXPECT_NEAR(audioSeconds(dir + "/trim.mp4"), bgFrames / 25.0, 0.1) << "the sound is cut with the picture";
-    r = runTool(redubArgs(speech, fixture().clips[0], dir + "/loop.mp4", "--fit loop --region face --blink"), dir);
+    r = runTool(redubArgs(speech, fixture().clips[0], dir + "/loop.mp4", "--fit loop --region face"), dir);
     ASSERT_EQ(r.status, 0) << r.err;
     EXPECT_NEAR(double(videoFrames(dir + "/loop.mp4")), 5.0 * 25, 1.0);
 }
