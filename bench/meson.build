@@ -1,8 +1,15 @@
 # Benchmarks print figures; they are not tests. Run them from a release
 # build pinned to one core: `taskset -c 0 build-release/bench/bench_<name>`.
+# bench_track shares the tracker tests' synthetic footage (tests/common/
+# synthetic_tracking, built here from source: the tests may be disabled).
 foreach b : ['mfcc', 'pca', 'track', 'dlib', 'track_grid', 'warp', 'compose', 'model', 'recon']
-  src = 'bench_' + b + '.cpp'
+  src = ['bench_' + b + '.cpp']
+  incdirs = []
+  if b == 'track'
+    src += '../tests/common/synthetic_tracking.cpp'
+    incdirs = include_directories('../tests/common')
+  endif
   # track_grid reads GRID clips through the GStreamer media reader.
-  executable('bench_' + b, src,
+  executable('bench_' + b, src, include_directories: incdirs,
     dependencies: [b in ['track_grid', 'model'] ? hierface_gst_dep : hierface_dep, hierface_synthetic_dep])
 endforeach

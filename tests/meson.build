@@ -17,7 +17,7 @@ test_env.set('HIERFACE_TOOL', meson.project_build_root() / 'tools' / 'hierface')
 test_env.set('CK_DEFAULT_TIMEOUT', '120')
 
 test_common = static_library('hf-test-common', 'common/test_support.cpp', 'common/synthetic_frames.cpp',
-  'common/tool_model.cpp', 'common/json_fields.cpp',
+  'common/tool_model.cpp', 'common/json_fields.cpp', 'common/synthetic_tracking.cpp',
   dependencies: [hierface_synthetic_dep, gtest_dep, json_dep])
 test_common_dep = declare_dependency(link_with: test_common,
   include_directories: include_directories('common'),

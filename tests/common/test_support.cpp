@@ -75,6 +75,13 @@ std::string scratchDir(const std::string& name)
     return dir.string();
 }
 
+std::string writeScratchFile(const std::string& prefix, const std::string& name, const std::string& text)
+{
+    const std::string path = scratchDir(prefix + "-" + name) + "/" + name;
+    writeTextAtomically(path, text);
+    return path;
+}
+
 std::string toolPath()
 {
     const std::string t = env("HIERFACE_TOOL");

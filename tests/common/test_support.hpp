@@ -16,6 +16,9 @@ std::string gridDir();
 std::string testDataDir();
 // A fresh, empty, writable folder for this test (under the build dir).
 std::string scratchDir(const std::string& name);
+// Writes `text` to a file `name` in a fresh scratchDir(prefix + "-" + name)
+// and returns its path (keyframe files, layouts and the like for one test).
+std::string writeScratchFile(const std::string& prefix, const std::string& name, const std::string& text);
 // The built `hierface` command line tool.
 std::string toolPath();
 // True when running under CI (CI=true): data-dependent tests must not skip.

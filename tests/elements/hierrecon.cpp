@@ -42,9 +42,7 @@ const hf::test::LoadedToolModel& model()
 
 std::string writeFile(const std::string& name, const std::string& text)
 {
-    const std::string p = hf::test::scratchDir("hierrecon-" + name) + "/" + name;
-    std::ofstream(p) << text;
-    return p;
+    return hf::test::writeScratchFile("hierrecon", name, text);
 }
 
 hf::gst::ParamsFormat format(const std::vector<std::string>& nodes, int rateNum = 50, bool withId = true)

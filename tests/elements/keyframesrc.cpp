@@ -35,9 +35,7 @@ const hf::test::LoadedToolModel& model()
 
 std::string writeFile(const std::string& name, const std::string& text)
 {
-    const std::string p = hf::test::scratchDir("keyframesrc-" + name) + "/" + name;
-    std::ofstream(p) << text;
-    return p;
+    return hf::test::writeScratchFile("keyframesrc", name, text);
 }
 
 const std::string kBlink = R"({

@@ -7,6 +7,7 @@
 #include "hierface/synthetic/speaker.hpp"
 #include "hierface/track/dsm_tracker.hpp"
 
+#include "synthetic_tracking.hpp"
 #include "test_support.hpp"
 
 #include <gtest/gtest.h>
@@ -27,51 +28,8 @@ namespace {
 
 namespace syn = hf::synthetic;
 
-// Seeded babble (two-tone bursts of random pitch and level between
-// silences) so the synthetic mouth takes many shapes without espeak-ng.
-std::vector<float> babble(std::uint64_t seed, int rate, double seconds)
-{
-    syn::Rng rng(seed);
-    std::vector<float> a(static_cast<size_t>(rate * seconds), 0.0f);
-    size_t i = static_cast<size_t>(rng.uniform(0.1, 0.4) * rate);
-    while (i < a.size()) {
-        const size_t len = static_cast<size_t>(rng.uniform(0.1, 0.35) * rate);
-        const double f1 = rng.uniform(150.0, 900.0), f2 = rng.uniform(900.0, 4500.0);
-        const double a1 = rng.uniform(0.0, 0.35), a2 = rng.uniform(0.0, 0.2);
-        const size_t ramp = static_cast<size_t>(0.01 * rate);
-        for (size_t j = 0; j < len && i + j < a.size(); ++j) {
-            const double env = std::min(1.0, std::min(j, len - j) / static_cast<double>(ramp));
-            const double t = static_cast<double>(i + j) / rate;
-            a[i + j] = static_cast<float>(env * (a1 * std::sin(2 * M_PI * f1 * t) + a2 * std::sin(2 * M_PI * f2 * t)));
-        }
-        i += len;
-        if (rng.chance(0.4)) i += static_cast<size_t>(rng.uniform(0.05, 0.3) * rate);
-    }
-    return a;
-}
-
-struct Clip {
-    std::vector<cv::Mat> gray;
-    std::vector<Landmarks> truth;
-    std::vector<double> open;
-};
-
-Clip renderClip(syn::SyntheticSpeaker& speaker, std::uint64_t seed)
-{
-    const syn::SyntheticClip c = speaker.makeClipFromAudio("babble", babble(seed, 16000, 3.0), 16000,
-                                                           {{0, 75000, "sil"}}, seed);
-    Clip out;
-    cv::Mat bgr;
-    for (int k = 0; k < static_cast<int>(c.frames.size()); ++k) {
-        speaker.renderFrame(c, k, bgr);
-        cv::Mat g;
-        cv::cvtColor(bgr, g, cv::COLOR_BGR2GRAY);
-        out.gray.push_back(g);
-        out.truth.push_back(c.frames[static_cast<size_t>(k)].landmarks);
-        out.open.push_back(c.frames[static_cast<size_t>(k)].params.open);
-    }
-    return out;
-}
+// Babble clips of the synthetic speaker (tests/common/synthetic_tracking).
+using Clip = hf::test::TrackingClip;
 
 double meanError(const Landmarks& a, const Landmarks& b, int first = 0, int last = kNumLandmarks - 1)
 {
@@ -86,17 +44,10 @@ class DsmSynthetic : public ::testing::Test {
 protected:
     static void SetUpTestSuite()
     {
-        speaker_ = std::make_unique<syn::SyntheticSpeaker>(7);
-        trainGray_ = new std::vector<cv::Mat>();
-        trainTruth_ = new std::vector<Landmarks>();
-        for (std::uint64_t seed : {101u, 202u}) {
-            const Clip c = renderClip(*speaker_, seed);
-            for (size_t k = 0; k < c.gray.size() && trainGray_->size() < 50; k += 3) {
-                trainGray_->push_back(c.gray[k]);
-                trainTruth_->push_back(c.truth[k]);
-            }
-        }
-        test_ = new Clip(renderClip(*speaker_, 303));
+        hf::test::TrackingSet set = hf::test::syntheticTrackingSet();
+        trainGray_ = new std::vector<cv::Mat>(std::move(set.trainGray));
+        trainTruth_ = new std::vector<Landmarks>(std::move(set.trainTruth));
+        test_ = new Clip(std::move(set.test));
         model_ = new DsmModel(DsmModel::train(*trainGray_, *trainTruth_, DsmOptions{}));
     }
     static void TearDownTestSuite()
@@ -105,17 +56,14 @@ protected:
         delete test_;
         delete trainTruth_;
         delete trainGray_;
-        speaker_.reset();
     }
 
-    static std::unique_ptr<syn::SyntheticSpeaker> speaker_;
     static std::vector<cv::Mat>* trainGray_;
     static std::vector<Landmarks>* trainTruth_;
     static Clip* test_;
     static DsmModel* model_;
 };
 
-std::unique_ptr<syn::SyntheticSpeaker> DsmSynthetic::speaker_;
 std::vector<cv::Mat>* DsmSynthetic::trainGray_ = nullptr;
 std::vector<Landmarks>* DsmSynthetic::trainTruth_ = nullptr;
 Clip* DsmSynthetic::test_ = nullptr;
