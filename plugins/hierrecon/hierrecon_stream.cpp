@@ -377,15 +377,7 @@ gboolean hier_recon_src_query(GstPad* pad, GstObject* parent, GstQuery* query)
     auto* self = GST_HIER_RECON(parent);
     HierReconPrivate* p = self->priv;
     switch (GST_QUERY_TYPE(query)) {
-    case GST_QUERY_CAPS: {
-        GstCaps* caps = gst_pad_get_current_caps(pad);
-        if (!caps) {
-            GST_OBJECT_LOCK(self);
-            if (p->srcCaps) caps = gst_caps_ref(p->srcCaps);
-            GST_OBJECT_UNLOCK(self);
-        }
-        return hf_answer_caps_query(query, caps ? caps : gst_pad_get_pad_template_caps(pad));
-    }
+    case GST_QUERY_CAPS: return hf_answer_src_caps_query(query, pad, GST_OBJECT(self), &p->srcCaps);
     case GST_QUERY_LATENCY: {
         if (!gst_pad_peer_query(self->sinkpad, query)) return FALSE;
         gboolean live;

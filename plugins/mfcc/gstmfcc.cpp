@@ -254,10 +254,7 @@ static gboolean gst_mfcc_src_query(GstPad* pad, GstObject* parent, GstQuery* que
 {
     auto* self = GST_MFCC(parent);
     MfccPrivate* p = self->priv;
-    if (GST_QUERY_TYPE(query) == GST_QUERY_CAPS) {
-        GstCaps* caps = gst_pad_get_current_caps(pad);
-        return hf_answer_caps_query(query, caps ? caps : gst_pad_get_pad_template_caps(pad));
-    }
+    if (GST_QUERY_TYPE(query) == GST_QUERY_CAPS) return hf_answer_src_caps_query(query, pad, parent, nullptr);
     if (GST_QUERY_TYPE(query) == GST_QUERY_LATENCY) {
         if (!gst_pad_peer_query(self->sinkpad, query)) return FALSE;
         gboolean live;

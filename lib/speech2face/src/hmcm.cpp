@@ -37,9 +37,7 @@ HmcmModel HmcmModel::train(const std::vector<Utterance>& utterances, const HmcmO
 
     HmcmModel m;
     m.options_ = options;
-    stats::PcaOptions po;
-    po.energy = options.energy;
-    m.truncation_ = stats::fitPca(appearance.transpose(), po);
+    m.truncation_ = appearanceTruncation(appearance, options.energy);
     const Eigen::MatrixXd truncated = m.truncation_.project(appearance.transpose());  // p × N
 
     // Contiguous runs of valid frames are the HMM's sequences; their

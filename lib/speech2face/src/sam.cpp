@@ -30,9 +30,7 @@ SamModel SamModel::train(const std::vector<Utterance>& utterances, const SamOpti
     m.appearanceDims_ = static_cast<int>(appearance.cols());
     m.speechDims_ = static_cast<int>(speech.cols());
 
-    stats::PcaOptions po;
-    po.energy = options.energy;
-    const stats::PcaModel truncation = stats::fitPca(appearance.transpose(), po);
+    const stats::PcaModel truncation = appearanceTruncation(appearance, options.energy);
     const Eigen::MatrixXd truncated = truncation.project(appearance.transpose());
 
     stats::GmmOptions go;

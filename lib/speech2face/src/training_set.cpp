@@ -112,4 +112,11 @@ TrainingFrames trainingFrames(const std::vector<Utterance>& utterances, int minF
     return f;
 }
 
+stats::PcaModel appearanceTruncation(const Eigen::MatrixXd& appearance, double energy)
+{
+    stats::PcaOptions po;
+    po.energy = energy;
+    return stats::fitPca(appearance.transpose(), po);
+}
+
 }  // namespace hf::speech2face

@@ -15,6 +15,8 @@
 // Thread safety: value types and pure functions.
 #pragma once
 
+#include "hierface/stats/pca.hpp"
+
 #include <Eigen/Core>
 
 #include <string>
@@ -64,5 +66,9 @@ struct TrainingFrames {
     std::vector<FrameIndex> where;
 };
 TrainingFrames trainingFrames(const std::vector<Utterance>& utterances, int minFrames, const std::string& model);
+
+// The PCA of appearance rows (frames × d) keeping `energy` of the variance:
+// the energy-truncated c the HMCM's HMM and the SAM's GMM are fitted on.
+stats::PcaModel appearanceTruncation(const Eigen::MatrixXd& appearance, double energy);
 
 }  // namespace hf::speech2face
