@@ -19,6 +19,8 @@ packages=(
   libgtest-dev libgmock-dev sphinxbase-utils espeak-ng python3-h5py python3-numpy valgrind
   # benchmarks: whole-process timings (bench/startup.sh)
   hyperfine
+  # many re-dubs at once (pipelines/batch-redub.sh)
+  parallel
 )
 
 missing=()

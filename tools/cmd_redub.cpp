@@ -10,6 +10,7 @@
 #include "hierface/core/error.hpp"
 #include "hierface/track/landmark_tracker.hpp"
 
+#include <algorithm>
 #include <cstdio>
 #include <fstream>
 #include <sstream>
@@ -24,7 +25,8 @@ struct PairRow {
     RedubJob job;
 };
 
-// "SPEECH BACKGROUND OUTPUT" per line; blank lines and # comments skipped.
+// "SPEECH BACKGROUND OUTPUT [LANDMARKS]" per line; blank lines and #
+// comments skipped.
 // A malformed line is kept with an empty job so it is reported in turn.
 std::vector<PairRow> readPairs(const std::string& path)
 {
@@ -41,7 +43,7 @@ std::vector<PairRow> readPairs(const std::string& path)
         if (f.empty()) continue;
         PairRow r;
         r.line = line;
-        if (f.size() == 3) r.job = {f[0], f[1], f[2]};
+        if (f.size() == 3 || f.size() == 4) r.job = {f[0], f[1], f[2], f.size() == 4 ? f[3] : ""};
         rows.push_back(r);
     }
     return rows;
@@ -50,9 +52,10 @@ std::vector<PairRow> readPairs(const std::string& path)
 void printResult(const RedubJob& job, const RedubResult& r)
 {
     for (const auto& w : r.warnings) std::fprintf(stderr, "hierface redub: warning: %s\n", w.c_str());
-    std::printf("redub: %s onto %s: %ld frames (%.2f s; speech %.2f s; %ld without a face) in %.1f s -> %s\n",
+    std::printf("redub: %s onto %s: %ld frames (%.2f s; speech %.2f s; %ld without a face; face fit %.2f x the "
+                "training residual) in %.1f s -> %s\n",
                 job.speech.c_str(), job.background.c_str(), r.frames, r.outSeconds, r.speechSeconds, r.passedThrough,
-                r.wallSeconds, job.out.c_str());
+                r.residualRatio, r.wallSeconds, job.out.c_str());
 }
 
 }  // namespace
@@ -74,7 +77,7 @@ int runRedub(int argc, char** argv)
                 "fits the model badly (its mouth-node residual above " +
                     std::to_string(int(kBadFitRatio)) +
                     " times the model's training residual), silent or clipped speech.\n"
-                "--pairs FILE runs one job per line \"SPEECH BACKGROUND OUTPUT\" (# comments) with one model load;\n"
+                "--pairs FILE runs one job per line \"SPEECH BACKGROUND OUTPUT [LANDMARKS]\" (# comments) with one model;\n"
                 "a bad line is reported by its number, the other lines are still done, and the exit status is 1.\n"
                 "Each output is written to a temporary file and renamed when complete.");
     const RedubOptions d;
@@ -82,7 +85,7 @@ int runRedub(int argc, char** argv)
     p.option("audio", "SPEECH", "the new speech: any audio file or clip (any rate and channel count)");
     p.option("background", "VIDEO", "the footage to re-dub");
     p.option("out", "OUT.mp4", "output file (MP4)");
-    p.option("pairs", "FILE", "many jobs: lines of SPEECH BACKGROUND OUTPUT");
+    p.option("pairs", "FILE", "many jobs: lines of SPEECH BACKGROUND OUTPUT [LANDMARKS FILE]");
     p.option("fit", "MODE", "hold, loop or trim (see above)", "hold");
     p.option("region", "R", "mouth (the speech-driven nodes' region) or face", "mouth");
     p.option("keyframes", "FILE", "keyframe file animating eyes and brows (docs/file-formats.md), for --region face");
@@ -99,6 +102,7 @@ int runRedub(int argc, char** argv)
     p.option("beam", "N", "Viterbi beam (0: the model's)", std::to_string(d.beam));
     p.option("max-segment", "N", "frames decoded at most at once (cut at a pause)", std::to_string(d.maxSegment));
     p.flag("print-region", "print the model's speech-driven region (bgcompose region=...) and exit");
+    p.flag("check", "only measure how well each background's face fits the model, print it and exit");
     p.positionals(0, 0);
     if (!p.parse(argc, argv)) return 0;
     if (!p.has("model")) throw UsageError("--model MODEL is required");
@@ -138,16 +142,36 @@ int runRedub(int argc, char** argv)
             throw UsageError("--pairs replaces --audio, --background, -o and --landmarks");
         rows = readPairs(p.get("pairs"));
         if (rows.empty()) throw UsageError("--pairs " + p.get("pairs") + " lists no jobs");
+    } else if (p.has("check")) {
+        if (!p.has("background")) throw UsageError("--check needs --background VIDEO (or --pairs FILE)");
+        rows.push_back({0, {"", p.get("background"), "", ""}});
     } else if (!p.has("print-region")) {
         if (!p.has("audio") || !p.has("background") || !p.has("out"))
             throw UsageError("--audio SPEECH, --background VIDEO and -o OUT.mp4 are required (or --pairs FILE)");
-        rows.push_back({0, {p.get("audio"), p.get("background"), p.get("out")}});
+        rows.push_back({0, {p.get("audio"), p.get("background"), p.get("out"), ""}});
     }
 
     const RedubModel model = loadRedubModel(p.get("model"));
     if (p.has("print-region")) {
         std::printf("%s\n", model.mouthRegion.c_str());
         return 0;
+    }
+    if (p.has("check")) {
+        int bad = 0;
+        for (const PairRow& r : rows) {
+            if (r.job.background.empty()) continue;
+            RedubOptions withFile = o;
+            if (!r.job.landmarks.empty()) withFile.landmarks = r.job.landmarks;
+            const std::vector<Landmarks> lm = redubBackgroundLandmarks(r.job.background, withFile);
+            const long faces = long(std::count_if(lm.begin(), lm.end(), [](const Landmarks& l) { return l.allFinite(); }));
+            const double ratio = backgroundResidualRatio(model, r.job.background, lm);
+            const bool poor = faces == 0 || !(ratio <= kBadFitRatio);
+            bad += poor;
+            std::printf("check: %s: face in %ld of %zu frames, %s residual %.2f x the model's training residual%s\n",
+                        r.job.background.c_str(), faces, lm.size(), model.synth.nodes.front().c_str(), ratio,
+                        poor ? " (poor fit)" : "");
+        }
+        return bad ? 1 : 0;
     }
     if (!p.has("pairs")) {
         printResult(rows.front().job, redub(model, rows.front().job, o));
@@ -157,7 +181,7 @@ int runRedub(int argc, char** argv)
     for (const PairRow& r : rows) {
         const std::string where = p.get("pairs") + ":" + std::to_string(r.line);
         if (r.job.out.empty()) {
-            std::fprintf(stderr, "hierface redub: %s: expected SPEECH BACKGROUND OUTPUT.\n", where.c_str());
+            std::fprintf(stderr, "hierface redub: %s: expected SPEECH BACKGROUND OUTPUT [LANDMARKS].\n", where.c_str());
             ++failed;
             continue;
         }

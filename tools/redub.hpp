@@ -68,6 +68,7 @@ struct RedubOptions {
 
 struct RedubJob {
     std::string speech, background, out;
+    std::string landmarks;  // the background's landmark file ("" = RedubOptions::landmarks)
 };
 
 struct RedubResult {
@@ -76,8 +77,13 @@ struct RedubResult {
     double speechSeconds = 0.0;
     double outSeconds = 0.0;
     double wallSeconds = 0.0;
+    double residualRatio = 0.0;         // backgroundResidualRatio (NaN: no face)
     std::vector<std::string> warnings;  // one line each, naming the clip
 };
+
+// The background's landmarks per frame (NaN rows: no face): options.landmarks
+// when set, else the cache of hierface track, else dlib (then cached).
+std::vector<Landmarks> redubBackgroundLandmarks(const std::string& video, const RedubOptions& options);
 
 // Runs one job; the output appears only when it is complete. Throws
 // hf::Error (one sentence) on failure, leaving no output file.

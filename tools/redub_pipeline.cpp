@@ -48,8 +48,9 @@ std::string needElement(const std::string& out, std::initializer_list<const char
                                     "' is missing (install " + package + ")."));
 }
 
-// Landmarks of every background frame (NaN rows: no face).
-std::vector<Landmarks> backgroundLandmarks(const std::string& video, const RedubOptions& o)
+}  // namespace
+
+std::vector<Landmarks> redubBackgroundLandmarks(const std::string& video, const RedubOptions& o)
 {
     if (o.landmarks.empty()) {
         ClipEntry clip{std::filesystem::path(video).stem().string(), video, ""};
@@ -64,6 +65,8 @@ std::vector<Landmarks> backgroundLandmarks(const std::string& video, const Redub
     }
     return out;
 }
+
+namespace {
 
 // Background frames into the appsrc, on its need-data calls (its streaming
 // thread): the clip's frames with their landmarks, then as --fit says.
@@ -296,12 +299,15 @@ RedubResult redub(const RedubModel& m, const RedubJob& job, const RedubOptions& 
     const gst::ClipInfo bg = gst::probeClip(job.background);
     if (!bg.hasVideo) throw FormatError(withPath(job.background, "has no video stream to re-dub."));
     const FrameRate fps = frameRateOf(bg.fps);
-    const std::vector<Landmarks> lm = backgroundLandmarks(job.background, o);
+    RedubOptions withFile = o;
+    if (!job.landmarks.empty()) withFile.landmarks = job.landmarks;
+    const std::vector<Landmarks> lm = redubBackgroundLandmarks(job.background, withFile);
     if (std::none_of(lm.begin(), lm.end(), [](const Landmarks& l) { return l.allFinite(); })) {
+        result.residualRatio = std::numeric_limits<double>::quiet_NaN();
         result.warnings.push_back(job.background + ": no face found in the background: the footage passes through "
                                   "unchanged.");
     } else {
-        const double ratio = backgroundResidualRatio(m, job.background, lm);
+        const double ratio = result.residualRatio = backgroundResidualRatio(m, job.background, lm);
         if (std::isfinite(ratio) ? ratio > kBadFitRatio : !std::isnan(ratio)) {
             char buf[64];
             std::snprintf(buf, sizeof buf, "%.1f", ratio);
