@@ -14,7 +14,10 @@
 # Differences from hierface redub: the picture lasts as long as the shorter
 # input (hierface redub --fit trim) while the sound lasts as long as the
 # speech; landmarks are tracked with dlib unless LANDMARKS names a file;
-# the background's width and height must be even (x264, 4:2:0).
+# the background's width and height must be even (x264, 4:2:0). When the
+# speech is much longer than the background, the MP4's long sound-only tail
+# keeps hierface's own reader (clipsrc) from finding its video stream:
+# use hierface redub (--fit hold) for such inputs.
 #
 # usage: pipelines/redub.sh MODEL SPEECH BACKGROUND OUT.mp4
 # Environment:

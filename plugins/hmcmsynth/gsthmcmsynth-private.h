@@ -47,8 +47,8 @@ struct HmcmSynthPrivate {
     // Loaded on READY→PAUSED, freed on PAUSED→READY; used by the streaming
     // thread in between, so no lock.
     std::string modelId;
-    std::unique_ptr<hf::audio::SpeechModel> speech;
-    std::unique_ptr<hf::speech2face::SynthModel> synth;
+    std::shared_ptr<const hf::audio::SpeechModel> speech;  // shared with the process-wide cache
+    std::shared_ptr<const hf::speech2face::SynthModel> synth;
     std::unique_ptr<hf::speech2face::Synthesiser> synthesiser;
     int rateNum = 50, rateDen = 1;  // the model's speech frame rate
     GstCaps* srcCaps = nullptr;     // the params caps it produces; object lock (queries)

@@ -44,6 +44,9 @@
 #include "hierface/gst/params_caps.hpp"
 #include "hierface/io/model_file.hpp"
 
+#include <cstdint>
+#include <filesystem>
+#include <mutex>
 #include <numeric>
 
 GST_DEBUG_CATEGORY(hmcm_synth_debug);
@@ -82,6 +85,40 @@ s2f::SynthesisOptions synthesis_options(const s2f::SynthModel& m, const HmcmSynt
     if (s.joinWeight >= 0.0) o.hmcm.viterbi.joinWeight = s.joinWeight;
     if (s.beam > 0) o.hmcm.viterbi.beam = s.beam;
     return o;
+}
+
+// The last model loaded in this process, kept while its file is unchanged
+// (same path, size and modification time): `hierface redub --pairs` and
+// applications that build one pipeline after another load it once. One
+// model stays in memory after the elements are gone.
+struct LoadedSynth {
+    std::string path, modelId;
+    std::uintmax_t size = 0;
+    std::filesystem::file_time_type mtime;
+    std::shared_ptr<const hf::audio::SpeechModel> speech;
+    std::shared_ptr<const s2f::SynthModel> synth;
+};
+
+LoadedSynth load_synth(const std::string& path)
+{
+    static std::mutex lock;
+    static LoadedSynth last;
+    std::error_code ec;
+    const std::uintmax_t size = std::filesystem::file_size(path, ec);
+    const auto mtime = ec ? std::filesystem::file_time_type() : std::filesystem::last_write_time(path, ec);
+    std::lock_guard<std::mutex> g(lock);
+    if (!ec && last.synth && last.path == path && last.size == size && last.mtime == mtime) return last;
+    const hf::io::ModelReader reader(path);  // throws for a missing file with the library's sentence
+    LoadedSynth m;
+    m.path = path;
+    m.size = size;
+    m.mtime = mtime;
+    m.modelId = reader.modelId();
+    auto speech = std::make_shared<const hf::audio::SpeechModel>(hf::audio::SpeechModel::load(reader));
+    m.synth = std::make_shared<const s2f::SynthModel>(s2f::SynthModel::load(reader, *speech));
+    m.speech = std::move(speech);
+    if (!ec) last = m;
+    return m;
 }
 
 }  // namespace
@@ -139,10 +176,10 @@ static gboolean gst_hmcm_synth_start(GstHmcmSynth* self)
         return FALSE;
     }
     try {
-        const hf::io::ModelReader reader(s.model);
-        p->modelId = reader.modelId();
-        p->speech = std::make_unique<hf::audio::SpeechModel>(hf::audio::SpeechModel::load(reader));
-        p->synth = std::make_unique<s2f::SynthModel>(s2f::SynthModel::load(reader, *p->speech));
+        const LoadedSynth m = load_synth(s.model);
+        p->modelId = m.modelId;
+        p->speech = m.speech;
+        p->synth = m.synth;
     } catch (const hf::IoError& e) {
         GST_ELEMENT_ERROR(self, RESOURCE, OPEN_READ, ("%s", e.what()), ("model=%s", s.model.c_str()));
         return FALSE;

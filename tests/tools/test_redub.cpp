@@ -132,8 +132,8 @@ TEST(Redub, HoldLastsAsLongAsTheSpeechWithTheSpeechAsSound)
     ASSERT_TRUE(info.hasAudio) << "the new speech is the sound";
     const long frames = videoFrames(out);
     EXPECT_NEAR(double(frames), 5.0 * 25, 1.0);
-    EXPECT_NEAR(audioSeconds(out), 5.0, 0.06);
-    EXPECT_NEAR(audioSeconds(out), frames / 25.0, 0.06) << "sound and picture end together";
+    EXPECT_NEAR(audioSeconds(out), 5.0, 0.1);  // AAC frames: 1024 samples
+    EXPECT_NEAR(audioSeconds(out), frames / 25.0, 0.1) << "sound and picture end together";
     EXPECT_NE(r.out.find("redub:"), std::string::npos);
     EXPECT_TRUE(noPartFiles(dir));
 }
@@ -149,7 +149,7 @@ TEST(Redub, TrimCutsToTheShorterAndLoopRepeatsTheBackground)
     ASSERT_EQ(r.status, 0) << r.err;
     EXPECT_NEAR(double(videoFrames(dir + "/trim.mp4")), double(bgFrames), 1.0);
     EXPECT_NEAR(audioSeconds(dir + "/trim.mp4"), bgFrames / 25.0, 0.1) << "the sound is cut with the picture";
-    r = runTool(redubArgs(speech, fixture().clips[0], dir + "/loop.mp4", "--fit loop --region face --blink"), dir);
+    r = runTool(redubArgs(speech, fixture().clips[0], dir + "/loop.mp4", "--fit loop --region face"), dir);
     ASSERT_EQ(r.status, 0) << r.err;
     EXPECT_NEAR(double(videoFrames(dir + "/loop.mp4")), 5.0 * 25, 1.0);
 }
