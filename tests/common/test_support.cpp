@@ -5,6 +5,7 @@
 #include <sys/wait.h>
 #include <unistd.h>
 
+#include <algorithm>
 #include <cstdlib>
 #include <filesystem>
 #include <vector>
@@ -140,6 +141,29 @@ ToolModel buildToolModel(const std::string& name, const std::string& layout, int
     }
     m.path = m.dir + "/m.hface";
     return m;
+}
+
+ToolModel buildSynthToolModel(const std::string& name, const std::string& layout, int clips)
+{
+    ToolModel m = buildToolModel(name, layout, clips);
+    if (!m.error.empty()) return m;
+    const ToolResult r = runTool(
+        "synth " + m.path + " " + m.dir + "/corpus --states 8 --clusters 8 --restarts 1 --iterations 5", m.dir);
+    if (r.status != 0) m.error = "hierface synth failed: " + r.err;
+    return m;
+}
+
+std::vector<std::string> toolModelClips(const ToolModel& m)
+{
+    std::vector<std::string> out;
+    for (const auto& e : std::filesystem::directory_iterator(m.dir + "/corpus/video")) out.push_back(e.path().string());
+    std::sort(out.begin(), out.end());
+    return out;
+}
+
+std::string toolModelTruth(const ToolModel& m, const std::string& clip)
+{
+    return m.dir + "/corpus/truth/" + std::filesystem::path(clip).stem().string() + ".landmarks";
 }
 
 }  // namespace hf::test

@@ -5,6 +5,7 @@
 #include <gtest/gtest.h>
 
 #include <string>
+#include <vector>
 
 namespace hf::test {
 
@@ -44,6 +45,14 @@ struct ToolModel {
     std::string dir, path, error;
 };
 ToolModel buildToolModel(const std::string& name, const std::string& layout, int clips = 3);
+// buildToolModel, then `hierface synth` with small settings (8 HMM states
+// and SAM clusters, one restart of 5 iterations): a model with /speech and
+// /synth for the speech-driven stages.
+ToolModel buildSynthToolModel(const std::string& name, const std::string& layout, int clips = 3);
+// The clips of a tool model's corpus (dir/corpus/video), sorted, and the
+// exact landmark file of one of them (dir/corpus/truth/<id>.landmarks).
+std::vector<std::string> toolModelClips(const ToolModel& m);
+std::string toolModelTruth(const ToolModel& m, const std::string& clip);
 
 }  // namespace hf::test
 

@@ -29,12 +29,10 @@ public:
 const auto* const kEnv = ::testing::AddGlobalTestEnvironment(new GstEnv);
 
 struct Fixture {
+    hf::test::ToolModel m;
     std::string dir, model, error, longSpeech;
     std::vector<std::string> clips;
-    std::string truth(const std::string& clip) const
-    {
-        return dir + "/corpus/truth/" + fsys::path(clip).stem().string() + ".landmarks";
-    }
+    std::string truth(const std::string& clip) const { return hf::test::toolModelTruth(m, clip); }
 };
 
 constexpr double kLongSpeechSeconds = 24.0;
@@ -43,19 +41,12 @@ const Fixture& fixture()
 {
     static const Fixture f = [] {
         Fixture r;
-        const hf::test::ToolModel m = hf::test::buildToolModel("redub-lines", "model2");
-        r.dir = m.dir;
-        r.error = m.error;
+        r.m = hf::test::buildSynthToolModel("redub-lines", "model2");
+        r.dir = r.m.dir;
+        r.error = r.m.error;
         if (!r.error.empty()) return r;
-        const auto t = hf::test::runTool(
-            "synth " + m.path + " " + m.dir + "/corpus --states 8 --clusters 8 --restarts 1 --iterations 5", m.dir);
-        if (t.status != 0) {
-            r.error = "hierface synth failed: " + t.err;
-            return r;
-        }
-        r.model = m.path;
-        for (const auto& e : fsys::directory_iterator(m.dir + "/corpus/video")) r.clips.push_back(e.path().string());
-        std::sort(r.clips.begin(), r.clips.end());
+        r.model = r.m.path;
+        r.clips = hf::test::toolModelClips(r.m);
         // 24 s of speech: the clips' audio again and again, as a WAV.
         std::vector<float> s;
         for (size_t k = 0; s.size() < size_t(kLongSpeechSeconds * 16000); ++k) {
@@ -63,7 +54,7 @@ const Fixture& fixture()
             s.insert(s.end(), a.begin(), a.end());
         }
         s.resize(size_t(kLongSpeechSeconds * 16000));
-        r.longSpeech = m.dir + "/long.wav";
+        r.longSpeech = r.dir + "/long.wav";
         SF_INFO info = {};
         info.samplerate = 16000;
         info.channels = 1;

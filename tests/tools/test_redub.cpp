@@ -26,31 +26,22 @@ namespace {
 using hf::test::runTool;
 
 struct Fixture {
+    hf::test::ToolModel m;
     std::string dir, model, error;
     std::vector<std::string> clips;  // corpus/video/*.mpg, sorted
-    std::string truth(const std::string& clip) const
-    {
-        return dir + "/corpus/truth/" + fsys::path(clip).stem().string() + ".landmarks";
-    }
+    std::string truth(const std::string& clip) const { return hf::test::toolModelTruth(m, clip); }
 };
 
 const Fixture& fixture()
 {
     static const Fixture f = [] {
         Fixture r;
-        const hf::test::ToolModel m = hf::test::buildToolModel("redub-model", "model2");
-        r.dir = m.dir;
-        r.error = m.error;
+        r.m = hf::test::buildSynthToolModel("redub-model", "model2");
+        r.dir = r.m.dir;
+        r.error = r.m.error;
         if (!r.error.empty()) return r;
-        const auto t = runTool("synth " + m.path + " " + m.dir + "/corpus --states 8 --clusters 8 --restarts 1 --iterations 5",
-                               m.dir);
-        if (t.status != 0) {
-            r.error = "hierface synth failed: " + t.err;
-            return r;
-        }
-        r.model = m.path;
-        for (const auto& e : fsys::directory_iterator(m.dir + "/corpus/video")) r.clips.push_back(e.path().string());
-        std::sort(r.clips.begin(), r.clips.end());
+        r.model = r.m.path;
+        r.clips = hf::test::toolModelClips(r.m);
         return r;
     }();
     return f;
