@@ -4,7 +4,7 @@
 // rate and channel count, silent and clipped speech work; a background
 // without a face passes through with one warning; bad input fails with one
 // sentence and leaves no file; a pairs file with bad rows still does the
-// good ones and exits non-zero.
+// good ones and exits non-zero; another speaker's face is warned about.
 #include "hierface/core/landmark_file.hpp"
 #include "hierface/gst/media_reader.hpp"
 #include "test_support.hpp"
@@ -158,9 +158,11 @@ TEST(Redub, SilentAndClippedSpeechWorkAndAFacelessBackgroundPassesThrough)
     EXPECT_EQ(r.status, 0) << r.err;
     EXPECT_NE(r.err.find("silent"), std::string::npos) << r.err;
     EXPECT_NEAR(double(videoFrames(dir + "/silent.mp4")), 2.0 * 25, 1.0);
+    EXPECT_EQ(r.err.find("on-finite"), std::string::npos) << "no NaN parameters reached hierrecon: " << r.err;
     r = runTool(redubArgs(clipped, fixture().clips[0], dir + "/clipped.mp4"), dir);
     EXPECT_EQ(r.status, 0) << r.err;
     EXPECT_NE(r.err.find("clipped"), std::string::npos) << r.err;
+    EXPECT_EQ(r.err.find("on-finite"), std::string::npos) << "no NaN parameters reached hierrecon: " << r.err;
 
     // Landmarks without a face: one warning naming the clip, the footage unchanged.
     hf::LandmarkTrack t = hf::readLandmarkFile(fixture().truth(fixture().clips[0]));
@@ -239,4 +241,30 @@ TEST(Redub, PairsFileDoesTheGoodRowsAndNamesTheBadOnes)
     const auto region = runTool("redub --model " + fixture().model + " --print-region", dir);
     EXPECT_EQ(region.status, 0);
     EXPECT_EQ(region.out, "4-12,31-35,48-67\n");
+}
+
+TEST(Redub, AnotherSpeakersFaceIsWarnedAboutAndCheckSaysSo)
+{
+    REQUIRE_FIXTURE();
+    const std::string dir = hf::test::scratchDir("redub-other");
+    // Another synthetic speaker (other seed: other face and colours).
+    ASSERT_EQ(runTool("synthetic " + dir + "/other --clips 1 --seed 7", dir).status, 0);
+    std::string other;
+    for (const auto& e : fsys::directory_iterator(dir + "/other/video")) other = e.path().string();
+    const std::string lm = dir + "/other/truth/" + fsys::path(other).stem().string() + ".landmarks";
+    const std::string speech = speechWav("other", 1.0, 16000, 1);
+    auto r = runTool("redub --model " + fixture().model + " --audio " + speech + " --background " + other +
+                         " --landmarks " + lm + " -o " + dir + "/out.mp4",
+                     dir);
+    EXPECT_EQ(r.status, 0) << r.err;
+    EXPECT_NE(r.err.find(other + ": the face fits the model badly"), std::string::npos) << r.err;
+    EXPECT_EQ(lines(r.err), 1) << r.err;
+    r = runTool("redub --model " + fixture().model + " --check --background " + other + " --landmarks " + lm, dir);
+    EXPECT_EQ(r.status, 1);
+    EXPECT_NE(r.out.find("(poor fit)"), std::string::npos) << r.out;
+    r = runTool("redub --model " + fixture().model + " --check --background " + fixture().clips[0] + " --landmarks " +
+                    fixture().truth(fixture().clips[0]),
+                dir);
+    EXPECT_EQ(r.status, 0) << r.out;
+    EXPECT_EQ(r.out.find("poor"), std::string::npos) << r.out;
 }
