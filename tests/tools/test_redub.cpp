@@ -4,7 +4,7 @@
 // rate and channel count, silent and clipped speech work; a background
 // without a face passes through with one warning; bad input fails with one
 // sentence and leaves no file; a pairs file with bad rows still does the
-// good ones and exits non-zero.
+// good ones and exits non-zero; another speaker's face is warned about.
 #include "hierface/core/landmark_file.hpp"
 #include "hierface/gst/media_reader.hpp"
 #include "test_support.hpp"
@@ -26,31 +26,22 @@ namespace {
 using hf::test::runTool;
 
 struct Fixture {
+    hf::test::ToolModel m;
     std::string dir, model, error;
     std::vector<std::string> clips;  // corpus/video/*.mpg, sorted
-    std::string truth(const std::string& clip) const
-    {
-        return dir + "/corpus/truth/" + fsys::path(clip).stem().string() + ".landmarks";
-    }
+    std::string truth(const std::string& clip) const { return hf::test::toolModelTruth(m, clip); }
 };
 
 const Fixture& fixture()
 {
     static const Fixture f = [] {
         Fixture r;
-        const hf::test::ToolModel m = hf::test::buildToolModel("redub-model", "model2");
-        r.dir = m.dir;
-        r.error = m.error;
+        r.m = hf::test::buildSynthToolModel("redub-model", "model2");
+        r.dir = r.m.dir;
+        r.error = r.m.error;
         if (!r.error.empty()) return r;
-        const auto t = runTool("synth " + m.path + " " + m.dir + "/corpus --states 8 --clusters 8 --restarts 1 --iterations 5",
-                               m.dir);
-        if (t.status != 0) {
-            r.error = "hierface synth failed: " + t.err;
-            return r;
-        }
-        r.model = m.path;
-        for (const auto& e : fsys::directory_iterator(m.dir + "/corpus/video")) r.clips.push_back(e.path().string());
-        std::sort(r.clips.begin(), r.clips.end());
+        r.model = r.m.path;
+        r.clips = hf::test::toolModelClips(r.m);
         return r;
     }();
     return f;
@@ -132,8 +123,8 @@ TEST(Redub, HoldLastsAsLongAsTheSpeechWithTheSpeechAsSound)
     ASSERT_TRUE(info.hasAudio) << "the new speech is the sound";
     const long frames = videoFrames(out);
     EXPECT_NEAR(double(frames), 5.0 * 25, 1.0);
-    EXPECT_NEAR(audioSeconds(out), 5.0, 0.06);
-    EXPECT_NEAR(audioSeconds(out), frames / 25.0, 0.06) << "sound and picture end together";
+    EXPECT_NEAR(audioSeconds(out), 5.0, 0.1);  // AAC frames: 1024 samples
+    EXPECT_NEAR(audioSeconds(out), frames / 25.0, 0.1) << "sound and picture end together";
     EXPECT_NE(r.out.find("redub:"), std::string::npos);
     EXPECT_TRUE(noPartFiles(dir));
 }
@@ -167,9 +158,11 @@ TEST(Redub, SilentAndClippedSpeechWorkAndAFacelessBackgroundPassesThrough)
     EXPECT_EQ(r.status, 0) << r.err;
     EXPECT_NE(r.err.find("silent"), std::string::npos) << r.err;
     EXPECT_NEAR(double(videoFrames(dir + "/silent.mp4")), 2.0 * 25, 1.0);
+    EXPECT_EQ(r.err.find("on-finite"), std::string::npos) << "no NaN parameters reached hierrecon: " << r.err;
     r = runTool(redubArgs(clipped, fixture().clips[0], dir + "/clipped.mp4"), dir);
     EXPECT_EQ(r.status, 0) << r.err;
     EXPECT_NE(r.err.find("clipped"), std::string::npos) << r.err;
+    EXPECT_EQ(r.err.find("on-finite"), std::string::npos) << "no NaN parameters reached hierrecon: " << r.err;
 
     // Landmarks without a face: one warning naming the clip, the footage unchanged.
     hf::LandmarkTrack t = hf::readLandmarkFile(fixture().truth(fixture().clips[0]));
@@ -248,4 +241,30 @@ TEST(Redub, PairsFileDoesTheGoodRowsAndNamesTheBadOnes)
     const auto region = runTool("redub --model " + fixture().model + " --print-region", dir);
     EXPECT_EQ(region.status, 0);
     EXPECT_EQ(region.out, "4-12,31-35,48-67\n");
+}
+
+TEST(Redub, AnotherSpeakersFaceIsWarnedAboutAndCheckSaysSo)
+{
+    REQUIRE_FIXTURE();
+    const std::string dir = hf::test::scratchDir("redub-other");
+    // Another synthetic speaker (other seed: other face and colours).
+    ASSERT_EQ(runTool("synthetic " + dir + "/other --clips 1 --seed 7", dir).status, 0);
+    std::string other;
+    for (const auto& e : fsys::directory_iterator(dir + "/other/video")) other = e.path().string();
+    const std::string lm = dir + "/other/truth/" + fsys::path(other).stem().string() + ".landmarks";
+    const std::string speech = speechWav("other", 1.0, 16000, 1);
+    auto r = runTool("redub --model " + fixture().model + " --audio " + speech + " --background " + other +
+                         " --landmarks " + lm + " -o " + dir + "/out.mp4",
+                     dir);
+    EXPECT_EQ(r.status, 0) << r.err;
+    EXPECT_NE(r.err.find(other + ": the face fits the model badly"), std::string::npos) << r.err;
+    EXPECT_EQ(lines(r.err), 1) << r.err;
+    r = runTool("redub --model " + fixture().model + " --check --background " + other + " --landmarks " + lm, dir);
+    EXPECT_EQ(r.status, 1);
+    EXPECT_NE(r.out.find("(poor fit)"), std::string::npos) << r.out;
+    r = runTool("redub --model " + fixture().model + " --check --background " + fixture().clips[0] + " --landmarks " +
+                    fixture().truth(fixture().clips[0]),
+                dir);
+    EXPECT_EQ(r.status, 0) << r.out;
+    EXPECT_EQ(r.out.find("poor"), std::string::npos) << r.out;
 }
