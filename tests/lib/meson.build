@@ -1,5 +1,5 @@
 # One GoogleTest executable per lib module: tests/lib/test_<module>.cpp.
-foreach m : ['core', 'stats', 'io', 'audio', 'synthetic', 'shape', 'track', 'texture', 'warp',
+foreach m : ['core', 'stats', 'gmm', 'hmm', 'io', 'audio', 'synthetic', 'shape', 'track', 'texture', 'warp',
      'model', 'eval', 'animation', 'render', 'reconstruct']
   src = 'test_' + m + '.cpp'
   exe = executable('test_' + m, src, dependencies: [test_common_dep])
