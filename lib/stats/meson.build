@@ -2,6 +2,7 @@ hf_lib_incdirs += include_directories('include')
 hf_lib_sources += files(
   'src/block_pca.cpp',
   'src/gaussian.cpp',
+  'src/gaussian_batch.cpp',
   'src/gmm.cpp',
   'src/hmm.cpp',
   'src/hmm_recursions.cpp',

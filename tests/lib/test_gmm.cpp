@@ -15,6 +15,8 @@
 #include <random>
 #include <vector>
 
+#include "em_report_checks.hpp"
+
 namespace hf::stats {
 namespace {
 
@@ -85,13 +87,15 @@ MatrixXd drawMixture(const Truth& t, int n, std::uint64_t seed, std::vector<int>
         const MatrixXd block = Gaussian(t.means[c], t.covariances[c]).sample(count, seed + c);
         x.conservativeResize(Eigen::NoChange, x.cols() + count);
         x.rightCols(count) = block;
-        if (labels) labels->insert(labels->end(), static_cast<std::size_t>(count), static_cast<int>(c));
+        if (labels)
+            labels->insert(labels->end(), static_cast<std::size_t>(count), static_cast<int>(c));
     }
     return x;
 }
 
 // The fitted component nearest to each true mean; asserts it is a bijection.
-std::vector<int> matchComponents(const MatrixXd& fittedMeans, const std::vector<VectorXd>& trueMeans)
+std::vector<int> matchComponents(const MatrixXd& fittedMeans,
+                                 const std::vector<VectorXd>& trueMeans)
 {
     std::vector<int> match;
     for (const VectorXd& m : trueMeans) {
@@ -127,6 +131,35 @@ TEST(Gaussian, DensityAndDistanceMatchTheFormula)
         EXPECT_NEAR(g.logDensity(x.col(i)), referenceLogDensity(x.col(i), mean, cov), 1e-10);
         EXPECT_NEAR(batched(i), g.logDensity(x.col(i)), 1e-12);
     }
+}
+
+TEST(Gaussian, ManyGaussiansScoreManySamplesAsOneByOne)
+{
+    // 300 samples cross the batch chunks unevenly; the offset of 1000 tests
+    // that shifting before the products keeps the cancellation harmless.
+    const int d = 3;
+    std::vector<Gaussian> g;
+    for (int j = 0; j < 5; ++j)
+        g.emplace_back((normals(d, 1, 50 + j).col(0).array() + 1000.0).matrix(),
+                       randomCovariance(d, 0.01 * (j + 1), 2.0, 60 + j));
+    const MatrixXd x = (3.0 * normals(d, 300, 70)).array() + 1000.0;
+    const MatrixXd logD = logDensityMatrix(g, x);
+    MatrixXd dist;
+    const Eigen::VectorXi labels = nearestByMahalanobis(g, x, &dist);
+    ASSERT_EQ(logD.rows(), 5);
+    ASSERT_EQ(logD.cols(), 300);
+    for (int i = 0; i < 300; ++i) {
+        for (int j = 0; j < 5; ++j) {
+            const double ref = referenceLogDensity(x.col(i), g[j].mean(), g[j].covariance());
+            EXPECT_NEAR(logD(j, i), ref, 1e-9 * std::max(1.0, std::abs(ref)));
+            EXPECT_NEAR(dist(j, i), g[j].mahalanobis(x.col(i)), 1e-9 * std::max(1.0, dist(j, i)));
+        }
+        Eigen::Index best = 0;
+        dist.col(i).minCoeff(&best);
+        EXPECT_EQ(labels(i), best);
+    }
+    const VectorXd one = g[2].logDensities(x);
+    EXPECT_LE((one.transpose() - logD.row(2)).cwiseAbs().maxCoeff(), 1e-9);
 }
 
 TEST(Gaussian, RidgeIsAddedAndRescuesASingularCovariance)
@@ -190,8 +223,9 @@ TEST(Gaussian, NearestByMahalanobisIsNotNearestByEuclid)
     // 4) but Mahalanobis-closer to A (16/100 vs 4).
     MatrixXd broad = MatrixXd::Identity(2, 2);
     broad(0, 0) = 100.0;
-    std::vector<Gaussian> g{Gaussian(VectorXd::Zero(2), broad),
-                            Gaussian((VectorXd(2) << 6.0, 0.0).finished(), MatrixXd::Identity(2, 2))};
+    std::vector<Gaussian> g{
+        Gaussian(VectorXd::Zero(2), broad),
+        Gaussian((VectorXd(2) << 6.0, 0.0).finished(), MatrixXd::Identity(2, 2))};
     MatrixXd x(2, 3);
     x << 4.0, 5.5, -3.0,  //
         0.0, 0.0, 0.0;
@@ -222,8 +256,7 @@ TEST(Gaussian, InvalidInputsThrow)
     const Gaussian g(VectorXd::Zero(2), MatrixXd::Identity(2, 2));
     EXPECT_THROW(g.logDensity(VectorXd::Zero(3)), InvalidArgument);
     VectorXd out(4);
-    MatrixXd scratch;
-    EXPECT_THROW(g.logDensities(MatrixXd::Zero(2, 5), out, scratch), InvalidArgument);
+    EXPECT_THROW(g.logDensities(MatrixXd::Zero(2, 5), out), InvalidArgument);
 }
 
 // ---------------------------------------------------------------------- GMM
@@ -268,15 +301,17 @@ TEST_P(GmmRecovery, RecoversThreeWellSeparatedComponents)
         // within about 2/√600 ≈ 0.08; the bounds are about 5 s.d.
         EXPECT_LE((fit.model.means().col(j) - truth.means[static_cast<std::size_t>(c)]).norm(),
                   0.3 * std::sqrt(dims / 2.0));
-        EXPECT_LE((covs[static_cast<std::size_t>(j)] - truth.covariances[static_cast<std::size_t>(c)])
-                      .cwiseAbs()
-                      .maxCoeff(),
-                  0.4);
+        EXPECT_LE(
+            (covs[static_cast<std::size_t>(j)] - truth.covariances[static_cast<std::size_t>(c)])
+                .cwiseAbs()
+                .maxCoeff(),
+            0.4);
     }
     // Every sample is assigned (by Mahalanobis) to its true component.
     const Eigen::VectorXi assigned = fit.model.assign(x);
     for (int i = 0; i < x.cols(); ++i)
-        ASSERT_EQ(assigned(i), match[static_cast<std::size_t>(labels[static_cast<std::size_t>(i)])]);
+        ASSERT_EQ(assigned(i),
+                  match[static_cast<std::size_t>(labels[static_cast<std::size_t>(i)])]);
 }
 
 INSTANTIATE_TEST_SUITE_P(Dims, GmmRecovery, ::testing::Values(2, 5));
@@ -345,12 +380,7 @@ TEST(Gmm, RestartsPickTheBestAndAreIndependentOfTheirCount)
     o.maxIterations = 60;
     o.seed = 3;
     const GmmFit fit = fitGmm(x, o);
-    ASSERT_EQ(fit.restartLogLikelihoods.size(), 8u);
-    const auto top = std::max_element(fit.restartLogLikelihoods.begin(), fit.restartLogLikelihoods.end());
-    EXPECT_EQ(fit.logLikelihood, *top);
-    EXPECT_EQ(fit.restart, static_cast<int>(top - fit.restartLogLikelihoods.begin()));
-    const auto bottom = std::min_element(fit.restartLogLikelihoods.begin(), fit.restartLogLikelihoods.end());
-    EXPECT_GT(*top - *bottom, 1e-3) << "the restarts should reach different optima";
+    test::expectTheBestRestartWon(fit, 8);
 
     o.restarts = 3;
     const GmmFit fewer = fitGmm(x, o);
@@ -359,6 +389,23 @@ TEST(Gmm, RestartsPickTheBestAndAreIndependentOfTheirCount)
     const GmmFit again = fitGmm(x, o);
     EXPECT_EQ(again.model.means(), fewer.model.means());
     EXPECT_EQ(again.history, fewer.history);
+}
+
+TEST(Gmm, SingleComponentIsTheSampleGaussianEvenFarFromTheOrigin)
+{
+    // The M step's moments are taken about the data mean: an offset of 1e4
+    // must not cost precision against the centred two-pass estimate.
+    const MatrixXd x = (normals(4, 500, 91).array() * 0.01 + 1e4).matrix();
+    GmmOptions o;
+    o.k = 1;
+    o.restarts = 1;
+    const GmmFit fit = fitGmm(x, o);
+    const Gaussian ref =
+        weightedGaussian(x, VectorXd::Ones(500), o.regularisation * meanVariance(x));
+    EXPECT_LE((fit.model.means().col(0) - ref.mean()).norm(), 1e-10);
+    EXPECT_LE((fit.model.covariances()[0] - ref.covariance()).norm(),
+              1e-9 * ref.covariance().norm());
+    EXPECT_NEAR(fit.logLikelihood, ref.logDensities(x).sum(), 1e-9 * std::abs(fit.logLikelihood));
 }
 
 TEST(Gmm, DuplicatePointsMakeARidgeSizedComponent)
@@ -381,10 +428,10 @@ TEST(Gmm, DuplicatePointsMakeARidgeSizedComponent)
     EXPECT_NEAR(fit.model.weights()(j), 60.0 / x.cols(), 1e-9);
     // Zero spread plus the ridge: regularisation · mean variance of the data.
     const double ridge = o.regularisation * meanVariance(x);
-    EXPECT_LE((fit.model.covariances()[static_cast<std::size_t>(j)] -
-               ridge * MatrixXd::Identity(2, 2))
-                  .norm(),
-              1e-6 * ridge);
+    EXPECT_LE(
+        (fit.model.covariances()[static_cast<std::size_t>(j)] - ridge * MatrixXd::Identity(2, 2))
+            .norm(),
+        1e-6 * ridge);
 }
 
 TEST(Gmm, FewerDistinctPointsThanComponentsStillFits)

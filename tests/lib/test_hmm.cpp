@@ -15,6 +15,9 @@
 #include <random>
 #include <vector>
 
+#include "alloc_counter.hpp"
+#include "em_report_checks.hpp"
+
 namespace hf::stats {
 namespace {
 
@@ -63,7 +66,7 @@ Sampled sample(const VectorXd& prior, const MatrixXd& transition,
 struct Known {
     VectorXd prior = (VectorXd(3) << 0.6, 0.3, 0.1).finished();
     MatrixXd transition = (MatrixXd(3, 3) << 0.85, 0.10, 0.05,  //
-                           0.05, 0.85, 0.10,                     //
+                           0.05, 0.85, 0.10,                    //
                            0.10, 0.05, 0.85)
                               .finished();
     std::vector<Gaussian> emissions;
@@ -120,11 +123,15 @@ std::vector<int> matchStates(const Hmm& fitted, const std::vector<Gaussian>& tru
 double pathAccuracy(const VectorXi& path, const VectorXi& truth, const std::vector<int>& match)
 {
     int right = 0;
-    for (int t = 0; t < path.size(); ++t) right += path(t) == match[static_cast<std::size_t>(truth(t))];
+    for (int t = 0; t < path.size(); ++t)
+        right += path(t) == match[static_cast<std::size_t>(truth(t))];
     return static_cast<double>(right) / static_cast<double>(path.size());
 }
 
-std::vector<int> identity3() { return {0, 1, 2}; }
+std::vector<int> identity3()
+{
+    return {0, 1, 2};
+}
 
 TEST(Hmm, BaumWelchRecoversAKnownModel)
 {
@@ -161,7 +168,8 @@ TEST(Hmm, BaumWelchRecoversAKnownModel)
         EXPECT_NEAR(a.row(i).sum(), 1.0, 1e-12);
         for (int j = 0; j < 3; ++j)
             EXPECT_NEAR(a(match[i], match[j]), known.transition(i, j), 0.04) << i << "→" << j;
-        EXPECT_LE((fit.model.emissions()[match[i]].mean() - known.emissions[i].mean()).norm(), 0.15);
+        EXPECT_LE((fit.model.emissions()[match[i]].mean() - known.emissions[i].mean()).norm(),
+                  0.15);
         EXPECT_LE((fit.model.emissions()[match[i]].covariance() - known.emissions[i].covariance())
                       .cwiseAbs()
                       .maxCoeff(),
@@ -172,7 +180,8 @@ TEST(Hmm, BaumWelchRecoversAKnownModel)
     int right = 0, frames = 0;
     for (std::size_t s = 0; s < data.sequences.size(); ++s) {
         const ViterbiPath p = fit.model.viterbi(data.sequences[s]);
-        right += static_cast<int>(std::lround(pathAccuracy(p.states, data.states[s], match) * p.states.size()));
+        right += static_cast<int>(
+            std::lround(pathAccuracy(p.states, data.states[s], match) * p.states.size()));
         frames += static_cast<int>(p.states.size());
     }
     EXPECT_GE(static_cast<double>(right) / frames, 0.95);
@@ -186,6 +195,115 @@ TEST(Hmm, BaumWelchRecoversAKnownModel)
         EXPECT_LE((post.gamma - fit.gamma.middleCols(s * 80, 80)).cwiseAbs().maxCoeff(), 1e-9);
     }
     EXPECT_LE((fit.gamma.colwise().sum().array() - 1.0).abs().maxCoeff(), 1e-12);
+}
+
+// log Σ exp(v), for the reference recursions below.
+double logSumExp(const VectorXd& v)
+{
+    const double top = v.maxCoeff();
+    return top + std::log((v.array() - top).exp().sum());
+}
+
+// One Baum–Welch M step from `model`, written out in log space with plain
+// loops (independent of the library's scaled lockstep recursions): prior,
+// transitions and the γ-weighted Gaussians (ridge included).
+Hmm referenceBaumWelchStep(const Hmm& model, const std::vector<MatrixXd>& sequences, double ridge)
+{
+    const int k = model.states();
+    const MatrixXd& logA = model.logTransition();
+    VectorXd prior = VectorXd::Zero(k);
+    MatrixXd counts = MatrixXd::Zero(k, k);
+    MatrixXd all(model.dims(), 0), gammaAll(k, 0);
+    for (const MatrixXd& x : sequences) {
+        const MatrixXd logB = model.logEmission(x);
+        const int frames = static_cast<int>(x.cols());
+        MatrixXd la(k, frames), lb(k, frames);
+        for (int j = 0; j < k; ++j) la(j, 0) = model.logPrior()(j) + logB(j, 0);
+        for (int t = 1; t < frames; ++t)
+            for (int j = 0; j < k; ++j)
+                la(j, t) = logSumExp(la.col(t - 1) + logA.col(j)) + logB(j, t);
+        lb.col(frames - 1).setZero();
+        for (int t = frames - 2; t >= 0; --t)
+            for (int i = 0; i < k; ++i)
+                lb(i, t) = logSumExp(logA.row(i).transpose() + logB.col(t + 1) + lb.col(t + 1));
+        const double logP = logSumExp(la.col(frames - 1));
+        const MatrixXd gamma = (la + lb).array() - logP;
+        prior += gamma.col(0).array().exp().matrix();
+        for (int t = 0; t + 1 < frames; ++t)
+            for (int i = 0; i < k; ++i)
+                for (int j = 0; j < k; ++j)
+                    counts(i, j) +=
+                        std::exp(la(i, t) + logA(i, j) + logB(j, t + 1) + lb(j, t + 1) - logP);
+        all.conservativeResize(Eigen::NoChange, all.cols() + frames);
+        all.rightCols(frames) = x;
+        gammaAll.conservativeResize(Eigen::NoChange, gammaAll.cols() + frames);
+        gammaAll.rightCols(frames) = gamma.array().exp().matrix();
+    }
+    prior /= static_cast<double>(sequences.size());
+    for (int i = 0; i < k; ++i) counts.row(i) /= counts.row(i).sum();
+    std::vector<Gaussian> emissions;
+    for (int j = 0; j < k; ++j)
+        emissions.push_back(weightedGaussian(all, gammaAll.row(j).transpose(), ridge));
+    return Hmm(prior.array().log().matrix(), counts.array().log().matrix(), emissions);
+}
+
+TEST(Hmm, SequencesOfMixedLengthsMatchTheReferenceRecursions)
+{
+    // 45 sequences of lengths 1 to 150 in no order and one of 9000 frames:
+    // several lockstep groups (at most 32 sequences and 8192 slot-frames
+    // each, the long one alone), sequences ending at different frames,
+    // groups of different shapes sharing one work space.
+    std::vector<MatrixXd> sequences;
+    for (int s = 0; s < 45; ++s) {
+        const int length = s % 7 == 3 ? 1 : 1 + (s * 37) % 150;
+        sequences.push_back(
+            sampleKnown(1, length, static_cast<std::uint64_t>(20 + s)).sequences[0]);
+        if (s == 20) sequences.push_back(sampleKnown(1, 9000, 19).sequences[0]);
+    }
+    HmmOptions o = optionsFor(3, 1, 2);
+    o.tolerance = 0.0;
+    o.maxIterations = 2;
+    const HmmFit two = fitHmm(sequences, o);
+    o.maxIterations = 3;
+    const HmmFit three = fitHmm(sequences, o);
+    ASSERT_EQ(three.reseeds, 0);
+    ASSERT_EQ(three.iterations, 3);
+
+    // The returned γ and log-likelihood are those of one-sequence calls.
+    double total = 0.0;
+    for (std::size_t s = 0, first = 0; s < sequences.size(); first += sequences[s].cols(), ++s) {
+        const Posteriors post = three.model.posteriors(sequences[s]);
+        total += post.logLikelihood;
+        EXPECT_LE(
+            (post.gamma - three.gamma.middleCols(first, sequences[s].cols())).cwiseAbs().maxCoeff(),
+            1e-10)
+            << "sequence " << s;
+    }
+    EXPECT_NEAR(total, three.logLikelihood, 1e-9 * std::abs(total));
+
+    // The third M step is the textbook update of the second's model. The
+    // log-space reference adds and subtracts log-probabilities of about
+    // −4·10⁴ for the long sequence, so agreement is to ~10⁻¹⁰, not ε.
+    MatrixXd all(2, 0);
+    for (const MatrixXd& x : sequences) {
+        all.conservativeResize(Eigen::NoChange, all.cols() + x.cols());
+        all.rightCols(x.cols()) = x;
+    }
+    const Hmm ref =
+        referenceBaumWelchStep(two.model, sequences, o.regularisation * meanVariance(all));
+    EXPECT_LE(
+        (ref.logPrior().array().exp() - three.model.logPrior().array().exp()).abs().maxCoeff(),
+        1e-9);
+    EXPECT_LE((ref.logTransition().array().exp() - three.model.logTransition().array().exp())
+                  .abs()
+                  .maxCoeff(),
+              1e-9);
+    for (int j = 0; j < 3; ++j) {
+        EXPECT_LE((ref.emissions()[j].mean() - three.model.emissions()[j].mean()).norm(), 1e-9);
+        EXPECT_LE(
+            (ref.emissions()[j].covariance() - three.model.emissions()[j].covariance()).norm(),
+            1e-9);
+    }
 }
 
 TEST(Hmm, ViterbiOfTheTrueModelOnWellSeparatedEmissions)
@@ -343,12 +461,7 @@ TEST(Hmm, RestartsAreDeterministicAndPickTheBest)
     HmmOptions o = optionsFor(5, 4, 9);  // more states than the source: distinct optima
     o.maxIterations = 30;
     const HmmFit fit = fitHmm(data.sequences, o);
-    ASSERT_EQ(fit.restartLogLikelihoods.size(), 4u);
-    const auto top = std::max_element(fit.restartLogLikelihoods.begin(), fit.restartLogLikelihoods.end());
-    EXPECT_EQ(fit.logLikelihood, *top);
-    EXPECT_EQ(fit.restart, static_cast<int>(top - fit.restartLogLikelihoods.begin()));
-    const auto bottom = std::min_element(fit.restartLogLikelihoods.begin(), fit.restartLogLikelihoods.end());
-    EXPECT_GT(*top - *bottom, 1e-3) << "the restarts should reach different optima";
+    test::expectTheBestRestartWon(fit, 4);
     const HmmFit again = fitHmm(data.sequences, o);
     EXPECT_EQ(again.history, fit.history);
     EXPECT_EQ(again.model.logTransition(), fit.model.logTransition());
@@ -360,12 +473,51 @@ TEST(Hmm, SingleStateIsTheGaussianOfAllFrames)
     HmmOptions o = optionsFor(1, 1);
     const HmmFit fit = fitHmm(data.sequences, o);
     MatrixXd all(2, 100);
-    for (int s = 0; s < 4; ++s) all.middleCols(s * 25, 25) = data.sequences[static_cast<std::size_t>(s)];
-    const Gaussian g = weightedGaussian(all, VectorXd::Ones(100), o.regularisation * meanVariance(all));
+    for (int s = 0; s < 4; ++s)
+        all.middleCols(s * 25, 25) = data.sequences[static_cast<std::size_t>(s)];
+    const Gaussian g =
+        weightedGaussian(all, VectorXd::Ones(100), o.regularisation * meanVariance(all));
     EXPECT_LE((fit.model.emissions()[0].mean() - g.mean()).norm(), 1e-12);
     EXPECT_LE((fit.model.emissions()[0].covariance() - g.covariance()).norm(), 1e-12);
     EXPECT_NEAR(fit.logLikelihood, g.logDensities(all).sum(), 1e-9);
 }
+
+#if defined(HF_CAN_COUNT_ALLOCS)
+// |N(0, 1)| draws, rows × cols: emission log-likelihoods for the
+// allocation test.
+MatrixXd normalsAbs(Eigen::Index rows, Eigen::Index cols)
+{
+    std::mt19937_64 rng(77);
+    std::normal_distribution<double> normal;
+    MatrixXd m(rows, cols);
+    for (Eigen::Index i = 0; i < m.size(); ++i) m.data()[i] = std::abs(normal(rng));
+    return m;
+}
+
+TEST(Hmm, RecursionsDoNotAllocatePerFrame)
+{
+    // The same number of allocations for 10 and 1000 frames: the work space
+    // is sized up front and the frame loops allocate nothing.
+    const int k = 8;
+    MatrixXd logA = MatrixXd::Constant(k, k, std::log(0.3 / (k - 1)));
+    logA.diagonal().setConstant(std::log(0.7));
+    const VectorXd logPrior = VectorXd::Constant(k, -std::log(static_cast<double>(k)));
+    auto allocations = [&](int frames, bool forwardBackwardPass) {
+        const MatrixXd logE = -normalsAbs(k, frames);
+        gAllocs = 0;
+        gCountAllocs = true;
+        if (forwardBackwardPass)
+            forwardBackward(logPrior, logA, logE);
+        else
+            viterbi(logPrior, logA, logE);
+        gCountAllocs = false;
+        return gAllocs.load();
+    };
+    EXPECT_EQ(allocations(10, true), allocations(1000, true));
+    EXPECT_EQ(allocations(10, false), allocations(1000, false));
+    EXPECT_GE(allocations(10, true), 1);  // the counter sees the work space
+}
+#endif
 
 TEST(Hmm, InvalidInputsThrow)
 {

@@ -5,7 +5,6 @@
 #include "mixture_em.hpp"
 
 #include <cmath>
-#include <limits>
 #include <string>
 #include <utility>
 
@@ -54,7 +53,8 @@ GaussianMixture::GaussianMixture(Eigen::VectorXd weights, std::vector<Gaussian> 
 Eigen::MatrixXd GaussianMixture::means() const
 {
     Eigen::MatrixXd m(dims(), components());
-    for (int j = 0; j < components(); ++j) m.col(j) = components_[static_cast<std::size_t>(j)].mean();
+    for (int j = 0; j < components(); ++j)
+        m.col(j) = components_[static_cast<std::size_t>(j)].mean();
     return m;
 }
 
@@ -94,19 +94,12 @@ Eigen::VectorXi GaussianMixture::assign(const Eigen::MatrixXd& data) const
 
 GmmFit fitGmm(const Eigen::MatrixXd& data, const GmmOptions& options, const FitProgress& progress)
 {
-    const detail::EmSettings settings{"GMM",
-                                      options.k,
-                                      options.maxIterations,
-                                      options.tolerance,
-                                      options.restarts,
-                                      options.regularisation,
-                                      options.kmeansIterations,
-                                      options.minOccupancy};
+    const detail::EmSettings settings = detail::emSettings("GMM", options.k, options);
     detail::checkEmSettings(settings);
     const double ridge = detail::checkEmData(settings, data);
 
     GmmFit best;
-    best.logLikelihood = -std::numeric_limits<double>::infinity();
+    static_cast<EmReport&>(best) = detail::emptyReport();
     Eigen::VectorXd perSample, occupancy;
     for (int restart = 0; restart < options.restarts; ++restart) {
         detail::MixtureStart start =
@@ -114,36 +107,17 @@ GmmFit fitGmm(const Eigen::MatrixXd& data, const GmmOptions& options, const FitP
                                 detail::restartSeed(options.seed, restart), ridge);
         Eigen::VectorXd weights = std::move(start.weights);
         std::vector<Gaussian> components = std::move(start.components);
-        std::vector<double> history;
-        int reseeds = 0;
-        bool reseededLast = false, converged = false;
-        double ll = 0.0;
-        for (int it = 0;; ++it) {
+        detail::RestartTrace trace(settings, data.cols(), restart, progress);
+        for (;;) {
             Eigen::MatrixXd resp = logJoint(weights, components, data);
             normaliseLogJoint(resp, perSample);
-            const double previous = ll;
-            ll = perSample.sum();
-            history.push_back(ll);
-            if (progress) progress(restart, it, ll);
-            if (detail::emShouldStop(it, options.maxIterations, ll, previous, options.tolerance,
-                                     data.cols(), reseededLast, converged))
-                break;
-            const int n = detail::reestimateComponents(data, resp, ridge, options.minOccupancy,
-                                                       perSample, components, occupancy);
+            if (trace.afterEStep(perSample.sum())) break;
+            trace.afterMStep(detail::reestimateComponents(data, resp, ridge, options.minOccupancy,
+                                                          perSample, components, occupancy));
             weights = occupancy / occupancy.sum();
-            reseededLast = n > 0;
-            reseeds += n;
         }
-        best.restartLogLikelihoods.push_back(ll);
-        if (ll > best.logLikelihood) {
+        if (trace.fileInto(best))
             best.model = GaussianMixture(std::move(weights), std::move(components));
-            best.logLikelihood = ll;
-            best.restart = restart;
-            best.iterations = static_cast<int>(history.size()) - 1;
-            best.converged = converged;
-            best.reseeds = reseeds;
-            best.history = std::move(history);
-        }
     }
     if (best.model.components() == 0)
         throw DataError("GMM log-likelihood is not a number on every restart.");

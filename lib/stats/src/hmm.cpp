@@ -6,7 +6,6 @@
 #include "mixture_em.hpp"
 
 #include <cmath>
-#include <limits>
 #include <string>
 #include <utility>
 
@@ -24,11 +23,10 @@ void checkEmissionSet(Eigen::Index states, const std::vector<Gaussian>& emission
             throw InvalidArgument("The emission Gaussians of an HMM must share one dimension.");
 }
 
-// The frames of every sequence side by side (D × ΣT) and where each starts.
+// The frames of every sequence side by side (D × ΣT) and where each is.
 struct Frames {
     Eigen::MatrixXd all;
-    std::vector<Eigen::Index> start, length;
-    Eigen::Index longest = 0;
+    std::vector<detail::SequenceSpan> spans;
 };
 
 Frames concatenate(const std::vector<Eigen::MatrixXd>& sequences)
@@ -44,21 +42,20 @@ Frames concatenate(const std::vector<Eigen::MatrixXd>& sequences)
                                   std::to_string(dims) + ".");
         if (sequences[s].cols() < 1)
             throw InvalidArgument("HMM training sequence " + std::to_string(s) + " has no frames.");
-        f.start.push_back(total);
-        f.length.push_back(sequences[s].cols());
-        f.longest = std::max(f.longest, sequences[s].cols());
+        f.spans.push_back({total, sequences[s].cols()});
         total += sequences[s].cols();
     }
     f.all.resize(dims, total);
     for (std::size_t s = 0; s < sequences.size(); ++s)
-        f.all.middleCols(f.start[s], f.length[s]) = sequences[s];
+        f.all.middleCols(f.spans[s].start, f.spans[s].length) = sequences[s];
     return f;
 }
 
 Eigen::MatrixXd initialTransitions(int states, double selfTransition)
 {
     if (states == 1) return Eigen::MatrixXd::Ones(1, 1);
-    Eigen::MatrixXd a = Eigen::MatrixXd::Constant(states, states, (1.0 - selfTransition) / (states - 1));
+    Eigen::MatrixXd a =
+        Eigen::MatrixXd::Constant(states, states, (1.0 - selfTransition) / (states - 1));
     a.diagonal().setConstant(selfTransition);
     return a;
 }
@@ -103,14 +100,7 @@ ViterbiPath Hmm::viterbi(const Eigen::MatrixXd& sequence) const
 HmmFit fitHmm(const std::vector<Eigen::MatrixXd>& sequences, const HmmOptions& options,
               const FitProgress& progress)
 {
-    const detail::EmSettings settings{"HMM",
-                                      options.states,
-                                      options.maxIterations,
-                                      options.tolerance,
-                                      options.restarts,
-                                      options.regularisation,
-                                      options.kmeansIterations,
-                                      options.minOccupancy};
+    const detail::EmSettings settings = detail::emSettings("HMM", options.states, options);
     detail::checkEmSettings(settings);
     if (options.states > 1 && !(options.selfTransition > 0.0 && options.selfTransition < 1.0))
         throw InvalidArgument("HMM selfTransition " + std::to_string(options.selfTransition) +
@@ -121,13 +111,15 @@ HmmFit fitHmm(const std::vector<Eigen::MatrixXd>& sequences, const HmmOptions& o
     const int k = options.states;
     const Eigen::Index total = frames.all.cols();
     const std::size_t count = sequences.size();
+    const std::vector<std::vector<detail::SequenceSpan>> groups =
+        detail::lockstepGroups(frames.spans);
     detail::ForwardBackwardWork work;
-    work.reserve(k, frames.longest);
+    work.reserve(k, groups);
     Eigen::MatrixXd gamma(k, total), sums(k, k);
     Eigen::VectorXd frameQuality(total), occupancy;
 
     HmmFit best;
-    best.logLikelihood = -std::numeric_limits<double>::infinity();
+    static_cast<EmReport&>(best) = detail::emptyReport();
     for (int restart = 0; restart < options.restarts; ++restart) {
         std::vector<Gaussian> emissions =
             detail::kmeansStart(frames.all, k, options.kmeansIterations,
@@ -135,52 +127,31 @@ HmmFit fitHmm(const std::vector<Eigen::MatrixXd>& sequences, const HmmOptions& o
                 .components;
         Eigen::VectorXd prior = Eigen::VectorXd::Constant(k, 1.0 / k);
         Eigen::MatrixXd transition = initialTransitions(k, options.selfTransition);
-        std::vector<double> history;
-        int reseeds = 0;
-        bool reseededLast = false, converged = false;
-        double ll = 0.0;
-        for (int it = 0;; ++it) {
+        detail::RestartTrace trace(settings, total, restart, progress);
+        for (;;) {
             const Eigen::MatrixXd logEmission = logDensityMatrix(emissions, frames.all);
             sums.setZero();
-            const double previous = ll;
-            ll = 0.0;
-            for (std::size_t s = 0; s < count; ++s) {
-                const Eigen::Index first = frames.start[s], length = frames.length[s];
-                ll += detail::scaledForwardBackward(prior, transition,
-                                                    logEmission.middleCols(first, length), work,
-                                                    gamma.middleCols(first, length), &sums);
-                frameQuality.segment(first, length) = work.frameLogLikelihood.head(length);
-            }
-            history.push_back(ll);
-            if (progress) progress(restart, it, ll);
-            if (detail::emShouldStop(it, options.maxIterations, ll, previous, options.tolerance,
-                                     total, reseededLast, converged))
-                break;
+            double ll = 0.0;
+            for (const std::vector<detail::SequenceSpan>& group : groups)
+                ll += detail::forwardBackwardGroup(prior, transition, logEmission, group, work,
+                                                   gamma, &frameQuality, &sums);
+            if (trace.afterEStep(ll)) break;
 
             prior.setZero();
-            for (std::size_t s = 0; s < count; ++s) prior += gamma.col(frames.start[s]);
+            for (const detail::SequenceSpan& span : frames.spans) prior += gamma.col(span.start);
             prior /= static_cast<double>(count);
             const Eigen::MatrixXd expected = transition.cwiseProduct(sums);
             for (int i = 0; i < k; ++i) {
                 const double out = expected.row(i).sum();
                 if (out > 0.0) transition.row(i) = expected.row(i) / out;
             }
-            const int n = detail::reestimateComponents(frames.all, gamma, ridge,
-                                                       options.minOccupancy, frameQuality,
-                                                       emissions, occupancy);
-            reseededLast = n > 0;
-            reseeds += n;
+            trace.afterMStep(detail::reestimateComponents(frames.all, gamma, ridge,
+                                                          options.minOccupancy, frameQuality,
+                                                          emissions, occupancy));
         }
-        best.restartLogLikelihoods.push_back(ll);
-        if (ll > best.logLikelihood) {
+        if (trace.fileInto(best)) {
             best.model = Hmm(prior.array().log().matrix(), transition.array().log().matrix(),
                              std::move(emissions));
-            best.logLikelihood = ll;
-            best.restart = restart;
-            best.iterations = static_cast<int>(history.size()) - 1;
-            best.converged = converged;
-            best.reseeds = reseeds;
-            best.history = std::move(history);
             best.gamma = gamma;
         }
     }

@@ -5,8 +5,10 @@
 #include "hierface/core/error.hpp"
 #include "hierface/stats/kmeans.hpp"
 
+#include <algorithm>
 #include <cmath>
 #include <limits>
+#include <utility>
 
 namespace hf::stats::detail {
 
@@ -16,8 +18,8 @@ void require(bool ok, const EmSettings& s, const std::string& field, const std::
              const char* range)
 {
     if (!ok)
-        throw InvalidArgument(std::string(s.what) + " " + field + " " + value + " must be " + range +
-                              ".");
+        throw InvalidArgument(std::string(s.what) + " " + field + " " + value + " must be " +
+                              range + ".");
 }
 
 }  // namespace
@@ -72,20 +74,19 @@ MixtureStart kmeansStart(const Eigen::MatrixXd& data, int k, int kmeansIteration
     const KMeansResult clusters = kmeans(data, ko);
 
     const Eigen::Index n = data.cols();
+    Eigen::MatrixXd membership = Eigen::MatrixXd::Zero(k, n);
+    for (Eigen::Index i = 0; i < n; ++i) membership(clusters.labels(i), i) = 1.0;
     MixtureStart start;
-    start.weights = Eigen::VectorXd::Zero(k);
-    for (Eigen::Index i = 0; i < n; ++i) start.weights(clusters.labels(i)) += 1.0;
-    Eigen::MatrixXd scratch;
-    const Gaussian everything =
-        weightedGaussianUnchecked(data, Eigen::VectorXd::Ones(n), ridge, scratch);
-    start.components.reserve(static_cast<std::size_t>(k));
+    start.weights = membership.rowwise().sum();
+    std::vector<bool> wanted(static_cast<std::size_t>(k));
+    for (int c = 0; c < k; ++c) wanted[static_cast<std::size_t>(c)] = start.weights(c) >= 2.0;
+    start.components.resize(static_cast<std::size_t>(k));
+    weightedGaussians(data, membership, ridge, wanted, start.components);
+    const Gaussian everything = weightedGaussian(data, Eigen::VectorXd::Ones(n), ridge);
     for (int c = 0; c < k; ++c) {
-        if (start.weights(c) >= 2.0) {
-            const Eigen::VectorXd member = (clusters.labels.array() == c).cast<double>();
-            start.components.push_back(weightedGaussianUnchecked(data, member, ridge, scratch));
-        } else {
-            start.components.emplace_back(clusters.centres.col(c), everything.covariance());
-        }
+        if (!wanted[static_cast<std::size_t>(c)])
+            start.components[static_cast<std::size_t>(c)] =
+                Gaussian(clusters.centres.col(c), everything.covariance());
         // An empty cluster (fewer distinct samples than k) still gets a
         // finite log-weight; EM re-seeds it if it stays empty.
         start.weights(c) = std::max(start.weights(c), 1.0);
@@ -94,40 +95,39 @@ MixtureStart kmeansStart(const Eigen::MatrixXd& data, int k, int kmeansIteration
     return start;
 }
 
-int reestimateComponents(const Eigen::MatrixXd& data, const Eigen::MatrixXd& weights,
-                         double ridge, double minOccupancy, const Eigen::VectorXd& fitQuality,
+int reestimateComponents(const Eigen::MatrixXd& data, const Eigen::MatrixXd& weights, double ridge,
+                         double minOccupancy, const Eigen::VectorXd& fitQuality,
                          std::vector<Gaussian>& components, Eigen::VectorXd& occupancy)
 {
     const Eigen::Index k = weights.rows();
     occupancy = weights.rowwise().sum();
-    Eigen::MatrixXd scratch;
-    Eigen::MatrixXd covarianceSum = Eigen::MatrixXd::Zero(data.rows(), data.rows());
-    int live = 0;
+    const double floor = std::max(minOccupancy, kOccupancyFloor);
+    std::vector<bool> live(static_cast<std::size_t>(k));
+    int liveCount = 0;
     for (Eigen::Index j = 0; j < k; ++j) {
-        if (!(occupancy(j) >= minOccupancy) || !(occupancy(j) > 0.0)) continue;
-        components[static_cast<std::size_t>(j)] =
-            weightedGaussianUnchecked(data, weights.row(j).transpose(), ridge, scratch);
-        covarianceSum += components[static_cast<std::size_t>(j)].covariance();
-        ++live;
+        live[static_cast<std::size_t>(j)] = occupancy(j) >= floor;
+        liveCount += live[static_cast<std::size_t>(j)];
     }
-    if (live == k) return 0;
+    weightedGaussians(data, weights, ridge, live, components);
+    if (liveCount == k) return 0;
 
     // Re-seed: a component-sized Gaussian on the worst-explained samples.
-    if (live == 0)
-        for (const Gaussian& g : components) covarianceSum += g.covariance();
-    const Eigen::MatrixXd reseedCovariance = covarianceSum / (live > 0 ? live : k);
+    Eigen::MatrixXd covarianceSum = Eigen::MatrixXd::Zero(data.rows(), data.rows());
+    for (Eigen::Index j = 0; j < k; ++j)
+        if (live[static_cast<std::size_t>(j)] || liveCount == 0)
+            covarianceSum += components[static_cast<std::size_t>(j)].covariance();
+    const Eigen::MatrixXd reseedCovariance = covarianceSum / (liveCount > 0 ? liveCount : k);
     std::vector<bool> used(static_cast<std::size_t>(data.cols()), false);
     int reseeded = 0;
     for (Eigen::Index j = 0; j < k; ++j) {
-        if (occupancy(j) >= minOccupancy && occupancy(j) > 0.0) continue;
-        Eigen::Index worst = -1;
+        if (live[static_cast<std::size_t>(j)]) continue;
+        Eigen::Index worst = 0;
         double worstQuality = std::numeric_limits<double>::infinity();
         for (Eigen::Index i = 0; i < data.cols(); ++i)
-            if (!used[static_cast<std::size_t>(i)] && (worst < 0 || fitQuality(i) < worstQuality)) {
+            if (!used[static_cast<std::size_t>(i)] && fitQuality(i) < worstQuality) {
                 worst = i;
                 worstQuality = fitQuality(i);
             }
-        if (worst < 0) worst = 0;  // more dead components than samples: cannot happen (k <= N)
         used[static_cast<std::size_t>(worst)] = true;
         components[static_cast<std::size_t>(j)] = Gaussian(data.col(worst), reseedCovariance);
         occupancy(j) = 1.0;
@@ -136,12 +136,48 @@ int reestimateComponents(const Eigen::MatrixXd& data, const Eigen::MatrixXd& wei
     return reseeded;
 }
 
-bool emShouldStop(int iteration, int maxIterations, double ll, double previous,
-                  double tolerance, Eigen::Index samples, bool reseededLast, bool& converged)
+RestartTrace::RestartTrace(const EmSettings& settings, Eigen::Index samples, int restart,
+                           const FitProgress& progress)
+    : settings_(settings), samples_(samples), restart_(restart), progress_(progress)
 {
-    converged = iteration > 0 && !reseededLast &&
-                ll - previous < tolerance * static_cast<double>(samples);
-    return converged || iteration >= maxIterations;
+}
+
+bool RestartTrace::afterEStep(double logLikelihood)
+{
+    const int iteration = static_cast<int>(history_.size());
+    converged_ =
+        iteration > 0 && !reseededLast_ &&
+        logLikelihood - history_.back() < settings_.tolerance * static_cast<double>(samples_);
+    history_.push_back(logLikelihood);
+    if (progress_) progress_(restart_, iteration, logLikelihood);
+    return converged_ || iteration >= settings_.maxIterations;
+}
+
+void RestartTrace::afterMStep(int reseeded)
+{
+    reseededLast_ = reseeded > 0;
+    reseeds_ += reseeded;
+}
+
+bool RestartTrace::fileInto(EmReport& report)
+{
+    const double ll = history_.back();
+    report.restartLogLikelihoods.push_back(ll);
+    if (!(ll > report.logLikelihood)) return false;
+    report.logLikelihood = ll;
+    report.restart = restart_;
+    report.iterations = static_cast<int>(history_.size()) - 1;
+    report.converged = converged_;
+    report.reseeds = reseeds_;
+    report.history = std::move(history_);
+    return true;
+}
+
+EmReport emptyReport()
+{
+    EmReport r;
+    r.logLikelihood = -std::numeric_limits<double>::infinity();
+    return r;
 }
 
 }  // namespace hf::stats::detail

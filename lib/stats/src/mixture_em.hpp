@@ -3,6 +3,7 @@
 // Gaussian components with re-seeding of empty ones.
 #pragma once
 
+#include "hierface/stats/em_report.hpp"
 #include "hierface/stats/gaussian.hpp"
 
 #include <Eigen/Core>
@@ -47,21 +48,57 @@ struct MixtureStart {
 MixtureStart kmeansStart(const Eigen::MatrixXd& data, int k, int kmeansIterations,
                          std::uint64_t seed, double ridge);
 
-// M step of the components: component j becomes the weightedGaussian of
+// Responsibility sums below this always count as empty, whatever
+// minOccupancy says: moments divided by less are round-off.
+inline constexpr double kOccupancyFloor = 1e-6;
+
+// M step of the components: component j becomes the weighted Gaussian of
 // data under row j of weights (k × N), ridge added. A component whose row
-// sums to less than minOccupancy is re-seeded at the not yet used sample of
-// lowest fitQuality (N, e.g. log p(x_i)), with the average covariance of the
-// re-estimated ones. occupancy (k) receives the row sums, re-seeded rows
-// set to 1. Returns the number of re-seeded components.
+// sums to less than max(minOccupancy, kOccupancyFloor) is re-seeded at the
+// not yet used sample of lowest fitQuality (N, e.g. log p(x_i)), with the
+// average covariance of the re-estimated ones. occupancy (k) receives the
+// row sums, re-seeded rows set to 1. Returns the number of re-seeded
+// components.
 int reestimateComponents(const Eigen::MatrixXd& data, const Eigen::MatrixXd& weights,
                          double ridge, double minOccupancy, const Eigen::VectorXd& fitQuality,
                          std::vector<Gaussian>& components, Eigen::VectorXd& occupancy);
 
-// True when the fit should stop after the E step of `iteration` with
-// log-likelihood ll (previous: the one before): the budget is spent, or the
-// mean gain per sample is below tolerance (not checked right after a
-// re-seed, which may lower the likelihood).
-bool emShouldStop(int iteration, int maxIterations, double ll, double previous,
-                  double tolerance, Eigen::Index samples, bool reseededLast, bool& converged);
+// The bookkeeping of one restart: history, stopping rule, progress calls.
+class RestartTrace {
+public:
+    RestartTrace(const EmSettings& settings, Eigen::Index samples, int restart,
+                 const FitProgress& progress);
+    // Records the log-likelihood of the E step just done and reports it;
+    // true when the restart is over: the M-step budget is spent, or the
+    // mean gain per sample fell below the tolerance (not checked right
+    // after a re-seed, which may lower the likelihood).
+    bool afterEStep(double logLikelihood);
+    void afterMStep(int reseeded);
+    // Files the finished restart into report (restartLogLikelihoods, and
+    // the summary fields when it beats the best so far); returns whether it
+    // did, so that the caller keeps its model.
+    bool fileInto(EmReport& report);
+
+private:
+    const EmSettings& settings_;
+    Eigen::Index samples_;
+    int restart_;
+    const FitProgress& progress_;
+    std::vector<double> history_;
+    int reseeds_ = 0;
+    bool reseededLast_ = false;
+    bool converged_ = false;
+};
+
+// Reads the shared fields of GmmOptions / HmmOptions.
+template <class Options>
+EmSettings emSettings(const char* what, int k, const Options& o)
+{
+    return {what, k, o.maxIterations, o.tolerance, o.restarts, o.regularisation,
+            o.kmeansIterations, o.minOccupancy};
+}
+
+// An empty report whose best log-likelihood any restart beats.
+EmReport emptyReport();
 
 }  // namespace hf::stats::detail

@@ -1,6 +1,9 @@
-// Full-covariance multivariate Gaussian, factored once (Cholesky, Eigen LLT)
-// so that densities and Mahalanobis distances of many samples cost one
-// triangular solve on a D × N block. The building block of the mixture
+// Full-covariance multivariate Gaussian, factored once (Cholesky, Eigen
+// LLT, and the inverse factor L⁻¹) so that scoring many samples is matrix
+// products: z = L⁻¹ (x − μ) for a block of columns at a time, stacked over
+// several Gaussians in logDensityMatrix / nearestByMahalanobis (one GEMM per
+// chunk of frames instead of k triangular solves, several times faster for
+// the HMM's 12 × 35,000 frame blocks). The building block of the mixture
 // model (gmm.hpp) and of the HMM emissions (hmm.hpp); the speech–appearance
 // model and the HMCM also use it directly for their per-cluster / per-state
 // speech Gaussians (docs/method.md, SAM and HMCM).
@@ -42,21 +45,23 @@ public:
     int dims() const { return static_cast<int>(mean_.size()); }
     const Eigen::VectorXd& mean() const { return mean_; }
     const Eigen::MatrixXd& covariance() const { return covariance_; }  // ridge included
-    // Lower Cholesky factor L, covariance() = L Lᵀ.
+    // Lower Cholesky factor L, covariance() = L Lᵀ, and its inverse L⁻¹
+    // (lower triangular), so that Σ⁻¹ = L⁻ᵀ L⁻¹.
     const Eigen::MatrixXd& choleskyFactor() const { return factor_; }
+    const Eigen::MatrixXd& inverseFactor() const { return inverseFactor_; }
     double logDeterminant() const { return logDet_; }  // log |Σ|
+    double logNormaliser() const { return logNormaliser_; }  // −(D log 2π + log |Σ|) / 2
 
     // Squared Mahalanobis distance and log-density of one sample (D × 1).
     double mahalanobis(const Eigen::Ref<const Eigen::VectorXd>& x) const;
     double logDensity(const Eigen::Ref<const Eigen::VectorXd>& x) const;
 
     // Batched forms for x D × N: out (size N) receives one value per column.
-    // scratch is resized to D × N and overwritten (pass the same matrix on
-    // every call to avoid reallocating; it is not part of the result).
+    // They allocate only two D × 256 buffers, whatever N.
     void mahalanobisDistances(const Eigen::Ref<const Eigen::MatrixXd>& x,
-                              Eigen::Ref<Eigen::VectorXd> out, Eigen::MatrixXd& scratch) const;
-    void logDensities(const Eigen::Ref<const Eigen::MatrixXd>& x, Eigen::Ref<Eigen::VectorXd> out,
-                      Eigen::MatrixXd& scratch) const;
+                              Eigen::Ref<Eigen::VectorXd> out) const;
+    void logDensities(const Eigen::Ref<const Eigen::MatrixXd>& x,
+                      Eigen::Ref<Eigen::VectorXd> out) const;
     // Allocating conveniences of the above.
     Eigen::VectorXd mahalanobisDistances(const Eigen::MatrixXd& x) const;
     Eigen::VectorXd logDensities(const Eigen::MatrixXd& x) const;
@@ -71,8 +76,9 @@ private:
     Eigen::VectorXd mean_;
     Eigen::MatrixXd covariance_;
     Eigen::MatrixXd factor_;
+    Eigen::MatrixXd inverseFactor_;
     double logDet_ = 0.0;
-    double logNormaliser_ = 0.0;  // −(D log 2π + log |Σ|) / 2
+    double logNormaliser_ = 0.0;
 };
 
 // Mean variance tr(C) / D of the population covariance C of data (D × N,
@@ -99,7 +105,9 @@ Eigen::VectorXi nearestByMahalanobis(const std::vector<Gaussian>& gaussians,
                                      Eigen::MatrixXd* distances = nullptr);
 
 // k × N matrix of log N(x_t; μ_j, Σ_j): row j for Gaussian j (the HMM
-// emission matrix). Requires as nearestByMahalanobis.
+// emission matrix). Requires as nearestByMahalanobis. Computed with the
+// data shifted to the mean of the means, so L⁻¹x − L⁻¹μ loses little to
+// cancellation.
 Eigen::MatrixXd logDensityMatrix(const std::vector<Gaussian>& gaussians,
                                  const Eigen::MatrixXd& data);
 

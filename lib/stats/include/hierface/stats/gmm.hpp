@@ -11,14 +11,16 @@
 //     cluster covariance (the covariance of all data for clusters of fewer
 //     than two samples);
 //   E step in log space (log-sum-exp over components);
-//   M step: the weighted ML estimates, every covariance plus the ridge
-//     regularisation · meanVariance(data) · I.
-// A component whose responsibility sum falls below minOccupancy samples is
-// re-seeded at the worst-explained sample (lowest log p(x) under the
-// mixture): mean there, covariance the average of the other components',
-// weight of one sample. Such an iteration may lower the likelihood; without
-// re-seeds EM never lowers it (up to round-off; the ridge makes the M step
-// approximate, by an amount far below the tolerance for small ridges).
+//   M step: the weighted ML estimates (all components from two matrix
+//     products of moments about the data mean), every covariance plus the
+//     ridge regularisation · meanVariance(data) · I.
+// A component whose responsibility sum falls below minOccupancy samples
+// (and always below 1e-6) is re-seeded at the worst-explained sample
+// (lowest log p(x) under the mixture): mean there, covariance the average
+// of the other components', weight of one sample. Such an iteration may
+// lower the likelihood; without re-seeds EM never lowers it (up to
+// round-off; the ridge makes the M step approximate, by an amount far below
+// the tolerance for small ridges).
 // Iteration stops when the mean per-sample log-likelihood gains less than
 // tolerance, or after maxIterations M steps. The restart with the highest
 // final log-likelihood wins.
@@ -27,7 +29,7 @@
 // may be called concurrently); fitGmm() is reentrant.
 #pragma once
 
-#include "hierface/stats/fit_progress.hpp"
+#include "hierface/stats/em_report.hpp"
 #include "hierface/stats/gaussian.hpp"
 
 #include <Eigen/Core>
@@ -38,14 +40,16 @@
 namespace hf::stats {
 
 struct GmmOptions {
-    int k = 120;                 // components, 1 <= k <= N (thesis SAM: about 120)
-    int maxIterations = 200;     // EM (M step) iterations per restart, >= 1
-    double tolerance = 1e-6;     // stop when the mean log-likelihood per sample gains less (>= 0)
-    int restarts = 20;           // independent k-means++ starts, >= 1 (thesis: 20)
-    std::uint64_t seed = 1;      // equal seeds give equal fits
-    double regularisation = 1e-6;  // ridge on every covariance, relative to meanVariance(data), >= 0
-    int kmeansIterations = 10;   // Lloyd iterations of each start, >= 1 (thesis: 10)
-    double minOccupancy = 1.0;   // re-seed a component with fewer samples' worth of responsibility (>= 0)
+    int k = 120;              // components, 1 <= k <= N (thesis SAM: about 120)
+    int maxIterations = 200;  // EM (M step) iterations per restart, >= 1
+    double tolerance = 1e-5;  // stop when the mean log-likelihood per sample gains less, >= 0
+    int restarts = 20;        // independent k-means++ starts, >= 1 (thesis: 20)
+    std::uint64_t seed = 1;   // equal seeds give equal fits
+    // Ridge added to every covariance, relative to meanVariance(data), >= 0.
+    double regularisation = 1e-6;
+    int kmeansIterations = 10;  // Lloyd iterations of each start, >= 1 (thesis: 10)
+    // Re-seed a component holding fewer samples' worth of responsibility, >= 0.
+    double minOccupancy = 1.0;
 };
 
 class GaussianMixture {
@@ -77,15 +81,10 @@ private:
     std::vector<Gaussian> components_;
 };
 
-struct GmmFit {
-    GaussianMixture model;                     // the winning restart's mixture
-    std::vector<double> history;               // winner's total log-likelihood after 0, 1, ... M steps
-    double logLikelihood = 0.0;                // Σ_i log p(x_i) under model (== history.back())
-    int restart = 0;                           // index of the winning restart
-    int iterations = 0;                        // winner's M steps
-    bool converged = false;                    // winner stopped on the tolerance
-    int reseeds = 0;                           // components the winner re-seeded
-    std::vector<double> restartLogLikelihoods;  // final log-likelihood of every restart
+// The report (em_report.hpp: history, log-likelihood, winning restart...)
+// and the winning restart's mixture.
+struct GmmFit : EmReport {
+    GaussianMixture model;
 };
 
 // Requires: data D × N with D >= 1 and finite values, options in range

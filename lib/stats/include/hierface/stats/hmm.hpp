@@ -16,7 +16,8 @@
 // Numerics: forward–backward runs in scaled form (Rabiner): per frame the
 // emission log-likelihoods are shifted by their maximum and exponentiated,
 // each forward column is normalised and the log scale factors summed, so
-// the recursions are plain k × k matrix–vector products. Emission
+// the recursions are plain matrix products (fitHmm runs up to 32 sequences
+// in lockstep: one k × k by k × 32 product per frame). Emission
 // log-likelihoods more than 700 below the frame's best are raised to that
 // floor (e^−700: such states carry no posterior mass anyway), which keeps
 // every scale factor positive. Viterbi runs in log space.
@@ -29,10 +30,10 @@
 // transitions = expected counts row-normalised (a state never left keeps its
 // row), Gaussians = γ-weighted ML estimates plus the ridge regularisation ·
 // meanVariance(all frames) · I. A state with less than minOccupancy frames'
-// worth of posterior is re-seeded at the worst-explained frame (lowest
-// log p(o_t | o_1..t−1)), with the average covariance of the other states.
-// Stops as fitGmm does (gmm.hpp); the restart of highest final
-// log-likelihood wins.
+// worth of posterior (and always below 1e-6) is re-seeded at the
+// worst-explained frame (lowest log p(o_t | o_1..t−1)), with the average
+// covariance of the other states. Stops as fitGmm does (gmm.hpp); the
+// restart of highest final log-likelihood wins.
 //
 // Errors: out-of-range options, dimension mismatches, non-finite data or
 // malformed chains throw hf::InvalidArgument; fewer frames than states or
@@ -42,7 +43,7 @@
 // concurrently); the free functions and fitHmm() are reentrant.
 #pragma once
 
-#include "hierface/stats/fit_progress.hpp"
+#include "hierface/stats/em_report.hpp"
 #include "hierface/stats/gaussian.hpp"
 
 #include <Eigen/Core>
@@ -53,15 +54,17 @@
 namespace hf::stats {
 
 struct HmmOptions {
-    int states = 120;            // k, 1 <= k <= total frames
-    int maxIterations = 100;     // Baum–Welch (M step) iterations per restart, >= 1
-    double tolerance = 1e-6;     // stop when the mean log-likelihood per frame gains less (>= 0)
-    int restarts = 20;           // independent k-means starts, >= 1 (thesis: 20)
-    std::uint64_t seed = 1;      // equal seeds give equal fits
-    double regularisation = 1e-6;  // ridge on every covariance, relative to meanVariance(frames), >= 0
-    int kmeansIterations = 10;   // Lloyd iterations of each start, >= 1
-    double selfTransition = 0.9;  // initial P(q_t+1 = j | q_t = j), in (0, 1) (1 when k == 1)
-    double minOccupancy = 1.0;   // re-seed a state with fewer frames' worth of posterior (>= 0)
+    int states = 120;         // k, 1 <= k <= total frames
+    int maxIterations = 100;  // Baum–Welch (M step) iterations per restart, >= 1
+    double tolerance = 1e-5;  // stop when the mean log-likelihood per frame gains less, >= 0
+    int restarts = 20;        // independent k-means starts, >= 1 (thesis: 20)
+    std::uint64_t seed = 1;   // equal seeds give equal fits
+    // Ridge added to every covariance, relative to meanVariance(all frames), >= 0.
+    double regularisation = 1e-6;
+    int kmeansIterations = 10;    // Lloyd iterations of each start, >= 1
+    double selfTransition = 0.9;  // initial P(q_t+1 = j | q_t = j), in (0, 1) (unused when k == 1)
+    // Re-seed a state holding fewer frames' worth of posterior, >= 0.
+    double minOccupancy = 1.0;
 };
 
 // A chain is valid when logPrior has k >= 1 entries and logTransition is
@@ -75,8 +78,8 @@ struct ViterbiPath {
 };
 
 struct Posteriors {
-    Eigen::MatrixXd gamma;        // k × T, γ_t(j) = P(q_t = j | o_1..T); columns sum to 1
-    double logLikelihood = 0.0;   // log P(o_1..T)
+    Eigen::MatrixXd gamma;       // k × T, γ_t(j) = P(q_t = j | o_1..T); columns sum to 1
+    double logLikelihood = 0.0;  // log P(o_1..T)
 };
 
 // Requires a valid chain and emission matrix of k rows (else
@@ -118,15 +121,11 @@ private:
     std::vector<Gaussian> emissions_;
 };
 
-struct HmmFit {
-    Hmm model;                                  // the winning restart's model
-    std::vector<double> history;                // winner's total log-likelihood after 0, 1, ... M steps
-    double logLikelihood = 0.0;                 // Σ_s log P(sequence s) under model (== history.back())
-    int restart = 0;                            // index of the winning restart
-    int iterations = 0;                         // winner's M steps
-    bool converged = false;                     // winner stopped on the tolerance
-    int reseeds = 0;                            // states the winner re-seeded
-    std::vector<double> restartLogLikelihoods;  // final log-likelihood of every restart
+// The report (em_report.hpp: history, log-likelihood, winning restart...;
+// log-likelihoods are Σ_s log P(sequence s)), the winning restart's model
+// and its posteriors.
+struct HmmFit : EmReport {
+    Hmm model;
     // k × ΣT_s: γ of every frame under model, sequences side by side in
     // input order (sequence s starts at column Σ_{r<s} T_r).
     Eigen::MatrixXd gamma;
