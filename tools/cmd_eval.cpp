@@ -16,6 +16,7 @@
 #include "hierface/core/error.hpp"
 #include "hierface/core/landmark_file.hpp"
 #include "hierface/core/progress.hpp"
+#include "hierface/core/word_alignment.hpp"
 #include "hierface/eval/loudness_baseline.hpp"
 #include "hierface/eval/trajectory.hpp"
 #include "hierface/gst/media_reader.hpp"
@@ -74,6 +75,7 @@ struct Sentence {
     Eigen::MatrixXd speech;    // b_m
     std::vector<eval::TruthFrame> truth;
     Eigen::MatrixXd truthC;    // video frames × d (NaN without a face)
+    std::vector<int> silentFrames;  // video frames in silence (GRID sil), empty without an alignment
 };
 
 }  // namespace
@@ -166,6 +168,10 @@ int runEval(int argc, char** argv)
         s.features = featuresOfClip(clip, speech, "eval");
         s.speech = speech.apply(s.features);
         s.truth = analyseClip(clip, node, landmarksOf(clip, p.get("landmarks")));
+        // Still stretches: GRID `sil`, 2 frames in from each edge.
+        if (!clip.alignPath.empty())
+            s.silentFrames = framesOfWord(readWordAlignment(clip.alignPath), "sil", model->corpus.fps,
+                                          static_cast<int>(s.truth.size()), 2);
         s.truthC = Eigen::MatrixXd::Constant(static_cast<Eigen::Index>(s.truth.size()), d, std::nan(""));
         for (size_t k = 0; k < s.truth.size(); ++k)
             if (s.truth[k].valid) s.truthC.row(static_cast<Eigen::Index>(k)) = s.truth[k].analysis.c.transpose();
@@ -206,6 +212,15 @@ int runEval(int argc, char** argv)
     nn.method = speech2face::Method::Nn;
     nn.neighbours = def.neighbours;
     configs.push_back({"nn", "nearest speech context over the HMCM candidates, mean of k, post-filter", fromSynth(nn)});
+    if (synth.mlp) {
+        speech2face::SynthesisOptions mlp;
+        mlp.method = speech2face::Method::Mlp;
+        configs.push_back({"mlp", "feed-forward network over +-" + std::to_string(synth.mlp->context().frames * 20) +
+                                      " ms of speech, post-filter",
+                           fromSynth(mlp)});
+        mlp.postFilter = false;
+        configs.push_back({"mlp-raw", "the same network without the post-filter", fromSynth(mlp)});
+    }
     if (synth.sam) {
         speech2face::SynthesisOptions sam;
         sam.method = speech2face::Method::Sam;
@@ -237,11 +252,15 @@ int runEval(int argc, char** argv)
     for (const auto& cfg : configs) {
         std::vector<eval::TrajectoryScores> scores;
         std::vector<Eigen::MatrixXd> trajectories;
+        eval::SilenceAccumulator silence;
         for (size_t i = 0; i < sentences.size(); ++i) {
             trajectories.push_back(cfg.run(i));
             scores.push_back(eval::scoreTrajectory(node, sentences[i].truth, trajectories.back()));
+            const auto& sc = scores.back();
+            silence.add(sc.openingSynth, sc.openingTruth, sc.openingFrames, sentences[i].silentFrames);
         }
         report.addConfig(cfg.name, cfg.description, scores, trajectories);
+        report.addSilence(cfg.name, silence.result());
         std::fprintf(stderr, "eval: %-15s %s\n", cfg.name.c_str(), report.summaryLine(cfg.name).c_str());
     }
     std::vector<std::string> ids;

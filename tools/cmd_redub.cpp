@@ -95,7 +95,7 @@ int runRedub(int argc, char** argv)
     p.option("quality", "Q", "x264 constant quantiser, 0-50, lower = better", std::to_string(kDefaultVideoQuantizer));
     p.option("feather", "N", "blend width at the pasted region's border, pixels", std::to_string(d.feather));
     p.flag("scale-fit", "also fit the face's scale (footage at another zoom than the model's)");
-    p.option("method", "M", "default (the model's), hmcm, sam or nn", d.method);
+    p.option("method", "M", "default (the model's), hmcm, sam, nn or mlp", d.method);
     p.option("search", "S", "default (the model's), thesis or viterbi", d.search);
     p.option("post-filter", "F", "default (the model's), on or off", d.postFilter);
     p.option("join-weight", "W", "Viterbi join weight (-1: the model's)", std::to_string(d.joinWeight));
@@ -125,7 +125,7 @@ int runRedub(int argc, char** argv)
     o.search = p.get("search");
     o.postFilter = p.get("post-filter");
     for (const auto& [name, value, allowed] :
-         {std::tuple<const char*, std::string, const char*>{"method", o.method, "default hmcm sam nn"},
+         {std::tuple<const char*, std::string, const char*>{"method", o.method, "default hmcm sam nn mlp"},
           {"search", o.search, "default thesis viterbi"}, {"post-filter", o.postFilter, "default on off"}})
         if ((" " + std::string(allowed) + " ").find(" " + value + " ") == std::string::npos)
             throw UsageError("--" + std::string(name) + " must be one of " + allowed + ", not '" + value + "'");

@@ -64,19 +64,24 @@ std::string fmt(double v, int prec = 3)
 void EvalReport::addConfig(const std::string& name, const std::string& description,
                            const std::vector<eval::TrajectoryScores>& scores, const std::vector<Eigen::MatrixXd>& trajectories)
 {
-    configs_.push_back({name, description, scores, trajectories, {}, {}, {}});
+    configs_.push_back({name, description, scores, trajectories, {}, {}, {}, {}});
+}
+
+EvalReport::Config& EvalReport::config(const std::string& name)
+{
+    for (auto& c : configs_)
+        if (c.name == name) return c;
+    throw InvalidArgument("No configuration " + name + " in the report.");
 }
 
 void EvalReport::addJudge(const std::string& name, const std::vector<double>& r0, const std::vector<int>& lag,
                           const std::vector<double>& lmd)
 {
-    for (auto& c : configs_)
-        if (c.name == name) {
-            c.judgeR0 = r0, c.judgeLag = lag, c.judgeLmd = lmd;
-            return;
-        }
-    throw InvalidArgument("No configuration " + name + " in the report.");
+    Config& c = config(name);
+    c.judgeR0 = r0, c.judgeLag = lag, c.judgeLmd = lmd;
 }
+
+void EvalReport::addSilence(const std::string& name, const eval::SilenceScores& silence) { config(name).silence = silence; }
 
 std::string EvalReport::summaryLine(const std::string& name) const
 {
@@ -87,6 +92,8 @@ std::string EvalReport::summaryLine(const std::string& name) const
             const Stat st = stat(collect(c.scores, f));
             s << m << " " << fmt(st.mean) << "  ";
         }
+        if (c.silence.frames > 0)
+            s << "silence sd_ratio " << fmt(c.silence.sdRatio(), 2) << " offset_sd " << fmt(c.silence.meanOffset(), 2);
         return s.str();
     }
     return {};
@@ -107,6 +114,12 @@ void EvalReport::write(const std::vector<std::string>& ids, const std::vector<Ei
             auto& per = o["per_sentence"][m];
             per = nlohmann::json::array();
             for (double x : v) per.push_back(std::isfinite(x) ? nlohmann::json(x) : nlohmann::json(nullptr));
+        }
+        if (c.silence.frames > 0) {
+            const auto& sl = c.silence;
+            o["silence"] = {{"frames", sl.frames},          {"synth_mean_px", sl.synthMean}, {"synth_sd_px", sl.synthSd},
+                            {"truth_mean_px", sl.truthMean}, {"truth_sd_px", sl.truthSd},    {"sd_ratio", sl.sdRatio()},
+                            {"mean_offset_sd", sl.meanOffset()}, {"calm", sl.calm()}};
         }
         if (!c.judgeR0.empty()) {
             o["judge"]["r0"] = stat(c.judgeR0).mean;
@@ -172,10 +185,12 @@ void EvalReport::write(const std::vector<std::string>& ids, const std::vector<Ei
          "<h1>Speech-driven synthesis: evaluation</h1><p>"
       << ids.size()
       << " test sentences, each synthesised from its own speech. RMS per frame averaged over frames (mean ± s.d. over "
-         "sentences); opening r0 = Pearson r of the synthesised and real inner-lip gap; |lag| in video frames.</p>"
+         "sentences); opening r0 = Pearson r of the synthesised and real inner-lip gap; |lag| in video frames. Silence: "
+         "inner-lip gap over the GRID <code>sil</code> frames (2 in from each edge), synthetic s.d. over real s.d. "
+         "(target ≤ 1.5) and |mean difference| in real s.d. (target ≤ 1).</p>"
          "<table><tr><th>configuration</th>";
     for (const auto& [m, f] : metrics()) h << "<th>" << m << "</th>";
-    h << "<th>judge r0</th><th>judge LMD</th><th>judge |lag|</th></tr>";
+    h << "<th>silence s.d. ratio</th><th>silence offset</th><th>judge r0</th><th>judge LMD</th><th>judge |lag|</th></tr>";
     for (const auto& c : configs_) {
         h << "<tr><td><b>" << plot::htmlEscape(c.name) << "</b><br><small>" << plot::htmlEscape(c.description)
           << "</small></td>";
@@ -183,6 +198,7 @@ void EvalReport::write(const std::vector<std::string>& ids, const std::vector<Ei
             const Stat st = stat(collect(c.scores, f));
             h << "<td>" << fmt(st.mean) << " ± " << fmt(st.sd) << "</td>";
         }
+        h << "<td>" << fmt(c.silence.sdRatio(), 2) << "</td><td>" << fmt(c.silence.meanOffset(), 2) << "</td>";
         if (c.judgeR0.empty()) {
             h << "<td>–</td><td>–</td><td>–</td>";
         } else {

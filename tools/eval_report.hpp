@@ -4,6 +4,7 @@
 // and the mouth opening of the truth and the main configurations.
 #pragma once
 
+#include "hierface/eval/silence.hpp"
 #include "hierface/eval/trajectory.hpp"
 
 #include <Eigen/Core>
@@ -23,6 +24,8 @@ public:
     // Judge figures of a rendered re-dub per sentence (r0, lag, LMD), for one configuration.
     void addJudge(const std::string& name, const std::vector<double>& r0, const std::vector<int>& lag,
                   const std::vector<double>& lmd);
+    // The mouth in silence (GRID `sil`), pooled over sentences, for one configuration.
+    void addSilence(const std::string& name, const eval::SilenceScores& silence);
     std::string summaryLine(const std::string& name) const;
 
     // Writes summary.json, index.html and plots/<id>.png.
@@ -35,7 +38,9 @@ private:
         std::vector<Eigen::MatrixXd> trajectories;
         std::vector<double> judgeR0, judgeLmd;
         std::vector<int> judgeLag;
+        eval::SilenceScores silence;
     };
+    Config& config(const std::string& name);
     std::string dir_;
     std::vector<Config> configs_;
 };

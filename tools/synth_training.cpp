@@ -99,7 +99,11 @@ void addSynthOptions(ArgParser& p)
     p.option("context", "N", "speech context: neighbour frames on each side", std::to_string(d.context.frames));
     p.option("context-step", "N", "speech context: frames between neighbours", std::to_string(d.context.step));
     p.option("neighbours", "K", "method nn: training frames averaged", std::to_string(d.defaults.neighbours));
-    p.option("default-method", "M", "method synthesis uses by default: hmcm, sam or nn",
+    p.option("mlp-context", "N", "method mlp: neighbour frames on each side", std::to_string(d.mlp.context.frames));
+    p.option("mlp-hidden", "H", "method mlp: units in each of its two hidden layers", std::to_string(d.mlp.net.hidden.front()));
+    p.option("mlp-epochs", "N", "method mlp: training epochs at most", std::to_string(d.mlp.net.maxEpochs));
+    p.flag("no-mlp", "do not train the MLP");
+    p.option("default-method", "M", "method synthesis uses by default: hmcm, sam, nn or mlp",
              speech2face::methodName(d.defaults.method));
     p.option("default-search", "S", "HMCM search used by default: thesis or viterbi",
              speech2face::searchName(d.defaults.hmcm.search));
@@ -123,6 +127,13 @@ speech2face::SynthTrainingOptions synthOptionsFrom(const ArgParser& p)
     o.defaults.neighbours = p.getInt("neighbours");
     if (o.defaults.neighbours < 1) throw UsageError("--neighbours must be at least 1");
     o.trainSam = !p.has("no-sam");
+    o.trainMlp = !p.has("no-mlp");
+    o.mlp.context.frames = p.getInt("mlp-context");
+    o.mlp.net.hidden.assign(2, p.getInt("mlp-hidden"));
+    o.mlp.net.maxEpochs = p.getInt("mlp-epochs");
+    if (o.defaults.method == speech2face::Method::Mlp && !o.trainMlp)
+        throw UsageError("--default-method mlp needs the MLP: drop --no-mlp");
+    o.mlp.validate();
     o.hmcm.validate();
     o.sam.validate();
     o.context.validate();

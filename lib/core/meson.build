@@ -6,6 +6,7 @@ hf_lib_sources += files(
   'src/landmark_playback.cpp',
   'src/landmark_scheme.cpp',
   'src/progress.cpp',
+  'src/word_alignment.cpp',
   'src/paths.cpp',
   'src/text.cpp',
 )

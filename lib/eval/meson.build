@@ -7,5 +7,6 @@ hf_lib_sources += files(
   'src/judge.cpp',
   'src/judge_json.cpp',
   'src/loudness_baseline.cpp',
+  'src/silence.cpp',
   'src/trajectory.cpp',
 )

@@ -8,6 +8,8 @@ hf_lib_sources += files(
   'src/hmcm.cpp',
   'src/hmcm_io.cpp',
   'src/knn_regression.cpp',
+  'src/mlp_io.cpp',
+  'src/mlp_regression.cpp',
   'src/sam.cpp',
   'src/sam_io.cpp',
   'src/speech_context.cpp',

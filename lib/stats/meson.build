@@ -7,6 +7,7 @@ hf_lib_sources += files(
   'src/hmm.cpp',
   'src/hmm_recursions.cpp',
   'src/kmeans.cpp',
+  'src/mlp.cpp',
   'src/mixture_em.cpp',
   'src/nelder_mead.cpp',
   'src/pca.cpp',

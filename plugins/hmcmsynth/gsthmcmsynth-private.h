@@ -19,7 +19,7 @@
 GST_DEBUG_CATEGORY_EXTERN(hmcm_synth_debug);
 
 // Enum property values; Default = the model's stored configuration.
-enum class HmcmSynthMethod { Default = 0, Hmcm = 1, Sam = 2, Nn = 3 };
+enum class HmcmSynthMethod { Default = 0, Hmcm = 1, Sam = 2, Nn = 3, Mlp = 4 };
 enum class HmcmSynthSearch { Default = 0, Thesis = 1, Viterbi = 2 };
 enum class HmcmSynthPostFilter { Default = 0, On = 1, Off = 2 };
 constexpr double kHmcmSynthModelJoinWeight = -1.0;  // join-weight: the model's

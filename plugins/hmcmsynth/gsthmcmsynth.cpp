@@ -76,9 +76,10 @@ s2f::SynthesisOptions synthesis_options(const s2f::SynthModel& m, const HmcmSynt
 {
     s2f::SynthesisOptions o = m.defaults;
     if (s.method != HmcmSynthMethod::Default)
-        o.method = s.method == HmcmSynthMethod::Sam  ? s2f::Method::Sam
-                   : s.method == HmcmSynthMethod::Nn ? s2f::Method::Nn
-                                                     : s2f::Method::Hmcm;
+        o.method = s.method == HmcmSynthMethod::Sam   ? s2f::Method::Sam
+                   : s.method == HmcmSynthMethod::Nn  ? s2f::Method::Nn
+                   : s.method == HmcmSynthMethod::Mlp ? s2f::Method::Mlp
+                                                      : s2f::Method::Hmcm;
     if (s.search != HmcmSynthSearch::Default)
         o.hmcm.search = s.search == HmcmSynthSearch::Thesis ? s2f::TrellisSearch::Thesis : s2f::TrellisSearch::Viterbi;
     if (s.postFilter != HmcmSynthPostFilter::Default) o.postFilter = s.postFilter == HmcmSynthPostFilter::On;
@@ -134,6 +135,7 @@ GType gst_hmcm_synth_method_get_type(void)
         {int(HmcmSynthMethod::Hmcm), "Hidden Markov coarticulation model (candidate trellis)", "hmcm"},
         {int(HmcmSynthMethod::Sam), "Speech-appearance model (per-cluster joint PCA, median filter)", "sam"},
         {int(HmcmSynthMethod::Nn), "Mean of the training frames of nearest speech context (beyond the thesis)", "nn"},
+        {int(HmcmSynthMethod::Mlp), "Feed-forward network over +-200 ms of speech (beyond the thesis)", "mlp"},
         {0, nullptr, nullptr}};
     return register_enum(&type, "GstHmcmSynthMethod", values);
 }

@@ -1,5 +1,5 @@
 # One GoogleTest executable per lib module: tests/lib/test_<module>.cpp.
-foreach m : ['core', 'stats', 'gmm', 'hmm', 'io', 'audio', 'synthetic', 'shape', 'track', 'texture', 'warp',
+foreach m : ['core', 'stats', 'gmm', 'hmm', 'mlp', 'io', 'audio', 'synthetic', 'shape', 'track', 'texture', 'warp',
      'model', 'eval', 'animation', 'params_timeline', 'speech2face', 'streaming_decoder', 'render', 'compositor_region',
      'reconstruct', 'png']
   src = 'test_' + m + '.cpp'

@@ -7,6 +7,9 @@
 #include "hierface/eval/blinks.hpp"
 #include "hierface/eval/face_psnr.hpp"
 #include "hierface/eval/judge.hpp"
+#include "hierface/eval/silence.hpp"
+#include "hierface/core/word_alignment.hpp"
+#include "test_support.hpp"
 
 #include <opencv2/imgproc.hpp>
 
@@ -479,4 +482,58 @@ TEST(FacePsnr, ReplacedMaskIsTheFaceAlphaMovedByTheFit)
 }
 
 }  // namespace
+}  // namespace hf::eval
+
+namespace hf::eval {
+
+TEST(WordAlignment, ReadsGridLinesAndFindsFramesInsideSilence)
+{
+    // 25 fps: sil covers frames 0..18 (0–0.76 s), "bin" 19..22, sil from 23.
+    const std::string path =
+        test::writeScratchFile("eval", "s.align", "0 19000 sil\n19000 23000 bin\n23000 30000 sp\n30000 50000 sil\n");
+    const auto words = readWordAlignment(path);
+    ASSERT_EQ(words.size(), 4u);
+    EXPECT_DOUBLE_EQ(words[0].end, 0.76);
+    EXPECT_EQ(words[1].word, "bin");
+    const std::vector<int> sil = framesOfWord(words, "sil", 25.0, 100, 2);
+    // 0.76 s × 25 = frame 19 starts the word: sil frames 0..18 → 2..16;
+    // 1.2–2.0 s: frames 30..49 → 32..47.
+    std::vector<int> want;
+    for (int k = 2; k <= 16; ++k) want.push_back(k);
+    for (int k = 32; k <= 47; ++k) want.push_back(k);
+    EXPECT_EQ(sil, want);
+    EXPECT_EQ(framesOfWord(words, "sil", 25.0, 40, 2).back(), 39);  // clipped to the video's frames
+    EXPECT_THROW(readWordAlignment(test::writeScratchFile("eval", "bad.align", "0 100 sil\n300 200 bin\n")), FormatError);
+    EXPECT_THROW(readWordAlignment(test::writeScratchFile("eval", "bad2.align", "0 sil\n")), FormatError);
+}
+
+TEST(Silence, PoolsOnlySilentFramesAndJudgesCalm)
+{
+    SilenceAccumulator acc;
+    // Frames 0..9; silent 0..4. Real mouth at rest ≈ 2 px (± 0.5); the
+    // synthetic one chatters in frames 0..4 with s.d. ≈ 1.6 px.
+    const std::vector<double> truth = {2.5, 1.5, 2.5, 1.5, 2.0, 9, 9, 9, 9, 9};
+    const std::vector<double> calm = {2.2, 1.8, 2.2, 1.8, 2.0, 0, 0, 0, 0, 0};
+    const std::vector<double> chatter = {0.0, 4.0, 0.0, 4.0, 2.0, 9, 9, 9, 9, 9};
+    std::vector<int> frames(10);
+    for (int k = 0; k < 10; ++k) frames[size_t(k)] = k;
+    acc.add(calm, truth, frames, {4, 3, 2, 1, 0});
+    const SilenceScores a = acc.result();
+    EXPECT_EQ(a.frames, 5);
+    EXPECT_NEAR(a.truthMean, 2.0, 1e-12);
+    EXPECT_NEAR(a.truthSd, 0.5, 1e-12);
+    EXPECT_NEAR(a.sdRatio(), 0.4, 1e-12);
+    EXPECT_TRUE(a.calm());
+    SilenceAccumulator b;
+    b.add(chatter, truth, frames, {0, 1, 2, 3, 4});
+    EXPECT_FALSE(b.result().calm());
+    EXPECT_GT(b.result().sdRatio(), 1.5);
+    SilenceAccumulator gaping;
+    gaping.add({5, 5.2, 4.8, 5, 5, 0, 0, 0, 0, 0}, truth, frames, {0, 1, 2, 3, 4});
+    EXPECT_FALSE(gaping.result().calm());  // mean 6 s.d. above the real one
+    EXPECT_NEAR(gaping.result().meanOffset(), 6.0, 1e-9);
+    EXPECT_THROW(gaping.add({1, 2}, truth, frames, {}), InvalidArgument);
+    EXPECT_EQ(SilenceAccumulator().result().frames, 0);
+}
+
 }  // namespace hf::eval

@@ -7,6 +7,7 @@
 #include "hierface/io/model_file.hpp"
 #include "hierface/speech2face/hmcm.hpp"
 #include "hierface/speech2face/knn_regression.hpp"
+#include "hierface/speech2face/mlp_regression.hpp"
 #include "hierface/speech2face/sam.hpp"
 #include "hierface/speech2face/synthesiser.hpp"
 #include "hierface/speech2face/training_set.hpp"
@@ -229,6 +230,62 @@ TEST(KnnRegression, OneNeighbourReturnsTheTrainingFrame)
     const KnnRegression knn(train, 1);
     EXPECT_TRUE(knn.predict(train[2].speech).isApprox(train[2].appearance, 1e-12));
     EXPECT_THROW(KnnRegression(train, 0), InvalidArgument);
+}
+
+// The mouth leads the sound by 3 frames (c_t follows the phone of t+3), as
+// lips shape a sound before it is heard: only a model that sees ahead can
+// recover it.
+TEST(MlpRegression, LearnsAMouthThatLeadsTheSoundAndRoundTrips)
+{
+    std::vector<Utterance> train = phoneSentences(60, 21), test = phoneSentences(4, 22);
+    auto lead = [](std::vector<Utterance>& us) {
+        for (auto& u : us) {
+            const Eigen::Index T = u.speech.rows();
+            Eigen::MatrixXd c = u.appearance;
+            for (Eigen::Index t = 0; t < T; ++t) c.row(t) = u.appearance.row(std::min<Eigen::Index>(T - 1, t + 3));
+            u.appearance = c;
+        }
+    };
+    lead(train);
+    lead(test);
+    MlpRegressionOptions o;
+    o.net.hidden = {32, 32};
+    o.net.maxEpochs = 40;
+    o.net.batch = 64;
+    o.net.learningRate = 3e-3;
+    auto meanR = [&](const MlpRegression& m) {
+        double r = 0;
+        for (const auto& u : test) r += correlation(m.predict(withContext(u.speech, m.context())).col(0), u.appearance.col(0));
+        return r / double(test.size());
+    };
+    o.context = {5, 1};
+    const MlpRegression ahead = MlpRegression::train(train, o);
+    o.context = {0, 1};
+    const MlpRegression blind = MlpRegression::train(train, o);
+    EXPECT_GT(meanR(ahead), 0.9);
+    EXPECT_LT(meanR(blind), 0.75);  // a frame alone cannot know the next phone
+    EXPECT_GT(ahead.bestEpoch(), 0);
+    EXPECT_TRUE(std::isfinite(ahead.validationLoss()));  // 60 sentences: every 10th held out
+
+    const std::string path = test::scratchDir("speech2face") + "/mlp.hface";
+    {
+        auto w = io::ModelWriter::create(path);
+        ahead.save(w, "/synth/mlp");
+        w.commit();
+    }
+    const MlpRegression back = MlpRegression::load(io::ModelReader(path), "/synth/mlp");
+    EXPECT_EQ(back.context().frames, 5);
+    const Eigen::MatrixXd x = withContext(test[0].speech, back.context());
+    EXPECT_EQ(back.predict(x), ahead.predict(x));
+    EXPECT_THROW(back.predict(test[0].speech), InvalidArgument);  // no context: wrong width
+    {
+        auto w = io::ModelWriter::update(path);
+        w.resetGroup("/synth/mlp/layer_1");  // a layer that no longer fits the one before
+        w.writeMatrix("/synth/mlp/layer_1/weights", Eigen::MatrixXd::Ones(32, 7), true);
+        w.writeVector("/synth/mlp/layer_1/bias", Eigen::VectorXd::Zero(32), true);
+        w.commit();
+    }
+    EXPECT_THROW(MlpRegression::load(io::ModelReader(path), "/synth/mlp"), FormatError);
 }
 
 TEST(Synthesiser, CutsLongInputAtTheQuietestFrames)

@@ -80,6 +80,9 @@ const Trained& trained(int context)
     o.sam.clusters = 4;
     o.sam.restarts = 1;
     o.sam.iterations = 10;
+    o.mlp.net.hidden = {16, 16};
+    o.mlp.net.maxEpochs = 5;
+    o.mlp.context.frames = 2 + context;  // its own context, wider than the model's
     t.synth = trainSynthModel(utts, {"mouth"}, {5}, t.speech, o);
     return cache.emplace(context, std::move(t)).first->second;
 }
@@ -112,7 +115,7 @@ TEST(StreamingDecoder, EqualsWholeUtteranceDecodingAcrossCuts)
 {
     for (const int context : {0, 3}) {
         const Trained& t = trained(context);
-        for (const Method method : {Method::Hmcm, Method::Sam}) {
+        for (const Method method : {Method::Hmcm, Method::Sam, Method::Mlp}) {
             SynthesisOptions so = t.synth.defaults;
             so.method = method;
             Synthesiser syn(t.synth, t.speech, so);

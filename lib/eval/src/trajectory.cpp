@@ -69,6 +69,7 @@ TrajectoryScores scoreTrajectory(const model::NodeModel& node, const std::vector
         allTruth[k] = mouthOpening(f.landmarks);
         s.openingSynth.push_back(allSynth[k]);
         s.openingTruth.push_back(allTruth[k]);
+        s.openingFrames.push_back(static_cast<int>(k));
         ++s.frames;
     }
     if (s.frames < 3) throw DataError("Fewer than 3 frames have both a real face and a synthesised value.");

@@ -16,6 +16,7 @@ const char* methodName(Method m)
     switch (m) {
     case Method::Sam: return "sam";
     case Method::Nn: return "nn";
+    case Method::Mlp: return "mlp";
     case Method::Hmcm: break;
     }
     return "hmcm";
@@ -26,7 +27,8 @@ Method parseMethod(const std::string& name)
     if (name == "hmcm") return Method::Hmcm;
     if (name == "sam") return Method::Sam;
     if (name == "nn") return Method::Nn;
-    throw InvalidArgument("Unknown synthesis method '" + name + "' (use hmcm, sam or nn).");
+    if (name == "mlp") return Method::Mlp;
+    throw InvalidArgument("Unknown synthesis method '" + name + "' (use hmcm, sam, nn or mlp).");
 }
 
 std::vector<int> speechDrivenNodes(const model::SpeakerModel& model)
@@ -95,6 +97,7 @@ void SynthModel::save(io::ModelWriter& w) const
     w.setAttribute(g, "default_neighbours", std::int64_t(defaults.neighbours));
     if (hmcm) hmcm->save(w, g + "/hmcm");
     if (sam) sam->save(w, g + "/sam");
+    if (mlp) mlp->save(w, g + "/mlp");
 }
 
 SynthModel SynthModel::load(const io::ModelReader& r, const audio::SpeechModel& speech)
@@ -134,7 +137,15 @@ SynthModel SynthModel::load(const io::ModelReader& r, const audio::SpeechModel& 
                    "it with `hierface synth`.");
     if (r.has(g + "/hmcm")) m.hmcm = HmcmModel::load(r, g + "/hmcm");
     if (r.has(g + "/sam")) m.sam = SamModel::load(r, g + "/sam");
-    if (!m.hmcm && !m.sam) throw fail("it holds neither an HMCM nor a SAM.");
+    if (r.has(g + "/mlp")) m.mlp = MlpRegression::load(r, g + "/mlp");
+    if (!m.hmcm && !m.sam && !m.mlp) throw fail("it holds no synthesis model (HMCM, SAM or MLP).");
+    if (m.mlp) {
+        const int want = speech.modes() * (2 * m.mlp->context().frames + 1);
+        if (m.mlp->speechDims() != want || m.mlp->appearanceDims() != m.outputDims())
+            throw fail("its MLP maps " + std::to_string(m.mlp->speechDims()) + " speech values to " +
+                       std::to_string(m.mlp->appearanceDims()) + " appearance values where " + std::to_string(want) +
+                       " and " + std::to_string(m.outputDims()) + " are expected.");
+    }
     const int s = speech.modes() * (2 * m.context.frames + 1);
     for (const auto& [name, dims, want] :
          {std::tuple<const char*, int, int>{"HMCM", m.hmcm ? m.hmcm->appearanceDims() : m.outputDims(), m.outputDims()},
@@ -176,6 +187,13 @@ SynthModel trainSynthModel(const std::vector<Utterance>& utterances, const std::
         m.sam = SamModel::train(withCtx, options.sam, [&](int restart, int it, double ll) {
             std::snprintf(line, sizeof line, "sam: restart %d iteration %d log-likelihood %.6g (%.0f s)", restart + 1, it,
                           ll, seconds());
+            say(line);
+        });
+    }
+    if (options.trainMlp) {
+        m.mlp = MlpRegression::train(utterances, options.mlp, [&](const stats::MlpEpoch& e) {
+            std::snprintf(line, sizeof line, "mlp: epoch %d training error %.4f held-out error %.4f (%.0f s)", e.epoch,
+                          e.trainLoss, e.validationLoss, seconds());
             say(line);
         });
     }

@@ -37,15 +37,24 @@ Synthesiser::Synthesiser(const SynthModel& model, const audio::SpeechModel& spee
         nn_ = std::make_shared<KnnRegression>(model_.hmcm->candidateSpeech(),
                                               model_.hmcm->candidateAppearance().cast<double>(), options_.neighbours);
     }
+    if (options_.method == Method::Mlp && !model_.mlp)
+        throw InvalidArgument("This model's /synth has no MLP (trained before method mlp existed, or with --no-mlp); "
+                              "retrain it with `hierface synth` or use method hmcm.");
     if (options_.hmcm.viterbi.beam < 1 || !(options_.hmcm.viterbi.joinWeight >= 0.0))
         throw InvalidArgument("The Viterbi search needs a beam >= 1 and a join weight >= 0.");
 }
 
+const SpeechContext& Synthesiser::context() const
+{
+    return options_.method == Method::Mlp ? model_.mlp->context() : model_.context;
+}
+
 Eigen::MatrixXd Synthesiser::decode(const Eigen::MatrixXd& speech) const
 {
-    Eigen::MatrixXd c = options_.method == Method::Sam  ? model_.sam->synthesise(speech)
-                        : options_.method == Method::Nn ? nn_->predict(speech)
-                                                        : model_.hmcm->synthesise(speech, options_.hmcm);
+    Eigen::MatrixXd c = options_.method == Method::Sam   ? model_.sam->synthesise(speech)
+                        : options_.method == Method::Nn  ? nn_->predict(speech)
+                        : options_.method == Method::Mlp ? model_.mlp->predict(speech)
+                                                         : model_.hmcm->synthesise(speech, options_.hmcm);
     if (options_.postFilter) c = render::inverseSdFilter(c);
     return c;
 }
@@ -72,7 +81,7 @@ Eigen::MatrixXd Synthesiser::speechVectors(const Eigen::MatrixXd& bm) const
         while (k + 1 < valid.size() && std::abs(valid[k + 1] - t) <= std::abs(valid[k] - t)) ++k;
         filled.row(t) = bm.row(valid[k]);
     }
-    return withContext(filled, model_.context);
+    return withContext(filled, context());
 }
 
 Eigen::MatrixXd Synthesiser::decodeAll(const Eigen::MatrixXd& bm, const Eigen::VectorXd& energy) const

@@ -39,6 +39,7 @@ struct TrajectoryScores {
     int openingLag = 0;
     double openingRLag = 0.0;
     std::vector<double> openingSynth, openingTruth;  // per scored frame, px
+    std::vector<int> openingFrames;                  // the video frame of each
 };
 
 // `synth` holds one row of c per video frame (rows >= truth.size(); extra

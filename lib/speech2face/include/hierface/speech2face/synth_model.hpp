@@ -13,6 +13,7 @@
 
 #include "hierface/audio/speech_pca.hpp"
 #include "hierface/speech2face/hmcm.hpp"
+#include "hierface/speech2face/mlp_regression.hpp"
 #include "hierface/speech2face/sam.hpp"
 #include "hierface/speech2face/speech_context.hpp"
 #include "hierface/speech2face/training_set.hpp"
@@ -33,9 +34,10 @@ constexpr int kSynthVersion = 1;
 // hmcm, sam: the thesis's models. nn: beyond the thesis, the mean c of the
 // k training frames whose speech context is nearest the input's
 // (standardised Euclidean distance over the HMCM's candidate frames), then
-// the post-filter.
-enum class Method { Hmcm, Sam, Nn };
-const char* methodName(Method m);             // "hmcm" | "sam" | "nn"
+// the post-filter. mlp: beyond the thesis, a feed-forward network over its
+// own, wider speech context (mlp_regression.hpp), then the post-filter.
+enum class Method { Hmcm, Sam, Nn, Mlp };
+const char* methodName(Method m);             // "hmcm" | "sam" | "nn" | "mlp"
 Method parseMethod(const std::string& name);  // hf::InvalidArgument otherwise
 
 // What synthesis does with speech unless told otherwise.
@@ -55,6 +57,8 @@ struct SynthTrainingOptions {
     HmcmOptions hmcm;
     SamOptions sam;
     bool trainSam = true;
+    MlpRegressionOptions mlp;
+    bool trainMlp = true;
     SynthesisOptions defaults{Method::Nn, {}, true, 10};  // stored as the model's default configuration
 };
 
@@ -70,6 +74,7 @@ struct SynthModel {
     double speechFingerprint = 0.0;  // of the /speech PCA it was trained with
     std::optional<HmcmModel> hmcm;
     std::optional<SamModel> sam;
+    std::optional<MlpRegression> mlp;  // with its own speech context
     SynthesisOptions defaults;
 
     int outputDims() const;

@@ -52,8 +52,9 @@ public:
     Eigen::MatrixXd fromFeatures(const Eigen::MatrixXf& features, Segment core) const;
     // The same for b_m rows (fromSpeechPca's input).
     Eigen::MatrixXd fromSpeechPca(const Eigen::MatrixXd& speech, Segment core) const;
-    // Frames each side of a frame that its speech vector includes.
-    int contextFrames() const { return model_.context.frames * model_.context.step; }
+    // Frames each side of a frame that its speech vector includes (the
+    // MLP's own context for method mlp, else the model's).
+    int contextFrames() const { return context().frames * context().step; }
     // The same from b_m (T × speech-PCA modes); long input is cut at fixed
     // positions (there is no energy to find pauses by).
     Eigen::MatrixXd fromSpeechPca(const Eigen::MatrixXd& speech) const;
@@ -62,6 +63,7 @@ public:
     int maxSegmentFrames = kDefaultMaxSegmentFrames;
 
 private:
+    const SpeechContext& context() const;
     Eigen::MatrixXd decode(const Eigen::MatrixXd& speechWithContext) const;
     // b_m with gaps filled and context added; empty when no row is valid.
     Eigen::MatrixXd speechVectors(const Eigen::MatrixXd& bm) const;

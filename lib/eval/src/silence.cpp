@@ -1,0 +1,52 @@
+#include "hierface/eval/silence.hpp"
+
+#include "hierface/core/error.hpp"
+
+#include <algorithm>
+#include <cmath>
+
+namespace hf::eval {
+
+double SilenceScores::sdRatio() const { return frames > 0 && truthSd > 0.0 ? synthSd / truthSd : std::nan(""); }
+double SilenceScores::meanOffset() const
+{
+    return frames > 0 && truthSd > 0.0 ? std::abs(synthMean - truthMean) / truthSd : std::nan("");
+}
+
+void SilenceAccumulator::add(const std::vector<double>& openingSynth, const std::vector<double>& openingTruth,
+                             const std::vector<int>& frames, const std::vector<int>& silent)
+{
+    if (openingSynth.size() != frames.size() || openingTruth.size() != frames.size())
+        throw InvalidArgument("The opening series and their frame numbers differ in length.");
+    std::vector<int> sil = silent;
+    std::sort(sil.begin(), sil.end());
+    for (size_t k = 0; k < frames.size(); ++k)
+        if (std::binary_search(sil.begin(), sil.end(), frames[k]) && std::isfinite(openingSynth[k]) &&
+            std::isfinite(openingTruth[k])) {
+            synth_.push_back(openingSynth[k]);
+            truth_.push_back(openingTruth[k]);
+        }
+}
+
+namespace {
+void meanSd(const std::vector<double>& v, double& mean, double& sd)
+{
+    double s = 0, ss = 0;
+    for (double x : v) s += x;
+    mean = s / double(v.size());
+    for (double x : v) ss += (x - mean) * (x - mean);
+    sd = v.size() > 1 ? std::sqrt(ss / double(v.size() - 1)) : 0.0;
+}
+}  // namespace
+
+SilenceScores SilenceAccumulator::result() const
+{
+    SilenceScores s;
+    s.frames = static_cast<int>(synth_.size());
+    if (s.frames == 0) return s;
+    meanSd(synth_, s.synthMean, s.synthSd);
+    meanSd(truth_, s.truthMean, s.truthSd);
+    return s;
+}
+
+}  // namespace hf::eval
