@@ -102,6 +102,7 @@ void addSynthOptions(ArgParser& p)
     p.option("mlp-context", "N", "method mlp: neighbour frames on each side", std::to_string(d.mlp.context.frames));
     p.option("mlp-hidden", "H", "method mlp: units in each of its two hidden layers", std::to_string(d.mlp.net.hidden.front()));
     p.option("mlp-epochs", "N", "method mlp: training epochs at most", std::to_string(d.mlp.net.maxEpochs));
+    p.option("mlp-ensemble", "N", "method mlp: networks averaged", std::to_string(d.mlp.ensemble));
     p.flag("no-mlp", "do not train the MLP");
     p.option("default-method", "M", "method synthesis uses by default: hmcm, sam, nn or mlp",
              speech2face::methodName(d.defaults.method));
@@ -131,6 +132,7 @@ speech2face::SynthTrainingOptions synthOptionsFrom(const ArgParser& p)
     o.mlp.context.frames = p.getInt("mlp-context");
     o.mlp.net.hidden.assign(2, p.getInt("mlp-hidden"));
     o.mlp.net.maxEpochs = p.getInt("mlp-epochs");
+    o.mlp.ensemble = p.getInt("mlp-ensemble");
     if (o.defaults.method == speech2face::Method::Mlp && !o.trainMlp)
         throw UsageError("--default-method mlp needs the MLP: drop --no-mlp");
     o.mlp.validate();

@@ -135,7 +135,7 @@ GType gst_hmcm_synth_method_get_type(void)
         {int(HmcmSynthMethod::Hmcm), "Hidden Markov coarticulation model (candidate trellis)", "hmcm"},
         {int(HmcmSynthMethod::Sam), "Speech-appearance model (per-cluster joint PCA, median filter)", "sam"},
         {int(HmcmSynthMethod::Nn), "Mean of the training frames of nearest speech context (beyond the thesis)", "nn"},
-        {int(HmcmSynthMethod::Mlp), "Feed-forward network over +-200 ms of speech (beyond the thesis)", "mlp"},
+        {int(HmcmSynthMethod::Mlp), "Feed-forward networks over a wide speech context, averaged (beyond the thesis)", "mlp"},
         {0, nullptr, nullptr}};
     return register_enum(&type, "GstHmcmSynthMethod", values);
 }

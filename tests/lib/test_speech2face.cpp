@@ -259,7 +259,9 @@ TEST(MlpRegression, LearnsAMouthThatLeadsTheSoundAndRoundTrips)
         return r / double(test.size());
     };
     o.context = {5, 1};
+    o.ensemble = 2;
     const MlpRegression ahead = MlpRegression::train(train, o);
+    EXPECT_EQ(ahead.networks(), 2);
     o.context = {0, 1};
     const MlpRegression blind = MlpRegression::train(train, o);
     EXPECT_GT(meanR(ahead), 0.9);
@@ -280,9 +282,9 @@ TEST(MlpRegression, LearnsAMouthThatLeadsTheSoundAndRoundTrips)
     EXPECT_THROW(back.predict(test[0].speech), InvalidArgument);  // no context: wrong width
     {
         auto w = io::ModelWriter::update(path);
-        w.resetGroup("/synth/mlp/layer_1");  // a layer that no longer fits the one before
-        w.writeMatrix("/synth/mlp/layer_1/weights", Eigen::MatrixXd::Ones(32, 7), true);
-        w.writeVector("/synth/mlp/layer_1/bias", Eigen::VectorXd::Zero(32), true);
+        w.resetGroup("/synth/mlp/net_1/layer_1");  // a layer that no longer fits the one before
+        w.writeMatrix("/synth/mlp/net_1/layer_1/weights", Eigen::MatrixXd::Ones(32, 7), true);
+        w.writeVector("/synth/mlp/net_1/layer_1/bias", Eigen::VectorXd::Zero(32), true);
         w.commit();
     }
     EXPECT_THROW(MlpRegression::load(io::ModelReader(path), "/synth/mlp"), FormatError);

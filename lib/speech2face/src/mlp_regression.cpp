@@ -12,6 +12,7 @@ void MlpRegressionOptions::validate() const
     net.validate();
     if (validationEvery < 0 || validationEvery == 1)
         throw InvalidArgument("The MLP's validation interval must be 0 (none) or at least 2 utterances.");
+    if (ensemble < 1 || ensemble > 32) throw InvalidArgument("The MLP ensemble must have 1 to 32 networks.");
 }
 
 namespace {
@@ -72,10 +73,19 @@ MlpRegression MlpRegression::train(const std::vector<Utterance>& utterances, con
     if (xv.rows() > 0) inputs(xv);
     y /= m.outputScale_;
     yv /= m.outputScale_;
-    stats::MlpFit fit = stats::trainMlp(x, y, xv, yv, options.net, progress);
-    m.net_ = std::move(fit.net);
-    m.bestEpoch_ = fit.bestEpoch;
-    m.validationLoss_ = fit.bestValidationLoss;
+    Eigen::MatrixXf averaged = Eigen::MatrixXf::Zero(xv.rows(), yv.cols());
+    for (int k = 0; k < options.ensemble; ++k) {
+        stats::MlpOptions net = options.net;
+        net.seed = options.net.seed + static_cast<std::uint64_t>(k);
+        stats::MlpFit fit = stats::trainMlp(x, y, xv, yv, net, [&](const stats::MlpEpoch& e) {
+            if (progress) progress(k, e);
+        });
+        if (k == 0) m.bestEpoch_ = fit.bestEpoch;
+        if (xv.rows() > 0) averaged += fit.net.predict(xv);
+        m.nets_.push_back(std::move(fit.net));
+    }
+    m.validationLoss_ = xv.rows() > 0 ? (averaged / float(options.ensemble) - yv).squaredNorm() / double(xv.rows())
+                                      : std::nan("");
     return m;
 }
 
@@ -86,7 +96,9 @@ Eigen::MatrixXd MlpRegression::predict(const Eigen::MatrixXd& speech) const
                               std::to_string(speech.cols()) + " were given.");
     const Eigen::MatrixXf x =
         (speech.cast<float>().rowwise() - inputMean_).array().rowwise() * inputInvSd_.array();
-    return (net_.predict(x) * outputScale_).cast<double>();
+    Eigen::MatrixXf sum = nets_.front().predict(x);
+    for (size_t k = 1; k < nets_.size(); ++k) sum += nets_[k].predict(x);
+    return (sum * (outputScale_ / float(nets_.size()))).cast<double>();
 }
 
 }  // namespace hf::speech2face

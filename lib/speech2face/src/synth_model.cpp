@@ -191,9 +191,9 @@ SynthModel trainSynthModel(const std::vector<Utterance>& utterances, const std::
         });
     }
     if (options.trainMlp) {
-        m.mlp = MlpRegression::train(utterances, options.mlp, [&](const stats::MlpEpoch& e) {
-            std::snprintf(line, sizeof line, "mlp: epoch %d training error %.4f held-out error %.4f (%.0f s)", e.epoch,
-                          e.trainLoss, e.validationLoss, seconds());
+        m.mlp = MlpRegression::train(utterances, options.mlp, [&](int net, const stats::MlpEpoch& e) {
+            std::snprintf(line, sizeof line, "mlp: network %d epoch %d training error %.4f held-out error %.4f (%.0f s)",
+                          net + 1, e.epoch, e.trainLoss, e.validationLoss, seconds());
             say(line);
         });
     }

@@ -2,7 +2,7 @@
 // (beyond the thesis; docs/method.md §9). The thesis's §11.5 traces its
 // late onsets and weak fast consonants to decoding each 20 ms frame on its
 // own; the k-NN over ±80 ms already improves on that, and a network that
-// sees ±200 ms (`context`, by default 10 frames each side) learns how the
+// sees ±300 ms (`context`, by default 15 frames each side) learns how the
 // mouth anticipates and trails the sound, averaging where the speech is
 // ambiguous instead of copying single frames.
 //
@@ -14,7 +14,9 @@
 //    is the squared appearance error in c's own metric;
 //  - every `validationEvery`-th utterance is held out (sentence-disjoint)
 //    for early stopping (stats/mlp.hpp); the network of the best held-out
-//    epoch is kept.
+//    epoch is kept;
+//  - `ensemble` networks from different seeds are trained and their
+//    outputs averaged, which removes part of each one's own error.
 //
 // Thread safety: immutable after training/loading; predict() is const and
 // reentrant.
@@ -38,15 +40,17 @@ class ModelReader;
 namespace hf::speech2face {
 
 struct MlpRegressionOptions {
-    SpeechContext context{10, 1};  // ±200 ms at 50 Hz
+    SpeechContext context{15, 1};  // ±300 ms at 50 Hz
     stats::MlpOptions net;
     int validationEvery = 10;  // hold out utterances i ≡ validationEvery−1 (mod validationEvery); 0: none
+    int ensemble = 3;          // networks averaged (seeds net.seed, net.seed + 1, ...)
     void validate() const;     // hf::InvalidArgument
 };
 
 class MlpRegression {
 public:
-    using Progress = std::function<void(const stats::MlpEpoch&)>;
+    // (network index, its epoch)
+    using Progress = std::function<void(int, const stats::MlpEpoch&)>;
 
     // utterances: speech WITHOUT context (the context is added here); rows
     // with non-finite speech or appearance are left out. Throws
@@ -57,9 +61,10 @@ public:
     const SpeechContext& context() const { return options_.context; }
     const MlpRegressionOptions& options() const { return options_; }
     int speechDims() const { return static_cast<int>(inputMean_.size()); }  // S·(2K+1)
-    int appearanceDims() const { return net_.outputDims(); }
-    int bestEpoch() const { return bestEpoch_; }
-    double validationLoss() const { return validationLoss_; }  // per frame, in scaled c units; NaN without one
+    int appearanceDims() const { return nets_.front().outputDims(); }
+    int networks() const { return static_cast<int>(nets_.size()); }
+    int bestEpoch() const { return bestEpoch_; }                // of the first network
+    double validationLoss() const { return validationLoss_; }  // of the averaged output, per frame, in scaled c units; NaN without held-out data
 
     // speech: T × speechDims() (with context, finite). Returns T × d; each
     // row depends only on its own input row.
@@ -72,7 +77,7 @@ private:
     MlpRegressionOptions options_;
     Eigen::RowVectorXf inputMean_, inputInvSd_;
     float outputScale_ = 1.0f;
-    stats::Mlp net_;
+    std::vector<stats::Mlp> nets_;
     int bestEpoch_ = 0;
     double validationLoss_ = 0.0;
 };

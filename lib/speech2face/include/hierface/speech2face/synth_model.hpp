@@ -49,8 +49,9 @@ struct SynthesisOptions {
 };
 
 // Defaults = the best configuration measured on the GRID training split
-// (held-out tuning sentences, docs/method.md §9): ±4 frames (±80 ms) of
-// speech context and method nn. The thesis configuration is context 0,
+// (held-out tuning sentences, docs/method.md §9): method mlp (three networks
+// over ±300 ms of speech) with the post-filter; the HMCM, SAM and nn use ±4
+// frames (±80 ms) of context. The thesis configuration is context 0,
 // method hmcm, search thesis.
 struct SynthTrainingOptions {
     SpeechContext context{4, 1};
@@ -59,7 +60,7 @@ struct SynthTrainingOptions {
     bool trainSam = true;
     MlpRegressionOptions mlp;
     bool trainMlp = true;
-    SynthesisOptions defaults{Method::Nn, {}, true, 10};  // stored as the model's default configuration
+    SynthesisOptions defaults{Method::Mlp, {}, true, 10};  // stored as the model's default configuration
 };
 
 // The nodes speech drives: animated nodes with a measured mouth-opening

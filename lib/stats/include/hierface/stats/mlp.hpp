@@ -3,7 +3,7 @@
 // squared error with L2 weight decay, and early stopping on a held-out set.
 //
 // Why here: speech → mouth is a smooth many-to-one regression over a wide
-// speech context (±200 ms); a small network models it with far fewer
+// speech context (±300 ms); a small network models it with far fewer
 // parameters than a table of training frames, and predicts in
 // microseconds. The trainer is deliberately plain (no dropout, no
 // batch-norm): with sentence-disjoint early stopping it generalises as well
