@@ -49,7 +49,9 @@ bash scripts/install-deps.sh
 stage build "building"
 BUILD=$(realpath -m "${BUILD:-build}")
 [ -f "$BUILD/build.ninja" ] || meson setup "$BUILD" .
-meson compile -C "$BUILD"
+# Only what the demo runs (the tool, the plugin, the HDF5 module): the tests
+# and benchmarks are a quarter of a fresh build's compiles (scripts/test.sh builds them).
+meson compile -C "$BUILD" hierface:executable gsthierface hierface-hdf5
 hf="$BUILD/tools/hierface"
 export GST_PLUGIN_PATH="$BUILD/plugins${GST_PLUGIN_PATH:+:$GST_PLUGIN_PATH}"
 stage_end
