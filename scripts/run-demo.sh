@@ -8,11 +8,11 @@
 # speaker. Results go to $OUT (default build/demo).
 # Environment:
 #   DEMO_CLIPS  training clips (default 20: the first of splits/train.txt; "all" = the whole split,
-#               and every test sentence is evaluated)
+#               and every clean test sentence is re-dubbed)
 #   DEMO_TEST   held-out sentences re-dubbed (default 3; with DEMO_CLIPS=all every clean one)
 #   DEMO_STATES HMCM states and SAM clusters (default 40, sized for 20 clips)
 #   DEMO_FULL=1 also the older tour: features check, thesis tracker with overlays, mode images,
-#               model-1 expression and blinking videos (about as long again)
+#               model-1 expression and blinking videos
 set -euo pipefail
 cd "$(dirname "$0")/.."
 root=$PWD
@@ -61,7 +61,7 @@ mkdir -p "$OUT"
 grid=${HIERFACE_DATA:-$root/../shared/data}/grid/s1
 landmark_args=()
 if [ -d "$grid/video" ]; then
-  corpus=$grid label="GRID speaker s1 ($grid)"
+  corpus=$(realpath "$grid") label="GRID speaker s1 ($(realpath "$grid"))"
   echo "== corpus: $label"
 else
   corpus=$OUT/synthetic label="the synthetic speaker (GRID not found at $grid)"
@@ -149,13 +149,9 @@ stage judge "lip-sync judge (dlib on both videos) of every re-dub"
 "$hf" judge --pairs "$pairs" -o "$OUT/judge.jsonl"
 cat "$OUT/judge.jsonl"
 
-eval_args=()
-if [ "$n" = all ] || [ "${DEMO_FULL:-0}" = 1 ]; then
-  stage eval "hierface eval: every method and baseline on the held-out sentences' trajectories"
-  "$hf" eval --corpus "$corpus" --train "$train_list" --test "$test_list" --model "$OUT/speaker.hface" \
-    --landmarks "$lm" --report "$OUT/eval" --keep-synth
-  eval_args=(--eval eval/index.html)
-fi
+stage eval "hierface eval: every method and baseline on the held-out sentences' trajectories"
+"$hf" eval --corpus "$corpus" --train "$train_list" --test "$test_list" --model "$OUT/speaker.hface" \
+  --landmarks "$lm" --report "$OUT/eval" --keep-synth
 
 if [ "${DEMO_FULL:-0}" = 1 ]; then
   stage tour "the rest of the tour: features check, thesis tracker, modes, model-1 expressions"
@@ -185,7 +181,7 @@ stage_end
 printf '%s\n' "${stage_rows[@]}" > "$OUT/timings.txt"
 /usr/bin/python3 scripts/redub-page.py --manifest "$manifest" --judge "$OUT/judge.jsonl" \
   --timings "$OUT/timings.txt" --corpus "$label" --train-clips "$(wc -l < "$train_list")" \
-  "${eval_args[@]}" -o "$OUT/index.html"
+  --eval eval/index.html -o "$OUT/index.html"
 
 echo "== stage times (s): stage wall CPU"
 column -t "$OUT/timings.txt"
