@@ -102,9 +102,12 @@ def mean(values):
     return sum(values) / len(values) if values else None
 
 
-def check(ok):
-    """A target's verdict cell; None (an undefined figure) does not meet it."""
-    return '<td class="met">met</td>' if ok else '<td class="missed">missed</td>'
+def check(ok, missed=()):
+    """A target's verdict cell, naming the figures that miss it when there are
+    several; None (an undefined figure) does not meet it."""
+    if ok:
+        return '<td class="met">met</td>'
+    return f'<td class="missed">missed{" (" + ", ".join(missed) + ")" if missed else ""}</td>'
 
 
 def ge(v, t):
@@ -113,6 +116,12 @@ def ge(v, t):
 
 def le(v, t):
     return v is not None and v <= t
+
+
+def own_verdict(r0, lag, lmd):
+    missed = [name for name, ok in (("r0", ge(r0, OWN_R0)), ("|lag|", le(lag, OWN_LAG)), ("LMD", le(lmd, OWN_LMD)))
+              if not ok]
+    return check(not missed, missed)
 
 
 def figure_rows(rows, lines, judge_paths):
@@ -140,7 +149,7 @@ def figure_rows(rows, lines, judge_paths):
         out.append(f'<tr class="mean"><td>mean of {len(js)}</td><td>real mouths</td><td>{fmt(r0, 3)}</td>'
                    f"<td>|lag| {fmt(lag, 2)}</td><td>{fmt(lmd, 4)}</td>"
                    f"<td>r0 ≥ {OWN_R0}, |lag| ≤ {OWN_LAG}, LMD ≤ {OWN_LMD}</td>"
-                   f"{check(ge(r0, OWN_R0) and le(lag, OWN_LAG) and le(lmd, OWN_LMD))}</tr>")
+                   f"{own_verdict(r0, lag, lmd)}</tr>")
     if cross:
         out.append('<tr class="group"><th colspan="7">Cross: sentence A\'s speech onto sentence B\'s footage</th></tr>')
         for r in cross:

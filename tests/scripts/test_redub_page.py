@@ -139,11 +139,16 @@ class RedubPageTest(unittest.TestCase):
         cells = Page(read(out)).cells
         self.assertNotIn("missed", cells)
         self.assertEqual(cells.count("met"), 1 + 2 * 3)  # the own-clip mean, two per cross re-dub
-        # One own clip far out of sync: its mean misses.
+        # One own clip far out of sync: its mean misses, on r0 alone.
         j[0]["r0"] = -0.9
         self.demo.write_judge()
         p, out = self.demo.run()
-        self.assertEqual(Page(read(out)).cells.count("missed"), 1)
+        self.assertEqual([c for c in Page(read(out)).cells if c.startswith("missed")], ["missed (r0)"])
+        # And far off the mouth's shape too.
+        j[4]["lmd"] = 0.2  # the second own clip (four lines per sentence)
+        self.demo.write_judge()
+        p, out = self.demo.run()
+        self.assertEqual([c for c in Page(read(out)).cells if c.startswith("missed")], ["missed (r0, LMD)"])
 
     def test_timings_table(self):
         t = os.path.join(self.demo.folder, "timings.txt")
