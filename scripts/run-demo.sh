@@ -183,6 +183,7 @@ printf '%s\n' "${stage_rows[@]}" > "$OUT/timings.txt"
   --timings "$OUT/timings.txt" --corpus "$label" --train-clips "$(wc -l < "$train_list")" \
   --eval eval/index.html -o "$OUT/index.html"
 
-echo "== stage times (s): stage wall CPU"
-column -t "$OUT/timings.txt"
+echo "== stage times (s)"
+awk 'BEGIN { printf "%-10s %8s %8s\n", "stage", "wall", "CPU" } { printf "%-10s %8.1f %8.1f\n", $1, $2, $3; w += $2; c += $3 }
+  END { printf "%-10s %8.1f %8.1f\n", "total", w, c }' "$OUT/timings.txt"
 echo "== done: open $OUT/index.html (re-dubs in $OUT/redub and $OUT/cross, judge figures in $OUT/judge.jsonl)"
