@@ -8,7 +8,10 @@
 #   other:    test clip i vs test clip i+1 (a real mouth saying something else).
 # Face PSNR is measured by resynth over the pixels its face replaced, for the
 # resynthesis and, over the same masks, for both baselines (--compare).
-# Prints mean r0, LMD, best lag and face PSNR of each, and the time per clip.
+# Prints mean r0 (and the lowest), LMD, best lag, face PSNR (mean and the
+# worst clip's), sharpness of the mouth and the inner face and flicker in
+# still stretches (hierface judge; SYNTH over the original, docs/method.md
+# §13) of each, and the time per clip.
 #
 #   bench/resynth_eval.sh BUILD_DIR MODEL GRID_DIR LANDMARK_DIR WORK_DIR [RESYNTH OPTIONS...]
 #
@@ -80,13 +83,23 @@ def mean(v):
     return sum(v) / len(v) if v else float("nan")
 print(f"resynth options: {opts or '(defaults)'}; {len(psnr)} clips, "
       f"{sum(p['no_face'] for p in psnr)} frames without a face copied through")
-print(f"{'':9s} {'pairs':>5s} {'r0':>6s} {'LMD':>7s} {'lag':>5s} {'face PSNR':>10s}")
+def lowest(v):
+    v = [x for x in v if x is not None]
+    return min(v) if v else float("nan")
+print(f"{'':9s} {'pairs':>5s} {'r0':>6s} {'min r0':>6s} {'LMD':>7s} {'lag':>5s} {'face PSNR':>10s} {'worst':>8s} "
+      f"{'sharp mouth':>11s} {'face':>6s} {'flicker':>7s}")
 for name in ("resynth", "reencode", "other"):
     rows = [judged[p] for p in pairs(name) if p in judged]
-    print(f"{name:9s} {len(rows):5d} {mean([r['r0'] for r in rows]):6.3f} {mean([r['lmd'] for r in rows]):7.4f} "
-          f"{mean([r['lag'] for r in rows]):5.2f} {mean(face[name]):8.2f} dB")
+    print(f"{name:9s} {len(rows):5d} {mean([r['r0'] for r in rows]):6.3f} {lowest([r['r0'] for r in rows]):6.3f} "
+          f"{mean([r['lmd'] for r in rows]):7.4f} {mean([r['lag'] for r in rows]):5.2f} {mean(face[name]):7.2f} dB "
+          f"{lowest(face[name]):5.2f} dB {mean([r.get('sharp_mouth') for r in rows]):11.3f} "
+          f"{mean([r.get('sharp_face') for r in rows]):6.3f} {mean([r.get('flicker') for r in rows]):7.3f}")
+worst = min(psnr, key=lambda p: p["psnr_mean"] if p["psnr_mean"] is not None else 1e9) if psnr else None
+if worst:
+    print(f"worst clip: {worst['clip']} face PSNR {worst['psnr_mean']:.2f} dB")
 n = max(1, len(psnr))
-print(f"targets: resynth r0 >= 0.85, LMD <= 0.012, face PSNR >= 28 dB")
+print(f"targets: resynth r0 >= 0.85 on every clip, LMD <= 0.012, face PSNR >= 28 dB on the worst clip, "
+      f"sharpness mouth >= 0.7 and face >= 0.6, flicker <= 1.5")
 print(f"time: resynth {(t1 - t0) / n:.1f} s per clip (wall, incl. model load), judge {(t2 - t1) / max(1, len(judged)):.2f} s per pair")
 PY
 echo "JSON lines in $work"

@@ -4,9 +4,12 @@
 #include "cli.hpp"
 #include "commands.hpp"
 
+#include "hierface/core/corpus.hpp"
 #include "hierface/core/error.hpp"
 #include "hierface/core/landmark_file.hpp"
+#include "hierface/core/word_alignment.hpp"
 #include "hierface/core/paths.hpp"
+#include "hierface/eval/detail_meter.hpp"
 #include "hierface/eval/judge.hpp"
 #include "hierface/gst/media_reader.hpp"
 #include "hierface/track/dlib_landmarker.hpp"
@@ -20,6 +23,7 @@
 #include <limits>
 #include <map>
 #include <memory>
+#include <optional>
 #include <sstream>
 #include <string>
 #include <utility>
@@ -108,6 +112,29 @@ private:
     std::map<std::string, Series> cache_;
 };
 
+// Sharpness and flicker of SYNTH against TRUTH (lib/eval detail_meter.hpp):
+// both videos decoded side by side over their common prefix, boxes placed
+// by TRUTH's landmarks. Still stretches come from TRUTH's GRID alignment
+// (`align`, else <id>.align beside the clip or in a sibling align/); none
+// found leaves flicker null.
+eval::DetailResult measureDetail(const std::string& truth, const std::string& synth, const Series& truthPoints,
+                                 const std::string& align)
+{
+    gst::VideoReader a(truth), b(synth);
+    if (a.width() != b.width() || a.height() != b.height())
+        throw DataError(truth + " vs " + synth + ": the videos differ in size, so their pictures cannot be compared.");
+    std::string alignPath = align;
+    if (alignPath.empty() && isClipFile(truth)) alignPath = resolveClips({truth}).front().alignPath;
+    std::vector<bool> still;
+    if (!alignPath.empty())
+        still = eval::stillFrames(readWordAlignment(alignPath), a.fps(), static_cast<int>(truthPoints.size()));
+    eval::DetailMeter meter(std::move(still));
+    cv::Mat fa, fb;
+    double pa = 0, pb = 0;
+    for (size_t t = 0; t < truthPoints.size() && a.next(fa, pa) && b.next(fb, pb); ++t) meter.add(fa, fb, truthPoints[t]);
+    return meter.result();
+}
+
 // "TRUTH SYNTH" per line, '#' comments; relative paths are taken relative
 // to the pairs file's folder, so a list travels with its clips.
 std::vector<Pair> readPairs(const std::string& path)
@@ -140,20 +167,26 @@ int runJudge(int argc, char** argv)
 {
     ArgParser p("judge",
                 "TRUTH SYNTH [TRUTH2 SYNTH2 ...] [--pairs FILE] [-o OUT.jsonl] [--max-lag 5] "
-                "[--landmarks-truth F] [--landmarks-synth F]",
+                "[--landmarks-truth F] [--landmarks-synth F] [--align F] [--no-detail]",
                 "Lip-sync judge: finds the 68 dlib landmarks in every frame of both videos and prints one JSON\n"
                 "line per pair: r0 (correlation of the inner-lip opening at zero lag), lag (the best shift in\n"
                 "-max-lag..+max-lag frames, positive = SYNTH late) with its r_lag, and lmd (mean mouth landmark\n"
                 "distance, centroids removed), both openings and lmd in units of TRUTH's median eye distance.\n"
                 "Videos of unequal length are compared over the common prefix (truth_frames, synth_frames);\n"
-                "frames without a face on either side are skipped (valid). A landmark file\n"
-                "(docs/file-formats.md) may stand in for either video.");
+                "frames without a face on either side are skipped (valid). When both sides are videos, the\n"
+                "pictures are compared too: sharp_mouth and sharp_face (variance of the Laplacian of the grey\n"
+                "mouth box 48-67 and inner face 17-67, padded 20 %, SYNTH over TRUTH) and flicker (mean\n"
+                "frame-to-frame change of the mouth box in TRUTH's still stretches, GRID 'sil' 2 frames in from\n"
+                "each edge, SYNTH over TRUTH). A landmark file (docs/file-formats.md) may stand in for either\n"
+                "video.");
     p.option("pairs", "FILE", "more pairs, one 'TRUTH SYNTH' per line (relative to FILE's folder)");
     p.option("out", "FILE", "write the JSON lines to FILE (atomically) instead of stdout");
     p.option("max-lag", "N", "largest shift searched, in frames", "5");
     p.option("landmarks-truth", "F", "one pair only: TRUTH's landmarks from landmark file F");
     p.option("landmarks-synth", "F", "one pair only: SYNTH's landmarks from landmark file F");
     p.option("predictor", "FILE", "dlib 68-point shape predictor", track::kDefaultPredictorPath);
+    p.option("align", "F", "one pair only: TRUTH's GRID word alignment (default: <id>.align beside it or in ../align)");
+    p.flag("no-detail", "skip the picture comparison (sharpness, flicker)");
     p.option("detect-interval", "N", "run dlib's face detector every N frames (1 = every frame)", "1");
     p.positionals(0, -1);
     if (!p.parse(argc, argv)) return 0;
@@ -172,6 +205,7 @@ int runJudge(int argc, char** argv)
         if (p.has("landmarks-truth")) pairs[0].truthSource = p.get("landmarks-truth");
         if (p.has("landmarks-synth")) pairs[0].synthSource = p.get("landmarks-synth");
     }
+    if (p.has("align") && pairs.size() != 1) throw UsageError("--align applies to exactly one pair");
     const int maxLag = p.getInt("max-lag");
     if (maxLag < 0) throw UsageError("--max-lag must be >= 0");
 
@@ -198,7 +232,14 @@ int runJudge(int argc, char** argv)
             } catch (const DataError& e) {
                 throw DataError(pair.truth + " vs " + pair.synth + ": " + e.what());
             }
-            const std::string line = eval::toJsonLine(r, pair.truth, pair.synth) + "\n";
+            // The pictures need both videos; a landmark file on either side has none.
+            std::optional<eval::DetailResult> detail;
+            std::error_code ec;
+            const bool videos = fsys::is_regular_file(pair.truth, ec) && fsys::is_regular_file(pair.synth, ec) &&
+                                !isLandmarkFile(pair.truth) && !isLandmarkFile(pair.synth);
+            if (!p.has("no-detail") && videos)
+                detail = measureDetail(pair.truth, pair.synth, truth, p.get("align"));
+            const std::string line = eval::toJsonLine(r, pair.truth, pair.synth, detail ? &*detail : nullptr) + "\n";
             if (p.has("out")) {
                 out += line;
             } else {

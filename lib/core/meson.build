@@ -8,4 +8,5 @@ hf_lib_sources += files(
   'src/progress.cpp',
   'src/paths.cpp',
   'src/text.cpp',
+  'src/word_alignment.cpp',
 )

@@ -1,11 +1,14 @@
 # Evaluation: the lip-sync judge (judge.hpp), blinks in eye-open
-# trajectories (blinks.hpp) and face-region PSNR (face_psnr.hpp).
+# trajectories (blinks.hpp), face-region PSNR (face_psnr.hpp), picture
+# sharpness and flicker against the original (sharpness.hpp, detail_meter.hpp).
 hf_lib_incdirs += include_directories('include')
 hf_lib_sources += files(
   'src/blinks.cpp',
+  'src/detail_meter.cpp',
   'src/face_psnr.cpp',
   'src/judge.cpp',
   'src/judge_json.cpp',
   'src/loudness_baseline.cpp',
+  'src/sharpness.cpp',
   'src/trajectory.cpp',
 )

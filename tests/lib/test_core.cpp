@@ -7,6 +7,7 @@
 #include "hierface/core/landmark_scheme.hpp"
 #include "hierface/core/paths.hpp"
 #include "hierface/core/text.hpp"
+#include "hierface/core/word_alignment.hpp"
 #include "test_support.hpp"
 
 #include <gtest/gtest.h>
@@ -260,4 +261,26 @@ TEST(Paths, ReadOnlyFoldersAreNotWritableEvenForRoot)
     EXPECT_FALSE(hf::isWritableDir(dir));
     std::filesystem::permissions(dir, std::filesystem::perms::owner_all);
     EXPECT_FALSE(hf::isWritableDir(dir + "/missing"));
+}
+
+TEST(WordAlignment, GridTicksAreSecondsAndBadLinesNameTheirLine)
+{
+    const auto w = hf::parseWordAlignment("0 23750 sil\n23750 29500 bin\n\n53000 74500 sil\n", "a.align");
+    ASSERT_EQ(w.size(), 3u);
+    EXPECT_DOUBLE_EQ(w[0].end, 0.95);
+    EXPECT_EQ(w[1].word, "bin");
+    EXPECT_DOUBLE_EQ(w[2].start, 2.12);
+    const auto fails = [](const std::string& text, const std::string& needle) {
+        try {
+            hf::parseWordAlignment(text, "a.align");
+            ADD_FAILURE() << "accepted: " << text;
+        } catch (const hf::FormatError& e) {
+            EXPECT_NE(std::string(e.what()).find(needle), std::string::npos) << e.what();
+        }
+    };
+    fails("0 100 sil\n100 50 bin\n", "a.align:2:");
+    fails("0 100 sil\n50 150 bin\n", "a.align:2:");
+    fails("0 1.5 sil\n", "a.align:1:");
+    fails("0 100 sil extra\n", "a.align:1:");
+    EXPECT_THROW(hf::readWordAlignment("/nonexistent/x.align"), hf::IoError);
 }

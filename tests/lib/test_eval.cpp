@@ -5,6 +5,8 @@
 // and outside the mask. Fixed seeds.
 #include "hierface/core/error.hpp"
 #include "hierface/eval/blinks.hpp"
+#include "hierface/eval/detail_meter.hpp"
+#include "hierface/eval/sharpness.hpp"
 #include "hierface/eval/face_psnr.hpp"
 #include "hierface/eval/judge.hpp"
 
@@ -311,10 +313,169 @@ TEST(JudgeJson, OneLineWithEveryFieldInOrder)
     EXPECT_EQ(toJsonLine(r, "a \"b\"\\c.mpg", "s.mp4"),
               "{\"truth\":\"a \\\"b\\\"\\\\c.mpg\",\"synth\":\"s.mp4\",\"frames\":74,\"r0\":0.9346,\"lag\":-1,"
               "\"r_lag\":0.95,\"lmd\":0.008912,\"truth_frames\":75,\"synth_frames\":74,\"valid\":73,"
-              "\"eye_px\":61.23}");
+              "\"eye_px\":61.23,\"sharp_mouth\":null,\"sharp_face\":null,\"flicker\":null,\"still_pairs\":null}");
     EXPECT_EQ(toJsonLine(r, "tab\there", "x").find('\t'), std::string::npos);
+    DetailResult d;
+    d.sharpMouth = 0.45678;
+    d.sharpFace = 0.3;
+    d.flicker = std::numeric_limits<double>::quiet_NaN();
+    d.stillPairs = 0;
+    const std::string line = toJsonLine(r, "t", "s", &d);
+    EXPECT_NE(line.find("\"eye_px\":61.23,\"sharp_mouth\":0.4568,\"sharp_face\":0.3,\"flicker\":null,\"still_pairs\":0}"),
+              std::string::npos)
+        << line;
 }
 
+
+// ---- sharpness and flicker --------------------------------------------
+
+TEST(Sharpness, BoxIsPaddedRoundedOutwardsAndClipped)
+{
+    Landmarks p = Landmarks::Zero();
+    for (int i = 0; i < kNumLandmarks; ++i) p.row(i) << (i >= kMouthFirst ? 60 : 5), (i >= kMouthFirst ? 65 : 5);
+    p.row(48) << 40, 60;  // mouth spans x 40..80, y 60..70
+    p.row(54) << 80, 60;
+    p.row(57) << 60, 70;
+    const cv::Rect box = landmarkBox(p, kMouthFirst, kMouthLast, 0.2, cv::Size(200, 200));
+    // width 40 → 8 px each side, height 10 → 2 px; the far edge inclusive.
+    EXPECT_EQ(box, cv::Rect(cv::Point(32, 58), cv::Point(89, 73)));
+    EXPECT_EQ(landmarkBox(p, kMouthFirst, kMouthLast, 0.2, cv::Size(70, 70)), cv::Rect(cv::Point(32, 58), cv::Point(70, 70)));
+    p(50, 0) = std::numeric_limits<double>::quiet_NaN();
+    EXPECT_TRUE(landmarkBox(p, kMouthFirst, kMouthLast, 0.2, cv::Size(200, 200)).empty());
+    EXPECT_THROW(landmarkBox(p, 60, 70, 0.2, cv::Size(200, 200)), InvalidArgument);
+}
+
+TEST(Sharpness, LaplacianVarianceOfKnownImages)
+{
+    const cv::Mat flat(40, 40, CV_8UC1, cv::Scalar(90));
+    EXPECT_DOUBLE_EQ(laplacianVariance(flat, cv::Rect(5, 5, 20, 20)), 0.0);
+    // A checkerboard of 100 ± 10: every Laplacian is ∓80, variance 6400.
+    cv::Mat board(40, 40, CV_8UC1);
+    for (int y = 0; y < 40; ++y)
+        for (int x = 0; x < 40; ++x) board.at<std::uint8_t>(y, x) = (x + y) % 2 ? 110 : 90;
+    EXPECT_NEAR(laplacianVariance(board, cv::Rect(5, 5, 20, 20)), 6400.0, 1e-6);
+    EXPECT_TRUE(std::isnan(laplacianVariance(board, cv::Rect())));
+    EXPECT_THROW(laplacianVariance(board, cv::Rect(30, 30, 20, 20)), InvalidArgument);
+}
+
+namespace {
+
+// A textured frame (seeded noise, smoothed a little so it is image-like)
+// and landmarks whose mouth and inner face sit in its middle.
+cv::Mat texturedFrame(unsigned seed)
+{
+    cv::Mat f(120, 160, CV_8UC3);
+    cv::theRNG().state = seed;
+    cv::randu(f, cv::Scalar::all(40), cv::Scalar::all(220));
+    cv::GaussianBlur(f, f, cv::Size(3, 3), 0.5);
+    return f;
+}
+
+Landmarks boxFace()
+{
+    Landmarks p;
+    for (int i = 0; i < kNumLandmarks; ++i) p.row(i) << 60 + (i % 9) * 5, 40 + (i % 5) * 6;  // inner face 60..100 × 40..64
+    for (int i = kMouthFirst; i <= kMouthLast; ++i) p.row(i) << 70 + (i % 5) * 5, 60 + (i % 3) * 4;  // mouth 70..90 × 60..68
+    return p;
+}
+
+}  // namespace
+
+TEST(DetailMeter, IdenticalVideosScoreOneAndABlurScoresLow)
+{
+    const Landmarks p = boxFace();
+    DetailMeter same, blurred;
+    for (int t = 0; t < 5; ++t) {
+        const cv::Mat f = texturedFrame(10 + t);
+        cv::Mat b;
+        cv::GaussianBlur(f, b, cv::Size(0, 0), 1.5);
+        same.add(f, f, p);
+        blurred.add(f, b, p);
+    }
+    const DetailResult s = same.result(), b = blurred.result();
+    EXPECT_EQ(s.frames, 5);
+    EXPECT_DOUBLE_EQ(s.sharpMouth, 1.0);
+    EXPECT_DOUBLE_EQ(s.sharpFace, 1.0);
+    EXPECT_TRUE(std::isnan(s.flicker));  // no still frames given
+    EXPECT_LT(b.sharpMouth, 0.1);
+    EXPECT_LT(b.sharpFace, 0.1);
+    EXPECT_GT(b.sharpMouth, 0.0);
+}
+
+TEST(DetailMeter, OnlyTheBoxesCountAndFramesWithoutAFaceAreSkipped)
+{
+    const Landmarks p = boxFace();
+    const cv::Size size(160, 120);
+    const cv::Rect face = landmarkBox(p, kInnerFaceFirst, kInnerFaceLast, kBoxPad, size);
+    const cv::Rect mouth = landmarkBox(p, kMouthFirst, kMouthLast, kBoxPad, size);
+    DetailMeter m;
+    const cv::Mat f = texturedFrame(3);
+    // Outside the inner-face box (and one pixel of neighbours) blurred away:
+    // nothing measured changes. Inside the face but outside the mouth
+    // flattened: the mouth keeps 1, the face drops.
+    cv::Mat s;
+    cv::GaussianBlur(f, s, cv::Size(0, 0), 3.0);
+    const cv::Rect keep(face.x - 1, face.y - 1, face.width + 2, face.height + 2);
+    f(keep).copyTo(s(keep));
+    m.add(f, s, p);
+    cv::Mat flatOutsideMouth(f.size(), f.type(), cv::Scalar::all(128));
+    const cv::Rect mouthKeep(mouth.x - 1, mouth.y - 1, mouth.width + 2, mouth.height + 2);
+    f(mouthKeep).copyTo(flatOutsideMouth(mouthKeep));
+    DetailMeter m2;
+    m2.add(f, flatOutsideMouth, p);
+    m2.add(f, cv::Mat(f.size(), f.type(), cv::Scalar::all(0)), Landmarks::Constant(std::numeric_limits<double>::quiet_NaN()));
+    EXPECT_DOUBLE_EQ(m.result().sharpMouth, 1.0);
+    EXPECT_DOUBLE_EQ(m.result().sharpFace, 1.0);
+    EXPECT_DOUBLE_EQ(m2.result().sharpMouth, 1.0);
+    EXPECT_LT(m2.result().sharpFace, 0.7);
+    EXPECT_EQ(m2.result().frames, 1);
+    EXPECT_THROW(m.add(f, cv::Mat(10, 10, CV_8UC3), p), InvalidArgument);
+}
+
+TEST(DetailMeter, FlickerComparesChangesInStillStretchesOnly)
+{
+    // Still frames 2..6 of 10. TRUTH moves by small noise throughout; SYNTH
+    // copies it outside the still stretch and, inside, adds noise twice as
+    // large (flicker ~2) or holds one frame (flicker 0).
+    std::vector<bool> still(10, false);
+    for (int t = 2; t <= 6; ++t) still[static_cast<size_t>(t)] = true;
+    const Landmarks p = boxFace();
+    const cv::Mat base = texturedFrame(7);
+    DetailMeter noisy(still), held(still);
+    cv::RNG rng(11);
+    for (int t = 0; t < 10; ++t) {
+        cv::Mat n(base.size(), CV_16SC3), n2(base.size(), CV_16SC3);
+        rng.fill(n, cv::RNG::NORMAL, 0, 3);
+        rng.fill(n2, cv::RNG::NORMAL, 0, 6);
+        cv::Mat truth, loud;
+        cv::add(base, n, truth, cv::noArray(), CV_8UC3);
+        cv::add(base, n2, loud, cv::noArray(), CV_8UC3);
+        noisy.add(truth, still[static_cast<size_t>(t)] ? loud : truth, p);
+        held.add(truth, still[static_cast<size_t>(t)] ? base : truth, p);
+    }
+    const DetailResult a = noisy.result(), b = held.result();
+    EXPECT_EQ(a.stillPairs, 4);  // (2,3) (3,4) (4,5) (5,6)
+    EXPECT_NEAR(a.flicker, 2.0, 0.25);
+    EXPECT_DOUBLE_EQ(b.flicker, 0.0);
+    EXPECT_GT(a.truthChange, 1.0);
+}
+
+TEST(DetailMeter, StillFramesLieInsideSilenceTwoFramesFromItsEdges)
+{
+    const std::vector<WordSegment> w = {{0.0, 0.95, "sil"}, {0.95, 2.12, "bin"}, {2.12, 2.98, "sil"}};
+    const std::vector<bool> s = stillFrames(w, 25.0, 75);
+    std::vector<int> on;
+    for (int i = 0; i < 75; ++i)
+        if (s[static_cast<size_t>(i)]) on.push_back(i);
+    // sil 0–0.95 s: frames 0..22 wholly inside → 2..20; 2.12–2.98 s: 53..73 → 55..71.
+    ASSERT_EQ(on.size(), 19u + 17u);
+    EXPECT_EQ(on.front(), 2);
+    EXPECT_EQ(on[18], 20);
+    EXPECT_EQ(on[19], 55);
+    EXPECT_EQ(on.back(), 71);
+    EXPECT_EQ(stillFrames(w, 25.0, 10, 0).size(), 10u);
+    EXPECT_THROW(stillFrames(w, 0.0, 10), InvalidArgument);
+}
 
 // ---- blinks ------------------------------------------------------------
 

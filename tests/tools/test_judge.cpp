@@ -81,6 +81,14 @@ TEST_F(JudgeTool, SameClipTruthAndOtherClip)
     EXPECT_LT(field(out[0], "lmd"), 0.003) << out[0];
     EXPECT_EQ(field(out[0], "lag"), 0) << out[0];
     EXPECT_EQ(field(out[0], "valid"), field(out[0], "frames")) << out[0];
+    // The same video on both sides: the pictures agree exactly; the
+    // corpus's alignment (align/<id>.align) gives still stretches.
+    EXPECT_DOUBLE_EQ(field(out[0], "sharp_mouth"), 1.0) << out[0];
+    EXPECT_DOUBLE_EQ(field(out[0], "sharp_face"), 1.0) << out[0];
+    EXPECT_DOUBLE_EQ(field(out[0], "flicker"), 1.0) << out[0];
+    EXPECT_GT(field(out[0], "still_pairs"), 3) << out[0];
+    // A landmark file has no pictures.
+    EXPECT_TRUE(std::isnan(field(out[1], "sharp_mouth"))) << out[1];
 
     // dlib on the rendered video against the exact landmarks it was drawn
     // from: the opening follows closely (seen 0.997); the LMD carries dlib's

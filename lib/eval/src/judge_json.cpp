@@ -21,7 +21,8 @@ Json rounded(double v, int decimals)
 
 }  // namespace
 
-std::string toJsonLine(const JudgeResult& r, const std::string& truthName, const std::string& synthName)
+std::string toJsonLine(const JudgeResult& r, const std::string& truthName, const std::string& synthName,
+                       const DetailResult* detail)
 {
     Json j;
     j["truth"] = truthName;
@@ -35,6 +36,10 @@ std::string toJsonLine(const JudgeResult& r, const std::string& truthName, const
     j["synth_frames"] = r.synthFrames;
     j["valid"] = r.valid;
     j["eye_px"] = rounded(r.eyePx, 2);
+    j["sharp_mouth"] = detail ? rounded(detail->sharpMouth, 4) : Json(nullptr);
+    j["sharp_face"] = detail ? rounded(detail->sharpFace, 4) : Json(nullptr);
+    j["flicker"] = detail ? rounded(detail->flicker, 4) : Json(nullptr);
+    j["still_pairs"] = detail ? Json(detail->stillPairs) : Json(nullptr);
     // File names need not be UTF-8: replace invalid bytes rather than throw.
     return j.dump(-1, ' ', false, Json::error_handler_t::replace);
 }

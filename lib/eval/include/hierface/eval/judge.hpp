@@ -21,6 +21,7 @@
 #pragma once
 
 #include "hierface/core/landmark_scheme.hpp"
+#include "hierface/eval/detail_meter.hpp"
 
 #include <string>
 #include <vector>
@@ -63,8 +64,12 @@ JudgeResult judge(const std::vector<Landmarks>& truth, const std::vector<Landmar
 
 // One JSON object on one line (no newline), fields in this order:
 // truth, synth, frames, r0, lag, r_lag, lmd, truth_frames, synth_frames,
-// valid, eye_px. Undefined values (NaN r, the lag of an undefined r_lag)
-// are written as null. Names are escaped as JSON strings.
-std::string toJsonLine(const JudgeResult& result, const std::string& truthName, const std::string& synthName);
+// valid, eye_px, then the picture figures of detail_meter.hpp: sharp_mouth,
+// sharp_face, flicker, still_pairs (all null when `detail` is null, i.e.
+// not measured: a landmark file on either side). Undefined values (NaN r,
+// the lag of an undefined r_lag) are written as null. Names are escaped as
+// JSON strings.
+std::string toJsonLine(const JudgeResult& result, const std::string& truthName, const std::string& synthName,
+                       const DetailResult* detail = nullptr);
 
 }  // namespace hf::eval
