@@ -2,7 +2,7 @@
 # build pinned to one core: `taskset -c 0 build-release/bench/bench_<name>`.
 # bench_track shares the tracker tests' synthetic footage (tests/common/
 # synthetic_tracking, built here from source: the tests may be disabled).
-foreach b : ['mfcc', 'pca', 'hmm', 'track', 'dlib', 'track_grid', 'warp', 'compose', 'model', 'recon']
+foreach b : ['mfcc', 'pca', 'hmm', 'track', 'dlib', 'track_grid', 'warp', 'compose', 'model', 'recon', 'load']
   src = ['bench_' + b + '.cpp']
   incdirs = []
   if b == 'track'

@@ -108,6 +108,13 @@ std::string jsonString(const std::string& s)
     return o + "\"";
 }
 
+std::string shortNumber(double v)
+{
+    char buf[32];
+    std::snprintf(buf, sizeof buf, "%g", v);
+    return buf;
+}
+
 std::string jsonNumber(double v)
 {
     if (!std::isfinite(v)) return "null";
@@ -142,6 +149,14 @@ int runResynth(int argc, char** argv)
     p.flag("no-parent", "skip the parent approximation (docs/method.md section 11)");
     p.flag("no-filter", "do not smooth the colour trajectories");
     p.flag("unsharp", "apply the unsharp mask of thesis eq 9.7");
+    p.flag("no-detail", "leave out the model's detail layers (hierface detail)");
+    p.flag("bilinear", "warp the textures bilinearly (before issue 12) instead of with cubic interpolation");
+    const render::ReconstructOptions defaults;
+    p.option("detail-gain", "G", "scale of every detail layer's own gain", shortNumber(defaults.detailGain));
+    p.option("detail-near", "D", "c distance (RMS, s.d.) up to which detail has full weight", shortNumber(defaults.detailNear));
+    p.option("detail-far", "D", "c distance from which detail has none", shortNumber(defaults.detailFar));
+    p.option("detail-hysteresis", "F", "keep the last frame's stored detail while within this factor of the nearest",
+             shortNumber(defaults.detailHysteresis));
     p.flag("mean-face", "render every node's mean (c = 0) instead of the analysed parameters: the baseline to beat");
     p.option("psnr", "FILE", "append one JSON line for the clip (frames, face PSNR mean/min in dB) to FILE");
     p.option("compare", "V[,V...]",
@@ -170,6 +185,12 @@ int runResynth(int argc, char** argv)
     render::ReconstructOptions ro;
     ro.parentApproximation = !p.has("no-parent");
     ro.unsharp = p.has("unsharp");
+    ro.detail = !p.has("no-detail");
+    ro.interpolation = p.has("bilinear") ? shape::Interpolation::Bilinear : shape::Interpolation::Cubic;
+    ro.detailGain = p.getDouble("detail-gain");
+    ro.detailNear = p.getDouble("detail-near");
+    ro.detailFar = p.getDouble("detail-far");
+    ro.detailHysteresis = p.getDouble("detail-hysteresis");
     ro.photometric = photometric == "mean" ? render::Photometric::TrainingMean : render::Photometric::LutRow;
     render::Reconstructor recon(model, ro);
     const std::vector<Landmarks> landmarks = clipLandmarks(clip, p.get("landmarks"), p.get("predictor"));
@@ -259,6 +280,8 @@ int runResynth(int argc, char** argv)
             throw DataError(withPath(path, "is not the size of " + clip.videoPath + ", so it cannot be compared with it."));
     }
     long noFace = 0, read = 0;
+    double detailDistance = 0, detailWeight = 0;  // over nodes and frames that looked detail up
+    long detailUses = 0;
     {
         gst::VideoReader reader(clip.videoPath);
         cv::Mat bgr, composed, alpha, mask;
@@ -272,6 +295,12 @@ int runResynth(int argc, char** argv)
                     throw DataError(withPath(c.path, "has fewer frames than " + clip.videoPath + "."));
             if (i < frames.size() && frames[i].face) {
                 recon.compose(frames[i].c, frames[i].colours, face);
+                for (const auto& u : recon.detailUse())
+                    if (u.trainingFrame >= 0) {
+                        detailDistance += u.distance;
+                        detailWeight += u.weight;
+                        ++detailUses;
+                    }
                 const render::ComposeResult r = compositor.compose(bgr, landmarks[i], face.rgba, face.shape, composed);
                 eval::replacedFaceMask(face.rgba, r, bgr.size(), alpha, mask);
                 const double db = eval::maskedPsnr(bgr, composed, mask);
@@ -309,6 +338,9 @@ int runResynth(int argc, char** argv)
                     jsonNumber(m).c_str(), jsonNumber(lo).c_str());
     }
     const double wall = std::chrono::duration<double>(std::chrono::steady_clock::now() - t0).count();
+    if (detailUses)
+        std::printf("detail: %ld look-ups, mean distance to the nearest stored frame %.2f s.d., mean weight %.2f\n",
+                    detailUses, detailDistance / detailUses, detailWeight / detailUses);
     if (p.has("psnr")) {
         const std::string line = std::string("{\"clip\":") + jsonString(clip.videoPath) + ",\"output\":" + jsonString(out) +
                                  ",\"frames\":" + std::to_string(frames.size()) + ",\"face_frames\":" +

@@ -21,6 +21,7 @@ const Command kCommands[] = {
     {"speech", "fit the speech model (MFCC + speech PCA) of a corpus into a model file", hf::cli::runSpeech},
     {"track", "find the 68 landmarks in every frame of clips (cached landmark files)", hf::cli::runTrack},
     {"build", "train the hierarchical appearance model of a corpus into a model file", hf::cli::runBuild},
+    {"detail", "add sample-based detail layers (training frames' fine texture) to a built model", hf::cli::runDetail},
     {"inspect", "print a model file: layout, dimensions, energies, corpus, groups", hf::cli::runInspect},
     {"modes", "write images of every node's first modes at -3..+3 s.d. and an index.html", hf::cli::runModes},
     {"analyse", "plot appearance-parameter trajectories over the training clips (PNG)", hf::cli::runAnalyse},

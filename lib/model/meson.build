@@ -10,6 +10,8 @@ hf_lib_sources += files(
   'src/build_texture_pca.cpp',
   'src/build_textures.cpp',
   'src/colour_lut.cpp',
+  'src/detail_builder.cpp',
+  'src/detail_layer.cpp',
   'src/mode_meaning.cpp',
   'src/model_builder.cpp',
   'src/node_model.cpp',

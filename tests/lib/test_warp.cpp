@@ -204,6 +204,44 @@ TEST(PiecewiseAffine, IdentityTargetReproducesTheImageInsideTheMask)
     EXPECT_GT(warp.pixelCount(), 10000);
 }
 
+TEST(PiecewiseAffine, CubicReproducesSmoothImagesAndKeepsMoreDetailThanBilinear)
+{
+    const Face f = referenceFace();
+    const PiecewiseAffineWarp warp(f.frame.shape, f.tri, f.frame.size);
+    // Catmull-Rom reproduces quadratics exactly: sample and render of
+    // 2 + 0.3x + 0.002y² at a half-pixel shift give it back (away from
+    // the frame's border, where taps are replicated).
+    const Shape2d shifted = f.frame.shape.rowwise() + Eigen::RowVector2d(0.5, 0.5);
+    cv::Mat smooth(f.frame.size.height + 8, f.frame.size.width + 8, CV_32FC1);
+    for (int y = 0; y < smooth.rows; ++y)
+        for (int x = 0; x < smooth.cols; ++x) smooth.at<float>(y, x) = float(2.0 + 0.3 * x + 0.002 * y * y);
+    const cv::Mat patch = warp.sample(smooth, shifted, Interpolation::Cubic);
+    double maxErr = 0.0;
+    for (int y = 2; y < patch.rows - 2; ++y)
+        for (int x = 2; x < patch.cols - 2; ++x)
+            if (warp.mask().at<uchar>(y, x))
+                maxErr = std::max(maxErr, std::abs(patch.at<float>(y, x) - (2.0 + 0.3 * (x + 0.5) + 0.002 * (y + 0.5) * (y + 0.5))));
+    EXPECT_LT(maxErr, 1e-3);
+    // A fine pattern (period 3 px) through two half-pixel warps: cubic keeps
+    // clearly more of its contrast than bilinear.
+    cv::Mat fine(smooth.size(), CV_32FC1);
+    for (int y = 0; y < fine.rows; ++y)
+        for (int x = 0; x < fine.cols; ++x) fine.at<float>(y, x) = float(std::sin(2 * M_PI * x / 3.0) * std::sin(2 * M_PI * y / 3.0));
+    double spread[2];
+    for (int k = 0; k < 2; ++k) {
+        const Interpolation how = k ? Interpolation::Cubic : Interpolation::Bilinear;
+        const cv::Mat once = warp.sample(fine, shifted, how);
+        cv::Mat twice(fine.size(), CV_32FC1, cv::Scalar(0));
+        warp.render(once, shifted.rowwise() + Eigen::RowVector2d(0.5, 0.5), twice, how);
+        cv::Mat inner = cv::Mat::zeros(twice.size(), CV_8UC1);
+        cv::erode(cv::Mat(twice != 0), inner, cv::Mat(), cv::Point(-1, -1), 3);
+        cv::Scalar mean, sd;
+        cv::meanStdDev(twice, mean, sd, inner);
+        spread[k] = sd[0];
+    }
+    EXPECT_GT(spread[1], 1.5 * spread[0]) << "bilinear " << spread[0] << " cubic " << spread[1];
+}
+
 // f(x, y) = 3 + 0.5x - 0.25y + 0.01xy: bilinear interpolation reproduces it
 // exactly, yet it is not affine, so a wrong mapping shows.
 float analytic(double x, double y) { return float(3.0 + 0.5 * x - 0.25 * y + 0.01 * x * y); }

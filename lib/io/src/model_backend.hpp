@@ -8,6 +8,8 @@
 // without a model) never open a model. Not a public header; no HDF5 types.
 #pragma once
 
+#include "hierface/io/model_file.hpp"
+
 #include <Eigen/Core>
 
 #include <cstdint>
@@ -30,6 +32,7 @@ public:
     virtual Eigen::MatrixXf readMatrixFloat(const std::string& path, int rows, int cols) const = 0;
     virtual Eigen::VectorXd readVector(const std::string& path, int size) const = 0;
     virtual std::vector<int> readIntVector(const std::string& path) const = 0;
+    virtual ::hf::io::Int8Rows readInt8Matrix(const std::string& path, int rows, int cols) const = 0;
     virtual std::string stringAttribute(const std::string& object, const std::string& name) const = 0;
     virtual double doubleAttribute(const std::string& object, const std::string& name) const = 0;
     virtual std::int64_t intAttribute(const std::string& object, const std::string& name) const = 0;
@@ -44,6 +47,7 @@ public:
     virtual void writeMatrix(const std::string& path, const Eigen::MatrixXd& m, bool asFloat32) = 0;
     virtual void writeVector(const std::string& path, const Eigen::VectorXd& v, bool asFloat32) = 0;
     virtual void writeIntVector(const std::string& path, const std::vector<int>& v) = 0;
+    virtual void writeInt8Matrix(const std::string& path, const ::hf::io::Int8Rows& m) = 0;
     virtual void setAttribute(const std::string& object, const std::string& name, const std::string& value) = 0;
     virtual void setAttribute(const std::string& object, const std::string& name, double value) = 0;
     virtual void setAttribute(const std::string& object, const std::string& name, std::int64_t value) = 0;
@@ -53,7 +57,7 @@ public:
 
 // Bumped whenever the classes above or this table change, so a module from
 // another build is refused instead of called through a different layout.
-constexpr int kBackendInterface = 1;
+constexpr int kBackendInterface = 2;  // 2: int8 matrices
 
 // What the module hands to libhierface: its factories. They throw the same
 // hf::Error types ModelReader and ModelWriter document.

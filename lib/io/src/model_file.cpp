@@ -30,6 +30,11 @@ void ModelWriter::resetGroup(const std::string& group)
     impl_->resetGroup(group);
 }
 
+void ModelWriter::writeInt8Matrix(const std::string& path, const Int8Rows& m)
+{
+    impl_->writeInt8Matrix(path, m);
+}
+
 void ModelWriter::writeMatrix(const std::string& path, const Eigen::MatrixXd& m, bool asFloat32)
 {
     impl_->writeMatrix(path, m, asFloat32);
@@ -87,6 +92,11 @@ std::vector<std::string> ModelReader::children(const std::string& group) const
 Eigen::MatrixXd ModelReader::readMatrix(const std::string& path, int rows, int cols) const
 {
     return impl_->readMatrix(path, rows, cols);
+}
+
+Int8Rows ModelReader::readInt8Matrix(const std::string& path, int rows, int cols) const
+{
+    return impl_->readInt8Matrix(path, rows, cols);
 }
 
 Eigen::MatrixXf ModelReader::readMatrixFloat(const std::string& path, int rows, int cols) const

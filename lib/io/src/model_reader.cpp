@@ -25,6 +25,7 @@ public:
     std::vector<std::string> children(const std::string& group) const override;
     Eigen::MatrixXd readMatrix(const std::string& path, int rows, int cols) const override;
     Eigen::MatrixXf readMatrixFloat(const std::string& path, int rows, int cols) const override;
+    Int8Rows readInt8Matrix(const std::string& path, int rows, int cols) const override;
     Eigen::VectorXd readVector(const std::string& path, int size) const override;
     std::vector<int> readIntVector(const std::string& path) const override;
     std::string stringAttribute(const std::string& object, const std::string& name) const override;
@@ -174,7 +175,7 @@ std::vector<std::string> Hdf5Reader::children(const std::string& group) const
 // Reads a 2-D dataset as row-major Scalar values (memType) after checking
 // its shape against the expected one (-1 = any).
 template <typename Scalar>
-Eigen::Matrix<Scalar, Eigen::Dynamic, Eigen::Dynamic> readMatrixAs(hid_t ds, const std::vector<hsize_t>& dims,
+Eigen::Matrix<Scalar, Eigen::Dynamic, Eigen::Dynamic, Eigen::RowMajor> readMatrixAs(hid_t ds, const std::vector<hsize_t>& dims,
                                                                    const std::string& file, const std::string& path,
                                                                    int rows, int cols, hid_t memType)
 {
@@ -198,6 +199,11 @@ Eigen::MatrixXd Hdf5Reader::readMatrix(const std::string& path, int rows, int co
 {
     std::vector<hsize_t> dims;
     Handle ds = openDataset(path, dims);
+    // float32 on disk (texture bases): read as float and widen in Eigen,
+    // several times faster than libhdf5's own float-to-double conversion.
+    Handle type(H5Dget_type(ds), H5Tclose);
+    if (H5Tget_class(type) == H5T_FLOAT && H5Tget_size(type) == 4)
+        return readMatrixAs<float>(ds, dims, fileName_, path, rows, cols, H5T_NATIVE_FLOAT).cast<double>();
     return readMatrixAs<double>(ds, dims, fileName_, path, rows, cols, H5T_NATIVE_DOUBLE);
 }
 
@@ -206,6 +212,16 @@ Eigen::MatrixXf Hdf5Reader::readMatrixFloat(const std::string& path, int rows, i
     std::vector<hsize_t> dims;
     Handle ds = openDataset(path, dims);
     return readMatrixAs<float>(ds, dims, fileName_, path, rows, cols, H5T_NATIVE_FLOAT);
+}
+
+Int8Rows Hdf5Reader::readInt8Matrix(const std::string& path, int rows, int cols) const
+{
+    std::vector<hsize_t> dims;
+    Handle ds = openDataset(path, dims);
+    Handle type(H5Dget_type(ds), H5Tclose);
+    if (H5Tget_class(type) != H5T_INTEGER || H5Tget_size(type) != 1)
+        throw FormatError(withPath(fileName_, "dataset " + path + " should hold 8-bit integers"));
+    return readMatrixAs<std::int8_t>(ds, dims, fileName_, path, rows, cols, H5T_NATIVE_SCHAR);
 }
 
 Eigen::VectorXd Hdf5Reader::readVector(const std::string& path, int size) const

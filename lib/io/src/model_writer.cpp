@@ -72,6 +72,7 @@ public:
     void writeMatrix(const std::string& path, const Eigen::MatrixXd& m, bool asFloat32) override;
     void writeVector(const std::string& path, const Eigen::VectorXd& v, bool asFloat32) override;
     void writeIntVector(const std::string& path, const std::vector<int>& v) override;
+    void writeInt8Matrix(const std::string& path, const Int8Rows& m) override;
     void setAttribute(const std::string& object, const std::string& name, const std::string& value) override;
     void setAttribute(const std::string& object, const std::string& name, double value) override;
     void setAttribute(const std::string& object, const std::string& name, std::int64_t value) override;
@@ -218,6 +219,20 @@ void Hdf5Writer::writeIntVector(const std::string& path, const std::vector<int>&
               H5Dclose);
     if (n > 0)
         check(H5Dwrite(ds, H5T_NATIVE_INT, H5S_ALL, H5S_ALL, H5P_DEFAULT, v.data()), target,
+              "cannot write dataset " + path);
+}
+
+void Hdf5Writer::writeInt8Matrix(const std::string& path, const Int8Rows& m)
+{
+    ensureGroup(parentOf(path));
+    removeIfPresent(path);
+    const hsize_t dims[2] = {static_cast<hsize_t>(m.rows()), static_cast<hsize_t>(m.cols())};
+    Handle space(H5Screate_simple(2, dims, nullptr), H5Sclose);
+    Handle ds(check(H5Dcreate2(file, path.c_str(), H5T_STD_I8LE, space, H5P_DEFAULT, H5P_DEFAULT, H5P_DEFAULT), target,
+                    "cannot create dataset " + path),
+              H5Dclose);
+    if (m.size() > 0)
+        check(H5Dwrite(ds, H5T_NATIVE_SCHAR, H5S_ALL, H5S_ALL, H5P_DEFAULT, m.data()), target,
               "cannot write dataset " + path);
 }
 

@@ -31,7 +31,7 @@ void NodeModel::prepareWarp()
     warp = std::make_shared<const shape::PiecewiseAffineWarp>(reference, triangles, frameSize);
 }
 
-NodeAnalysis NodeModel::analyse(const cv::Mat& bgr, const shape::Shape2d& extended) const
+NodeAnalysis NodeModel::analyse(const cv::Mat& bgr, const shape::Shape2d& extended, shape::Interpolation interpolation) const
 {
     if (!warp) throw InvalidArgument("node " + name + " has no warp (prepareWarp not called).");
     const shape::Shape2d target = selectPoints(extended, points);
@@ -42,7 +42,7 @@ NodeAnalysis NodeModel::analyse(const cv::Mat& bgr, const shape::Shape2d& extend
     a.bx = pdm.pca().basis().transpose() * (shape::flatten(inModel) - pdm.mean());
 
     cv::Mat patch, yiq;
-    warp->sample(bgr, target, patch);
+    warp->sample(bgr, target, patch, interpolation);
     texture::bgrToYiq(patch, yiq);
     const Eigen::VectorXf v = warp->gather(yiq);
     const Eigen::Index n = pixels();

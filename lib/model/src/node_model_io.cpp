@@ -32,6 +32,7 @@ void NodeModel::save(io::ModelWriter& w, const std::string& g) const
     io::savePca(w, g + "/q", q, true);
     if (!lut.empty()) lut.save(w, g + "/lut");
     if (trainingParams.size()) w.writeMatrix(g + "/training_params", trainingParams.cast<double>(), true);
+    if (!detail.empty()) detail.save(w, g + "/detail");
     w.resetGroup(g + "/meanings");
     for (const auto& m : meanings) {
         const std::string mg = g + "/meanings/" + featureName(m.feature);
@@ -85,6 +86,10 @@ NodeModel NodeModel::load(const io::ModelReader& r, const std::string& g)
     }
     if (r.has(g + "/training_params"))
         n.trainingParams = r.readMatrixFloat(g + "/training_params", -1, n.appearance.modes());
+    if (r.has(g + "/detail")) {
+        if (!n.trainingParams.size()) throw bad("it has a detail layer but no training parameters to key it");
+        n.detail = DetailLayer::load(r, g + "/detail", n.trainingParams, n.appearance.standardDeviations(), n.grey.dims());
+    }
     if (r.has(g + "/meanings"))
         for (const std::string& f : r.children(g + "/meanings")) {
             const std::string mg = g + "/meanings/" + f;

@@ -112,14 +112,20 @@ Reconstructor::Reconstructor(std::shared_ptr<const model::SpeakerModel> model, c
         c.iLimit = limit(n.i);
         c.qLimit = limit(n.q);
         // In double, then rounded: ḡ and μ_Y are large next to the modes.
-        const Eigen::MatrixXd yt = n.y.basis().transpose();
-        c.yOfGreyMean = (yt * n.grey.mean()).cast<float>();
-        c.yOfOnes = yt.rowwise().sum().cast<float>();
-        c.yOfYMean = (yt * n.y.mean()).cast<float>();
-        // Nodes without input keep b_g = 0 and never need P_Yᵀ G.
-        if (n.animated) c.yOfGrey = (yt * n.grey.basis()).cast<float>();
+        c.yOfGreyMean = (n.y.basis().transpose() * n.grey.mean()).cast<float>();
+        c.yOfOnes = n.y.basis().colwise().sum().transpose().cast<float>();
+        c.yOfYMean = (n.y.basis().transpose() * n.y.mean()).cast<float>();
+        // Nodes without input keep b_g = 0 and never need P_Yᵀ G. Products
+        // of unit-length bases: single precision is plenty, and twice as fast.
+        if (n.animated) c.yOfGrey.noalias() = c.y.transpose() * c.grey;
     }
     memo_.resize(nn);
+    detailUse_.resize(nn);
+    detailRow_.assign(nn, -1);
+    detailLast_.assign(nn, -1);
+    if (!(options.detailGain >= 0) || !(options.detailNear >= 0) || !(options.detailFar > options.detailNear) ||
+        !(options.detailHysteresis >= 1))
+        throw InvalidArgument("reconstruction options: the detail gain must be >= 0, 0 <= near < far, hysteresis >= 1.");
     grey_.resize(nn);
     shape_.resize(nn);
     ones_ = cv::Mat(root.frameSize, CV_8UC1, cv::Scalar(0));
@@ -187,6 +193,21 @@ void Reconstructor::synthesiseAll(const std::vector<Eigen::VectorXd>& params)
         grey_[k] = nc.greyMean;
         grey_[k].noalias() += nc.grey * m.greyCoefficients;
         shape_[k] = shape::unflatten(n.pdm.mean() + n.pdm.pca().basis() * bx);
+        const int lastRow = detailLast_[k];
+        detailUse_[k] = DetailUse();
+        detailRow_[k] = -1;
+        if (options_.detail && !n.detail.empty()) {
+            model::DetailLayer::Match match = n.detail.nearest(c);
+            if (lastRow >= 0 && lastRow != match.row) {
+                const double d = n.detail.distance(lastRow, c);
+                if (d <= options_.detailHysteresis * match.distance) match = {lastRow, d};
+            }
+            detailLast_[k] = match.row;
+            const float w = static_cast<float>(options_.detailGain * n.detail.gain()) *
+                            model::detailWeight(match.distance, options_.detailNear, options_.detailFar);
+            detailUse_[k] = {n.detail.frames()[static_cast<size_t>(match.row)], match.distance, w};
+            if (w > 0) detailRow_[k] = match.row;
+        }
     }
 }
 
@@ -213,10 +234,7 @@ std::vector<NodeColour> Reconstructor::coloursOfSynthesised()
             // training means (see NodeCache).
             Eigen::VectorXf yc = nc.yOfGreyMean;
             if (!m.greyCoefficients.isZero(0.0)) {
-                if (nc.yOfGrey.size() == 0) {
-                    const Eigen::MatrixXd yt = n.y.basis().transpose();
-                    nc.yOfGrey = (yt * n.grey.basis()).cast<float>();
-                }
+                if (nc.yOfGrey.size() == 0) nc.yOfGrey.noalias() = nc.y.transpose() * nc.grey;
                 yc.noalias() += nc.yOfGrey * m.greyCoefficients;
             }
             yc = static_cast<float>(n.alphaMean) * yc + static_cast<float>(n.betaMean) * nc.yOfOnes - nc.yOfYMean;
@@ -284,10 +302,11 @@ void Reconstructor::composeSynthesised(const std::vector<NodeColour>& colours, F
             merged_ = n.warp->scatter(m.yiq, CV_32FC3);
         } else {
             patch_ = n.warp->scatter(m.yiq, CV_32FC3);
-            n.warp->render(patch_, placement_[ks], merged_);
+            n.warp->render(patch_, placement_[ks], merged_, options_.interpolation);
         }
     }
     if (options_.parentApproximation) approximateThroughParent();
+    addDetail();
 
     for (size_t r = 0; r < root.points.size(); ++r) {
         const int k = owner_[r];
@@ -299,7 +318,7 @@ void Reconstructor::composeSynthesised(const std::vector<NodeColour>& colours, F
     canvasBgr_.setTo(cv::Scalar::all(0));
     canvasMask_.create(canvas_, CV_8UC1);
     canvasMask_.setTo(cv::Scalar::all(0));
-    root.warp->render(bgr_, out.extended, canvasBgr_);
+    root.warp->render(bgr_, out.extended, canvasBgr_, options_.interpolation);
     root.warp->render(ones_, out.extended, canvasMask_);
     if (options_.unsharp) {
         const float a = static_cast<float>(options_.unsharpAlpha), s = 1.0f / (a + 1.0f);
@@ -314,6 +333,37 @@ void Reconstructor::composeSynthesised(const std::vector<NodeColour>& colours, F
         const auto it = std::find(root.points.begin(), root.points.end(), p);
         if (it == root.points.end()) throw InvalidArgument("the root node lacks landmark " + std::to_string(p) + ".");
         out.shape.row(p) = out.extended.row(it - root.points.begin());
+    }
+}
+
+void Reconstructor::addDetail()
+{
+    const auto& nodes = model_->nodes;
+    bool any = false;
+    for (int k : order_) any = any || detailRow_[static_cast<size_t>(k)] >= 0;
+    if (!any) return;
+    const model::NodeModel& root = nodes[0];
+    detailCanvas_.create(root.frameSize, CV_32FC1);
+    detailCanvas_.setTo(cv::Scalar::all(0));
+    // Parents first, children over them, as the textures were merged: a
+    // child without detail clears its parent's where its texture replaced it.
+    bool written = false;
+    for (int k : order_) {
+        const size_t ks = static_cast<size_t>(k);
+        const model::NodeModel& n = nodes[ks];
+        const int row = detailRow_[ks];
+        if (row < 0 && !written) continue;
+        detailVec_.setZero(n.pixels());
+        if (row >= 0) n.detail.addTo(row, detailUse_[ks].weight, detailVec_);
+        detailPatch_ = n.warp->scatter(detailVec_, CV_32FC1);
+        if (k == 0) detailPatch_.copyTo(detailCanvas_);
+        else n.warp->render(detailPatch_, placement_[ks], detailCanvas_, options_.interpolation);
+        written = true;
+    }
+    for (int y = 0; y < merged_.rows; ++y) {
+        cv::Vec3f* m = merged_.ptr<cv::Vec3f>(y);
+        const float* d = detailCanvas_.ptr<float>(y);
+        for (int x = 0; x < merged_.cols; ++x) m[x][0] += d[x];
     }
 }
 

@@ -71,6 +71,42 @@ inline Cell cellAt(float u, float v, int w, int h)
     return c;
 }
 
+// Catmull-Rom taps (offsets -1, 0, 1, 2 from floor(u)) and weights of u on
+// a grid of n, border replicated; `inside` says whether all four taps are
+// real grid points (no clamping).
+struct Taps {
+    int i[4];
+    float w[4];
+    bool inside;
+};
+inline Taps cubicTaps(float u, int n)
+{
+    u = std::min(std::max(u, -1.0f), static_cast<float>(n));
+    const float f = std::floor(u), t = u - f, t2 = t * t, t3 = t2 * t;
+    const int x = static_cast<int>(f);
+    Taps k;
+    k.w[0] = -0.5f * t3 + t2 - 0.5f * t;
+    k.w[1] = 1.5f * t3 - 2.5f * t2 + 1.0f;
+    k.w[2] = -1.5f * t3 + 2.0f * t2 + 0.5f * t;
+    k.w[3] = 0.5f * t3 - 0.5f * t2;
+    k.inside = x - 1 >= 0 && x + 2 <= n - 1;
+    for (int j = 0; j < 4; ++j) k.i[j] = std::min(std::max(x - 1 + j, 0), n - 1);
+    return k;
+}
+
+// Σ wy_j Σ wx_i img(y_j, x_i) for channel ch.
+template <typename T, int C>
+inline float cubicRead(const cv::Mat& img, const Taps& tx, const Taps& ty, int ch)
+{
+    float acc = 0.0f;
+    for (int j = 0; j < 4; ++j) {
+        const T* r = img.ptr<T>(ty.i[j]);
+        acc += ty.w[j] * (tx.w[0] * r[tx.i[0] * C + ch] + tx.w[1] * r[tx.i[1] * C + ch] + tx.w[2] * r[tx.i[2] * C + ch] +
+                          tx.w[3] * r[tx.i[3] * C + ch]);
+    }
+    return acc;
+}
+
 }  // namespace
 
 ReferenceFrame fitReferenceFrame(const Shape2d& shape, int margin)
@@ -148,14 +184,15 @@ void PiecewiseAffineWarp::checkTarget(const Shape2d& target) const
     if (!target.allFinite()) throw InvalidArgument("Piecewise-affine warp: the target shape is not finite.");
 }
 
-cv::Mat PiecewiseAffineWarp::sample(const cv::Mat& image, const Shape2d& target) const
+cv::Mat PiecewiseAffineWarp::sample(const cv::Mat& image, const Shape2d& target, Interpolation interpolation) const
 {
     cv::Mat patch;
-    sample(image, target, patch);
+    sample(image, target, patch, interpolation);
     return patch;
 }
 
-void PiecewiseAffineWarp::sample(const cv::Mat& image, const Shape2d& target, cv::Mat& patch) const
+void PiecewiseAffineWarp::sample(const cv::Mat& image, const Shape2d& target, cv::Mat& patch,
+                                 Interpolation interpolation) const
 {
     checkTarget(target);
     if (image.empty()) throw InvalidArgument("Piecewise-affine warp: the image to sample is empty.");
@@ -177,10 +214,15 @@ void PiecewiseAffineWarp::sample(const cv::Mat& image, const Shape2d& target, cv
             const float b0 = 1.0f - e.b1 - e.b2;
             const float u = b0 * t[0] + e.b1 * t[2] + e.b2 * t[4];
             const float v = b0 * t[1] + e.b1 * t[3] + e.b2 * t[5];
+            T* dst = patch.ptr<T>(e.y) + e.x * C;
+            if (interpolation == Interpolation::Cubic) {
+                const Taps tx = cubicTaps(u, w), ty = cubicTaps(v, h);
+                for (int ch = 0; ch < C; ++ch) store(dst + ch, cubicRead<T, C>(image, tx, ty, ch));
+                continue;
+            }
             const Cell cell = cellAt(u, v, w, h);
             const T* r0 = image.ptr<T>(cell.y0);
             const T* r1 = image.ptr<T>(cell.y1);
-            T* dst = patch.ptr<T>(e.y) + e.x * C;
             for (int ch = 0; ch < C; ++ch) {
                 const float top = (1.0f - cell.ax) * r0[cell.x0 * C + ch] + cell.ax * r0[cell.x1 * C + ch];
                 const float bot = (1.0f - cell.ax) * r1[cell.x0 * C + ch] + cell.ax * r1[cell.x1 * C + ch];
@@ -190,7 +232,8 @@ void PiecewiseAffineWarp::sample(const cv::Mat& image, const Shape2d& target, cv
     });
 }
 
-void PiecewiseAffineWarp::render(const cv::Mat& patch, const Shape2d& target, cv::Mat& out) const
+void PiecewiseAffineWarp::render(const cv::Mat& patch, const Shape2d& target, cv::Mat& out,
+                                 Interpolation interpolation) const
 {
     checkTarget(target);
     if (patch.size() != frame_)
@@ -256,6 +299,18 @@ void PiecewiseAffineWarp::render(const cv::Mat& patch, const Shape2d& target, cv
                 for (int x = xs; x <= xe; ++x) {
                     const float u = static_cast<float>(m.rx[0] + m.rx[1] * x + m.rx[2] * y);
                     const float v = static_cast<float>(m.ry[0] + m.ry[1] * x + m.ry[2] * y);
+                    if (interpolation == Interpolation::Cubic) {
+                        const Taps tx = cubicTaps(u, w), ty = cubicTaps(v, h);
+                        bool all = tx.inside && ty.inside;
+                        for (int j = 0; j < 4 && all; ++j) {
+                            const std::uint8_t* k = mask_.ptr<std::uint8_t>(ty.i[j]);
+                            all = k[tx.i[0]] && k[tx.i[1]] && k[tx.i[2]] && k[tx.i[3]];
+                        }
+                        if (all) {
+                            for (int ch = 0; ch < C; ++ch) store(row + x * C + ch, cubicRead<T, C>(patch, tx, ty, ch));
+                            continue;
+                        }
+                    }
                     const Cell cell = cellAt(u, v, w, h);
                     const std::uint8_t* k0 = mask_.ptr<std::uint8_t>(cell.y0);
                     const std::uint8_t* k1 = mask_.ptr<std::uint8_t>(cell.y1);

@@ -35,6 +35,10 @@ class WriterBackend;
 constexpr const char* kModelMagic = "hierface-model";
 constexpr int kModelFormatVersion = 1;
 
+// Small integers by the row, as stored (HDF5 int8): quantised tables such
+// as the detail layer's residuals (model/detail_layer.hpp).
+using Int8Rows = Eigen::Matrix<std::int8_t, Eigen::Dynamic, Eigen::Dynamic, Eigen::RowMajor>;
+
 class ModelWriter {
 public:
     // Creates a new model (replacing `path` on commit). A fresh model id is
@@ -55,6 +59,8 @@ public:
     void writeMatrix(const std::string& path, const Eigen::MatrixXd& m, bool asFloat32 = false);
     void writeVector(const std::string& path, const Eigen::VectorXd& v, bool asFloat32 = false);
     void writeIntVector(const std::string& path, const std::vector<int>& v);
+    // Contiguous int8 (never compressed: quantised residuals are noise-like).
+    void writeInt8Matrix(const std::string& path, const Int8Rows& m);
 
     // Attributes on a group (created if missing) or dataset.
     void setAttribute(const std::string& object, const std::string& name, const std::string& value);
@@ -97,6 +103,9 @@ public:
     Eigen::MatrixXf readMatrixFloat(const std::string& path, int rows = -1, int cols = -1) const;
     Eigen::VectorXd readVector(const std::string& path, int size = -1) const;
     std::vector<int> readIntVector(const std::string& path) const;
+    // An int8 matrix (writeInt8Matrix); other integer or float types are
+    // refused with hf::FormatError. Sizes as readMatrix.
+    Int8Rows readInt8Matrix(const std::string& path, int rows = -1, int cols = -1) const;
 
     std::string stringAttribute(const std::string& object, const std::string& name) const;
     double doubleAttribute(const std::string& object, const std::string& name) const;

@@ -17,6 +17,7 @@
 #include "hierface/core/landmark_scheme.hpp"
 #include "hierface/model/appearance_model.hpp"
 #include "hierface/model/colour_lut.hpp"
+#include "hierface/model/detail_layer.hpp"
 #include "hierface/model/mode_meaning.hpp"
 #include "hierface/shape/pdm.hpp"
 #include "hierface/shape/piecewise_affine.hpp"
@@ -79,6 +80,7 @@ struct NodeModel {
     stats::PcaModel y, i, q;         // raw shape-free channel models (0..255 units)
     ColourLut lut;                   // per training frame (rows as SpeakerModel::frames)
     Eigen::MatrixXf trainingParams;  // rows as lut: each training frame's c
+    DetailLayer detail;              // optional (hierface detail): residuals of some training frames
     std::vector<ModeMeaning> meanings;
 
     int pixels() const { return warp ? warp->pixelCount() : 0; }
@@ -89,7 +91,10 @@ struct NodeModel {
     // Shape-free Y, I, Q of a BGR frame (CV_8UC3) at the node's points of
     // `extended`; then PDM/GLM projection and c. Throws hf::DataError when
     // the frame does not resemble the model (α ≤ 0).
-    NodeAnalysis analyse(const cv::Mat& bgr, const shape::Shape2d& extended) const;
+    // `interpolation`: how the frame is sampled (the model is trained
+    // bilinear; the detail builder samples cubic to keep the fine detail).
+    NodeAnalysis analyse(const cv::Mat& bgr, const shape::Shape2d& extended,
+                         shape::Interpolation interpolation = shape::Interpolation::Bilinear) const;
 
     // c → model-frame shape and normalised luminance (no clamping).
     NodeSynthesis synthesise(const Eigen::Ref<const Eigen::VectorXd>& c) const;

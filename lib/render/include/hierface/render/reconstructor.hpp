@@ -14,6 +14,11 @@
 //  4 shape merge: root mean + each node's displacement (x − x̄) at its
 //    points; children override parents unless the parent has
 //    shape_over_children (brows over eyes); anchors keep the root's value;
+//  4b detail (model/detail_layer.hpp), for nodes whose model has a detail
+//    layer: the residual of the stored training frame nearest each node's c,
+//    weighted by how near it is, warped like the node's texture and added
+//    to the merged luminance after the parent approximation (which would
+//    project it away: the root's PCA has no room for it);
 //  5 warp from the root's mean shape to the merged shape on an RGBA canvas
 //    (alpha = mesh mask incl. the virtual forehead); optional unsharp mask
 //    (eq 9.7).
@@ -50,6 +55,24 @@ struct ReconstructOptions {
     bool unsharp = false;
     double unsharpAlpha = 0.1;   // eq 9.7
     int margin = 24;             // canvas pixels around the root's frame
+    // Texture warps (child onto parent, face onto the canvas); the alpha
+    // mask is always bilinear. Cubic keeps the detail (piecewise_affine.hpp).
+    shape::Interpolation interpolation = shape::Interpolation::Cubic;
+    bool detail = true;          // use the nodes' detail layers where the model has them
+    double detailGain = 1.0;     // scales every layer's own gain
+    double detailNear = 1.2;     // RMS c distance (s.d.) up to which the detail has full weight
+    double detailFar = 2.0;      // ... and from which it has none
+    // A node keeps the last frame's stored row while its distance is within
+    // this factor of the nearest row's: still stretches then do not flicker
+    // between near-equal stored frames.
+    double detailHysteresis = 1.1;
+};
+
+// Which stored detail a node used for the last frame.
+struct DetailUse {
+    int trainingFrame = -1;      // -1: none (no layer, or detail off)
+    double distance = 0.0;       // RMS c distance to it, s.d.
+    float weight = 0.0f;         // the weight it was added with (gain included)
 };
 
 // One node's colour for one frame: the chosen LUT row's I/Q coefficients
@@ -82,6 +105,8 @@ public:
     void compose(const std::vector<Eigen::VectorXd>& params, const std::vector<NodeColour>& colours, FaceRender& out);
     // chooseColours + compose, synthesising each node once.
     void render(const std::vector<Eigen::VectorXd>& params, FaceRender& out);
+    // Per node, the detail the last synthesised parameters chose.
+    const std::vector<DetailUse>& detailUse() const { return detailUse_; }
 
 private:
     // Single-precision copies of the texture models used per frame (the
@@ -128,6 +153,7 @@ private:
     void composeSynthesised(const std::vector<NodeColour>& colours, FaceRender& out);
     void buildParentProjection();
     void approximateThroughParent();
+    void addDetail();
     std::shared_ptr<const model::SpeakerModel> model_;
     ReconstructOptions options_;
     cv::Size canvas_;
@@ -140,6 +166,11 @@ private:
     std::vector<NodeCache> cache_;
     std::vector<NodeMemo> memo_;
     ParentProjection parent_;
+    std::vector<DetailUse> detailUse_;
+    std::vector<int> detailRow_;            // per node: the layer's row, -1 none
+    std::vector<int> detailLast_;           // per node: the row chosen for the last parameters (hysteresis)
+    Eigen::VectorXf detailVec_;
+    cv::Mat detailPatch_, detailCanvas_;
     std::vector<Eigen::VectorXf> grey_;
     std::vector<shape::Shape2d> shape_;
     // Parent approximation scratch: coefficients, d_S, the result.

@@ -36,6 +36,14 @@ struct ReferenceFrame {
 };
 ReferenceFrame fitReferenceFrame(const Shape2d& shape, int margin = 1);
 
+// How sample() and render() read between pixels. Bilinear is what the
+// model was trained with; Cubic (Catmull-Rom, Keys a = -0.5, 4 × 4 taps)
+// keeps far more of the fine detail through a chain of warps (four bilinear
+// resamplings at random sub-pixel offsets keep about 26 % of a GRID mouth's
+// Laplacian variance, four cubic ones 58 %), at about three times the cost.
+// Cubic can overshoot at edges; 8-bit results saturate.
+enum class Interpolation { Bilinear, Cubic };
+
 class PiecewiseAffineWarp {
 public:
     // Requires: frame.width, frame.height > 0; every index of `triangles` a
@@ -59,17 +67,22 @@ public:
     // Requires: image non-empty, of a supported type; target.rows() ==
     // reference().rows(), finite. Else hf::InvalidArgument.
     // Ensures: patch is frameSize(), image.type(); 0 outside mask().
-    void sample(const cv::Mat& image, const Shape2d& target, cv::Mat& patch) const;
-    cv::Mat sample(const cv::Mat& image, const Shape2d& target) const;
+    void sample(const cv::Mat& image, const Shape2d& target, cv::Mat& patch,
+                Interpolation interpolation = Interpolation::Bilinear) const;
+    cv::Mat sample(const cv::Mat& image, const Shape2d& target,
+                   Interpolation interpolation = Interpolation::Bilinear) const;
 
     // Inverse warp: every pixel of `out` whose centre lies in a target
     // triangle gets the patch, bilinearly sampled at the reference position
     // (only mask pixels contribute; weights renormalise at the mesh border so
     // the outside zeros never bleed in). Other pixels of `out` are untouched,
-    // which composites the face onto whatever `out` held.
+    // which composites the face onto whatever `out` held. Cubic reads its
+    // 4 × 4 taps where they all lie in the mask and falls back to the
+    // renormalised bilinear read near the mesh border.
     // Requires: patch is frameSize() and of a supported type; out non-empty,
     // of patch.type(); target as for sample(). Else hf::InvalidArgument.
-    void render(const cv::Mat& patch, const Shape2d& target, cv::Mat& out) const;
+    void render(const cv::Mat& patch, const Shape2d& target, cv::Mat& out,
+                Interpolation interpolation = Interpolation::Bilinear) const;
 
     // The mask pixels of a frameSize() patch in raster order, channels
     // interleaved, as a vector of pixelCount() * channels floats; and back

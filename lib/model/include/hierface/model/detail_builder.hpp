@@ -1,0 +1,60 @@
+// Builds a node's detail layer (detail_layer.hpp) from its training frames:
+// the caller decodes the training clips and hands over every frame the
+// builder wants (every `stride`-th training frame, so consecutive, nearly
+// identical video frames are not stored twice), at its landmarks.
+//
+// Thread safety: one builder per thread.
+#pragma once
+
+#include "hierface/model/detail_layer.hpp"
+#include "hierface/model/node_model.hpp"
+
+#include <opencv2/core.hpp>
+
+namespace hf::model {
+
+struct DetailOptions {
+    int stride = 4;               // keep training frames 0, stride, 2·stride, ...
+    double highPassSigma = 2.0;   // px of the shape-free frame: the residual minus its blur of this σ
+    double step = 0.5;            // grey levels per int8 step (±63.5 grey levels representable)
+    // Strength the layer is rendered with (DetailLayer::gain). 2: the residual
+    // is measured before the paste's resampling and the encoder take their
+    // share; chosen on GRID training clips left out of the layer (bbaz4n:
+    // mouth sharpness 0.45 without detail, 0.62 at gain 1.6, 0.76 at 2.2, for
+    // 0.13 and 0.26 dB of face PSNR; docs/method.md §11).
+    double gain = 2.0;
+    void validate() const;        // hf::InvalidArgument when out of range
+};
+
+class DetailBuilder {
+public:
+    // The node must have its training parameters and colour table (a built
+    // model). Throws hf::InvalidArgument otherwise.
+    DetailBuilder(const NodeModel& node, const DetailOptions& options);
+
+    // Whether training frame j is to be stored.
+    bool wants(int trainingFrame) const;
+    // Training frame j: its BGR video frame (CV_8UC3) and extended shape.
+    // Frames may come in any order; one that does not resemble the node
+    // (hf::DataError from its analysis) is skipped and counted.
+    void add(int trainingFrame, const cv::Mat& bgr, const shape::Shape2d& extended);
+    long skipped() const { return skipped_; }
+    int added() const { return static_cast<int>(rows_.size()); }
+
+    // The layer of the frames added, in frame order.
+    DetailLayer finish() const;
+
+private:
+    const NodeModel& node_;
+    DetailOptions options_;
+    std::vector<std::pair<int, Eigen::Matrix<std::int8_t, 1, Eigen::Dynamic>>> rows_;
+    long skipped_ = 0;
+    cv::Mat maskF_, maskBlur_;  // the mask as float and its blur (normalised convolution)
+};
+
+// r − blur(r) inside the mask of `warp`, blur = Gaussian of σ px by
+// normalised convolution (only mask pixels contribute), for a shape-free
+// vector r. σ = 0 returns r.
+Eigen::VectorXf highPass(const shape::PiecewiseAffineWarp& warp, const Eigen::VectorXf& r, double sigma);
+
+}  // namespace hf::model
