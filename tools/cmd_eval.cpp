@@ -17,6 +17,7 @@
 #include "hierface/core/landmark_file.hpp"
 #include "hierface/core/progress.hpp"
 #include "hierface/core/word_alignment.hpp"
+#include "hierface/eval/detail_meter.hpp"
 #include "hierface/eval/loudness_baseline.hpp"
 #include "hierface/eval/trajectory.hpp"
 #include "hierface/gst/media_reader.hpp"
@@ -75,7 +76,7 @@ struct Sentence {
     Eigen::MatrixXd speech;    // b_m
     std::vector<eval::TruthFrame> truth;
     Eigen::MatrixXd truthC;    // video frames × d (NaN without a face)
-    std::vector<int> silentFrames;  // video frames in silence (GRID sil), empty without an alignment
+    std::vector<bool> stillFrames;  // per video frame: in silence (GRID sil); empty without an alignment
 };
 
 }  // namespace
@@ -170,8 +171,8 @@ int runEval(int argc, char** argv)
         s.truth = analyseClip(clip, node, landmarksOf(clip, p.get("landmarks")));
         // Still stretches: GRID `sil`, 2 frames in from each edge.
         if (!clip.alignPath.empty())
-            s.silentFrames = framesOfWord(readWordAlignment(clip.alignPath), "sil", model->corpus.fps,
-                                          static_cast<int>(s.truth.size()), 2);
+            s.stillFrames = eval::stillFrames(readWordAlignment(clip.alignPath), model->corpus.fps,
+                                              static_cast<int>(s.truth.size()), 2);
         s.truthC = Eigen::MatrixXd::Constant(static_cast<Eigen::Index>(s.truth.size()), d, std::nan(""));
         for (size_t k = 0; k < s.truth.size(); ++k)
             if (s.truth[k].valid) s.truthC.row(static_cast<Eigen::Index>(k)) = s.truth[k].analysis.c.transpose();
@@ -257,7 +258,7 @@ int runEval(int argc, char** argv)
             trajectories.push_back(cfg.run(i));
             scores.push_back(eval::scoreTrajectory(node, sentences[i].truth, trajectories.back()));
             const auto& sc = scores.back();
-            silence.add(sc.openingSynth, sc.openingTruth, sc.openingFrames, sentences[i].silentFrames);
+            silence.add(sc.openingSynth, sc.openingTruth, sc.openingFrames, sentences[i].stillFrames);
         }
         report.addConfig(cfg.name, cfg.description, scores, trajectories);
         report.addSilence(cfg.name, silence.result());

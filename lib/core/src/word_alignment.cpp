@@ -3,42 +3,37 @@
 #include "hierface/core/error.hpp"
 #include "hierface/core/paths.hpp"
 
-#include <cmath>
 #include <sstream>
 
 namespace hf {
 
-std::vector<AlignedWord> readWordAlignment(const std::string& path)
+std::vector<WordSegment> parseWordAlignment(const std::string& text, const std::string& name)
 {
-    std::istringstream in(readTextFile(path));
-    std::vector<AlignedWord> out;
+    std::vector<WordSegment> out;
+    std::istringstream in(text);
     std::string line;
-    for (int n = 1; std::getline(in, line); ++n) {
+    for (int no = 1; std::getline(in, line); ++no) {
         if (line.find_first_not_of(" \t\r") == std::string::npos) continue;
         std::istringstream fields(line);
-        long start = 0, end = 0;
-        AlignedWord w;
-        if (!(fields >> start >> end >> w.word) || end < start || start < 0)
-            throw FormatError(path + ":" + std::to_string(n) + ": expected \"start end word\" with 0 <= start <= end.");
-        w.start = double(start) / kGridAlignUnitsPerSecond;
-        w.end = double(end) / kGridAlignUnitsPerSecond;
-        out.push_back(std::move(w));
+        long long a = 0, b = 0;
+        std::string word, extra;
+        const auto bad = [&](const std::string& why) {
+            return FormatError(name + ":" + std::to_string(no) + ": " + why);
+        };
+        if (!(fields >> a >> b >> word) || (fields >> extra))
+            throw bad("expected \"start end word\" with integer times in 1/25000 s.");
+        if (b <= a) throw bad("the segment ends (" + std::to_string(b) + ") before it starts (" + std::to_string(a) + ").");
+        const double start = a / kAlignTicksPerSecond, end = b / kAlignTicksPerSecond;
+        if (!out.empty() && start < out.back().end - 1e-9)
+            throw bad("the segment starts before the previous one ends (segments must be in time order).");
+        out.push_back({start, end, word});
     }
     return out;
 }
 
-std::vector<int> framesOfWord(const std::vector<AlignedWord>& words, const std::string& word, double fps, int frames,
-                              int margin)
+std::vector<WordSegment> readWordAlignment(const std::string& path)
 {
-    std::vector<int> out;
-    for (const auto& w : words) {
-        if (w.word != word) continue;
-        // Frames whose start time lies in [start, end), then `margin` in.
-        const int first = static_cast<int>(std::ceil(w.start * fps - 1e-9)) + margin;
-        const int last = static_cast<int>(std::ceil(w.end * fps - 1e-9)) - 1 - margin;
-        for (int k = std::max(first, 0); k <= std::min(last, frames - 1); ++k) out.push_back(k);
-    }
-    return out;
+    return parseWordAlignment(readTextFile(path), path);
 }
 
 }  // namespace hf

@@ -2,7 +2,6 @@
 
 #include "hierface/core/error.hpp"
 
-#include <algorithm>
 #include <cmath>
 
 namespace hf::eval {
@@ -14,15 +13,13 @@ double SilenceScores::meanOffset() const
 }
 
 void SilenceAccumulator::add(const std::vector<double>& openingSynth, const std::vector<double>& openingTruth,
-                             const std::vector<int>& frames, const std::vector<int>& silent)
+                             const std::vector<int>& frames, const std::vector<bool>& still)
 {
     if (openingSynth.size() != frames.size() || openingTruth.size() != frames.size())
         throw InvalidArgument("The opening series and their frame numbers differ in length.");
-    std::vector<int> sil = silent;
-    std::sort(sil.begin(), sil.end());
     for (size_t k = 0; k < frames.size(); ++k)
-        if (std::binary_search(sil.begin(), sil.end(), frames[k]) && std::isfinite(openingSynth[k]) &&
-            std::isfinite(openingTruth[k])) {
+        if (frames[k] >= 0 && static_cast<size_t>(frames[k]) < still.size() && still[static_cast<size_t>(frames[k])] &&
+            std::isfinite(openingSynth[k]) && std::isfinite(openingTruth[k])) {
             synth_.push_back(openingSynth[k]);
             truth_.push_back(openingTruth[k]);
         }

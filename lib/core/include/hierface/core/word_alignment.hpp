@@ -1,6 +1,8 @@
-// Word alignments in GRID's format (align/<id>.align): one "start end word"
-// line per segment, times in 1/25000 s, words including "sil" (silence) and
-// "sp" (short pause). The evaluation uses them to find still stretches.
+// GRID word alignments (<id>.align): one "start end word" line per word or
+// silence, times in 1/25000 s (GRID's audio sample clock), e.g.
+//   0 23750 sil
+//   23750 29500 bin
+// The evaluation reads them to find where a speaker is still ("sil").
 //
 // Thread safety: pure functions.
 #pragma once
@@ -10,21 +12,21 @@
 
 namespace hf {
 
-struct AlignedWord {
-    double start = 0.0, end = 0.0;  // seconds
-    std::string word;
+// GRID's alignment clock: ticks per second.
+inline constexpr double kAlignTicksPerSecond = 25000.0;
+
+struct WordSegment {
+    double start = 0.0;  // seconds
+    double end = 0.0;    // seconds, > start
+    std::string word;    // a word, "sil" or "sp"
 };
 
-constexpr double kGridAlignUnitsPerSecond = 25000.0;
+// Parses alignment text; blank lines are skipped. `name` labels errors.
+// Throws hf::FormatError (naming name:line) for a line that is not
+// "start end word" with integer times, end <= start, or segments out of order.
+std::vector<WordSegment> parseWordAlignment(const std::string& text, const std::string& name);
 
-// Throws hf::IoError when the file cannot be read and hf::FormatError
-// naming file:line for a malformed line or a segment that ends before it
-// starts.
-std::vector<AlignedWord> readWordAlignment(const std::string& path);
-
-// Video frames k (times k / fps, 0 <= k < frames) inside segments whose word
-// is `word`, at least `margin` frames in from each edge of the segment.
-std::vector<int> framesOfWord(const std::vector<AlignedWord>& words, const std::string& word, double fps, int frames,
-                              int margin);
+// Reads and parses a file (hf::IoError when it cannot be read).
+std::vector<WordSegment> readWordAlignment(const std::string& path);
 
 }  // namespace hf

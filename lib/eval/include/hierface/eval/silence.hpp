@@ -25,9 +25,10 @@ class SilenceAccumulator {
 public:
     // opening*: per scored frame (TrajectoryScores::openingSynth/Truth),
     // frames: each one's video frame (TrajectoryScores::openingFrames);
-    // silent: the video frames to pool (framesOfWord(..., "sil", ...)).
+    // still: per video frame, whether to pool it (stillFrames of
+    // detail_meter.hpp: GRID sil, 2 frames in from each edge).
     void add(const std::vector<double>& openingSynth, const std::vector<double>& openingTruth,
-             const std::vector<int>& frames, const std::vector<int>& silent);
+             const std::vector<int>& frames, const std::vector<bool>& still);
     SilenceScores result() const;
 
 private:
