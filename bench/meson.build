@@ -2,7 +2,7 @@
 # build pinned to one core: `taskset -c 0 build-release/bench/bench_<name>`.
 # bench_track shares the tracker tests' synthetic footage (tests/common/
 # synthetic_tracking, built here from source: the tests may be disabled).
-foreach b : ['mfcc', 'pca', 'hmm', 'track', 'dlib', 'track_grid', 'warp', 'compose', 'model', 'recon']
+foreach b : ['mfcc', 'pca', 'hmm', 'track', 'dlib', 'track_grid', 'warp', 'compose', 'model', 'recon', 'synth']
   src = ['bench_' + b + '.cpp']
   incdirs = []
   if b == 'track'
@@ -11,5 +11,5 @@ foreach b : ['mfcc', 'pca', 'hmm', 'track', 'dlib', 'track_grid', 'warp', 'compo
   endif
   # track_grid reads GRID clips through the GStreamer media reader.
   executable('bench_' + b, src, include_directories: incdirs,
-    dependencies: [b in ['track_grid', 'model'] ? hierface_gst_dep : hierface_dep, hierface_synthetic_dep])
+    dependencies: [b in ['track_grid', 'model', 'synth'] ? hierface_gst_dep : hierface_dep, hierface_synthetic_dep])
 endforeach

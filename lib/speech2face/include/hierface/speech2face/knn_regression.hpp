@@ -5,7 +5,13 @@
 // for an input frame is the mean c of its k nearest training frames in
 // Euclidean distance.
 //
-// Thread safety: immutable after construction; predict() is const.
+// The search is exact: float32 distances from one matrix product screen
+// the training frames (with a bound on their rounding error, so no true
+// neighbour is lost), and the few that survive are ranked by their
+// distance in double precision. Ties go to the lower training index.
+//
+// Thread safety: immutable after construction; predict() and neighbours()
+// are const and reentrant.
 #pragma once
 
 #include "hierface/speech2face/training_set.hpp"
@@ -22,15 +28,24 @@ public:
     // From stacked training frames (N × S speech, N × d appearance).
     KnnRegression(Eigen::MatrixXd speech, Eigen::MatrixXd appearance, int k);
 
-    // speech: T × S (finite). Returns T × d.
+    // speech: T × S, finite (hf::InvalidArgument otherwise). Returns T × d:
+    // row t is the mean of the appearance rows neighbours(speech).row(t),
+    // summed nearest first.
     Eigen::MatrixXd predict(const Eigen::MatrixXd& speech) const;
+    // T × k training-frame indices, nearest first: the k smallest
+    // standardised distances, ties broken by the lower index.
+    Eigen::MatrixXi neighbours(const Eigen::MatrixXd& speech) const;
+
+    int k() const { return k_; }
 
 private:
-    void prepare();  // standardises the speech table
+    void prepare();  // standardises the speech table, builds the float copy
     int k_;
     Eigen::RowVectorXd mean_, invSd_;
-    Eigen::MatrixXd speech_;      // N × S standardised
-    Eigen::VectorXd speechNorm_;  // N: squared norms
+    Eigen::MatrixXd speech_;      // N × S given, then S × N standardised (one frame per column)
+    Eigen::MatrixXf screen_;      // N × S: −2 × standardised speech in float32, for the product
+    Eigen::VectorXf screenNorm_;  // N: squared norms of the float32 rows
+    double maxNorm_ = 0.0;        // largest |x| over the standardised frames (error bound)
     Eigen::MatrixXd appearance_;  // N × d
 };
 
