@@ -6,7 +6,9 @@
 // machine it, not the wall clock, says what the code costs).
 //
 //   meson setup --buildtype=release build-rel && meson compile -C build-rel bench/bench_synth
-//   taskset -c 0 build-rel/bench/bench_synth MODEL CLIP|AUDIO... [--repeat N]
+//   taskset -c 0 build-rel/bench/bench_synth MODEL CLIP|AUDIO... [--repeat N] [--dump PREFIX]
+// (--dump writes each method's parameters of all clips, row by row, as raw
+// doubles to PREFIX<method>.f64: to compare two builds' results exactly.)
 // (bench/synth_speed.sh picks the GRID model and clips, or builds the
 // synthetic speaker's model when GRID is absent.)
 #include "hierface/audio/audio_file.hpp"
@@ -16,11 +18,13 @@
 #include "hierface/speech2face/synth_model.hpp"
 #include "hierface/speech2face/synthesiser.hpp"
 
+#include <algorithm>
 #include <cmath>
 #include <cstdio>
 #include <cstdlib>
 #include <cstring>
 #include <exception>
+#include <fstream>
 #include <string>
 #include <vector>
 
@@ -56,10 +60,15 @@ int main(int argc, char** argv)
         return 2;
     }
     int repeat = 1;
+    std::string dump;
     std::vector<std::string> inputs;
     for (int a = 2; a < argc; ++a) {
         if (!std::strcmp(argv[a], "--repeat") && a + 1 < argc) {
             repeat = std::max(1, std::atoi(argv[++a]));
+            continue;
+        }
+        if (!std::strcmp(argv[a], "--dump") && a + 1 < argc) {
+            dump = argv[++a];
             continue;
         }
         inputs.emplace_back(argv[a]);
@@ -99,6 +108,13 @@ int main(int argc, char** argv)
                 for (const auto& f : features) checksum += s.fromFeatures(f).sum();
             const double cpu = cpuSeconds() - t0;
             std::printf("%-14s %10.3f %12.1f %10.4g\n", c.name, cpu, audioSeconds / cpu, checksum);
+            if (!dump.empty()) {
+                std::ofstream out(dump + c.name + ".f64", std::ios::binary);
+                for (const auto& f : features) {
+                    const Eigen::Matrix<double, Eigen::Dynamic, Eigen::Dynamic, Eigen::RowMajor> p = s.fromFeatures(f);
+                    out.write(reinterpret_cast<const char*>(p.data()), static_cast<std::streamsize>(p.size() * sizeof(double)));
+                }
+            }
         }
     } catch (const std::exception& e) {
         std::fprintf(stderr, "bench_synth: %s\n", e.what());

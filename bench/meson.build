@@ -2,6 +2,8 @@
 # build pinned to one core: `taskset -c 0 build-release/bench/bench_<name>`.
 # bench_track shares the tracker tests' synthetic footage (tests/common/
 # synthetic_tracking, built here from source: the tests may be disabled).
+# bench_synth (features -> params per method) runs through synth_speed.sh;
+# long_speech_memory.sh measures hmcmsynth's peak memory on 1 vs 10 min.
 foreach b : ['mfcc', 'pca', 'hmm', 'track', 'dlib', 'track_grid', 'warp', 'compose', 'model', 'recon', 'synth']
   src = ['bench_' + b + '.cpp']
   incdirs = []

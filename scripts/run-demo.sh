@@ -58,13 +58,14 @@ mapfile -t test_clips < <(while read -r id; do ls "$corpus"/video/"$id".* | head
 "$hf" track "${test_clips[@]}" --method dsm --bootstrap 50 --model "$OUT/speaker.hface" \
   --out "$OUT/landmarks-dsm" --overlay
 echo "== hierarchical model (model 2) from the training clips, and its mode images"
-"$hf" build "$corpus" --clips "$train_list" -o "$OUT/speaker.hface"
+# build trains the speech-driven synthesis (HMCM, SAM) too: a demo-sized one
+# (fewer states than the thesis's 120 for a few clips).
+"$hf" build "$corpus" --clips "$train_list" -o "$OUT/speaker.hface" \
+  --states "${DEMO_STATES:-40}" --clusters "${DEMO_STATES:-40}"
 "$hf" inspect "$OUT/speaker.hface"
 "$hf" modes "$OUT/speaker.hface" -o "$OUT/modes"
 
-echo "== speech-driven synthesis (HMCM, SAM) from the training clips, evaluated on the test clips"
-# A demo-sized model (fewer states than the thesis's 120 for a few clips).
-"$hf" synth "$OUT/speaker.hface" "$corpus" --states "${DEMO_STATES:-40}" --clusters "${DEMO_STATES:-40}"
+echo "== speech-driven synthesis evaluated on the test clips"
 "$hf" eval --corpus "$corpus" --train "$train_list" --test "$test_list" --model "$OUT/speaker.hface" \
   --landmarks "$OUT/landmarks" --report "$OUT/eval" --keep-synth
 
@@ -84,7 +85,7 @@ done
 cat "$OUT/resynth/judge.jsonl"
 
 echo "== expressions: model 1 (eyes and brows) and keyframes through gst-launch (keyframesrc ! hierrecon)"
-"$hf" build "$corpus" --clips "$train_list" --layout model1 -o "$OUT/speaker-m1.hface"
+"$hf" build "$corpus" --clips "$train_list" --layout model1 --no-synth -o "$OUT/speaker-m1.hface"
 bash pipelines/expressions.sh "$OUT/speaker-m1.hface" data/keyframes/expressions.json "$OUT/expressions.mp4"
 # The showcase clip: the first test clip with a face in every frame (GRID
 # bbizzn, for one, starts with 12 undecodable grey frames).

@@ -1,10 +1,15 @@
 // `hierface build CORPUS|CLIPS -o MODEL`: landmarks for every clip (cached
 // files, tracked with dlib when missing), then every node of the layout
-// (lib/model's buildSpeakerModel), written into the model file. Groups of
-// other stages (/speech, /tracker, /synth) in an existing model are kept.
+// (lib/model's buildSpeakerModel), written into the model file; then, unless
+// --no-synth, the speech model (/speech, when the file has none) and the
+// speech-driven synthesis models (/synth, as `hierface synth` trains them),
+// so that one command makes a complete model. Groups of other stages
+// (/speech, /tracker) in an existing model are kept; /synth is retrained
+// (it pairs speech with the appearance parameters just rebuilt).
 #include "cli.hpp"
 #include "commands.hpp"
 #include "landmark_cache.hpp"
+#include "synth_training.hpp"
 
 #include "hierface/core/corpus.hpp"
 #include "hierface/core/error.hpp"
@@ -99,7 +104,10 @@ int runBuild(int argc, char** argv)
                 "models, colour look-up table) from the clips. Landmarks come from --landmarks DIR, else from\n"
                 "up-to-date landmark files of `hierface track` (in the user cache, or beside the clip), else dlib\n"
                 "tracks the clip now and writes the result into the user cache (beside the clip with\n"
-                "--beside-clips). An existing model file keeps its other groups (/speech, /tracker, /synth).");
+                "--beside-clips). Then the speech-driven synthesis models (SAM, HMCM) are trained from the same\n"
+                "clips, as `hierface synth` does (with a standardised speech PCA fitted first when the file has\n"
+                "no /speech), unless --no-synth. An existing model file keeps its /speech and /tracker groups;\n"
+                "its /synth is retrained (or kept untouched with --no-synth). Synthesis options: see below.");
     p.option("out", "MODEL", "model file to write (.hface)");
     p.option("layout", "L", "node layout: model1, model2 or a layout file", "model2");
     p.option("energy", "E", "variance kept by every model", "0.98");
@@ -113,6 +121,8 @@ int runBuild(int argc, char** argv)
     p.option("min-confidence", "C", "skip frames tracked with less confidence", "0");
     p.option("max-modes", "N", "cap on the modes of each texture PCA while it is built (time, memory and file size)",
              std::to_string(model::BuildOptions{}.maxWorkingModes));
+    p.flag("no-synth", "build the appearance model only: no /speech or /synth training (hierface synth does it later)");
+    addSynthOptions(p);
     p.positionals(1, -1);
     if (!p.parse(argc, argv)) return 0;
     if (!p.has("out")) throw UsageError("-o MODEL is required");
@@ -126,6 +136,8 @@ int runBuild(int argc, char** argv)
     o.maxWorkingModes = p.getInt("max-modes");
     o.workingEnergy = std::max(o.workingEnergy, o.energy);
     o.validate();
+    const bool withSynth = !p.has("no-synth");
+    const speech2face::SynthTrainingOptions synthOptions = synthOptionsFrom(p);  // fail before any work
     const texture::Layout layout = texture::resolveLayout(o.layout);  // fail before any tracking
 
     const auto t0 = std::chrono::steady_clock::now();
@@ -152,7 +164,11 @@ int runBuild(int argc, char** argv)
     if (bar) bar->finish();
 
     const bool exists = fsys::exists(out);
-    if (exists) io::ModelReader check(out);  // refuse to overwrite a foreign file's groups blindly
+    bool staleSynth = false;
+    if (exists) {
+        const io::ModelReader check(out);  // refuse to overwrite a foreign file's groups blindly
+        staleSynth = !withSynth && check.has(speech2face::kSynthGroup);
+    }
     io::ModelWriter w = exists ? io::ModelWriter::update(out) : io::ModelWriter::create(out);
     m.save(w);
     w.commit();
@@ -169,6 +185,17 @@ int runBuild(int argc, char** argv)
     for (const auto& s : report.stages) std::printf(" %s %.1f s;", s.stage.c_str(), s.seconds);
     std::printf("\ntime %.1f s, peak memory %.0f MiB, model %s (%.1f MB)\n", seconds, peakMemoryMiB(), out.c_str(),
                 fsys::file_size(out) / 1e6);
+    std::fflush(stdout);
+    if (staleSynth)
+        std::fprintf(stderr, "warning: %s keeps its /synth, trained on the previous appearance model: retrain it with "
+                             "`hierface synth`\n", out.c_str());
+    if (!withSynth) return 0;
+    try {
+        trainSynthInto(out, m, clips, synthOptions);
+    } catch (const std::exception& e) {
+        throw DataError("the appearance model is written to " + out + ", but training its synthesis part failed: " +
+                        e.what() + " (retry with `hierface synth` and other settings, or build with --no-synth)");
+    }
     return 0;
 }
 

@@ -17,6 +17,7 @@ int runJudge(int argc, char** argv);
 int runRender(int argc, char** argv);
 int runResynth(int argc, char** argv);
 int runSynth(int argc, char** argv);
+int runSelect(int argc, char** argv);
 int runEval(int argc, char** argv);
 int runRedub(int argc, char** argv);
 

@@ -27,6 +27,7 @@ const Command kCommands[] = {
     {"render", "render a keyframed expression video from a model", hf::cli::runRender},
     {"resynth", "re-render a clip from its own appearance parameters (upper bound of re-dubbing)", hf::cli::runResynth},
     {"synth", "train the speech-driven synthesis part (SAM, HMCM) of a model from its training clips", hf::cli::runSynth},
+    {"select", "model selection: NLL of the HMCM's HMM and SAM's GMM over k and retained energy (table + plot)", hf::cli::runSelect},
     {"eval", "evaluate speech-driven synthesis on held-out sentences against baselines (HTML report)", hf::cli::runEval},
     {"redub", "re-dub footage with new speech: the model's mouth driven by it, pasted in, encoded with it", hf::cli::runRedub},
     {"judge", "lip-sync judge: mouth-opening correlation, lag and landmark distance of two videos", hf::cli::runJudge},

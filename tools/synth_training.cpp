@@ -129,6 +129,22 @@ speech2face::SynthTrainingOptions synthOptionsFrom(const ArgParser& p)
     return o;
 }
 
+speech2face::SynthModel trainSynthModelFor(const model::SpeakerModel& model, const std::vector<ClipEntry>& trainingClips,
+                                           const audio::SpeechModel& speech,
+                                           const speech2face::SynthTrainingOptions& options, const std::string& command)
+{
+    const std::vector<int> nodes = speech2face::speechDrivenNodes(model);
+    std::vector<std::string> names;
+    std::vector<int> dims;
+    for (int j : nodes) {
+        names.push_back(model.nodes[static_cast<size_t>(j)].name);
+        dims.push_back(model.nodes[static_cast<size_t>(j)].appearance.modes());
+    }
+    const auto utterances = trainingUtterances(model, nodes, trainingClips, speech, command);
+    return speech2face::trainSynthModel(utterances, names, dims, speech, options,
+                                        [](const std::string& line) { std::fprintf(stderr, "%s\n", line.c_str()); });
+}
+
 void trainSynthInto(const std::string& modelPath, const model::SpeakerModel& model, const std::vector<ClipEntry>& clips,
                     const speech2face::SynthTrainingOptions& options, bool subset)
 {
@@ -147,22 +163,14 @@ void trainSynthInto(const std::string& modelPath, const model::SpeakerModel& mod
     if (fitted)
         std::fprintf(stderr, "synth: fitted /speech (standardised PCA: %d of %d dims, %.1f%% of the variance)\n",
                      speech.modes(), speech.featureDims(), 100.0 * speech.pca().keptEnergy());
-    const std::vector<int> nodes = speech2face::speechDrivenNodes(model);
-    std::vector<std::string> names;
-    std::vector<int> dims;
-    for (int j : nodes) {
-        names.push_back(model.nodes[static_cast<size_t>(j)].name);
-        dims.push_back(model.nodes[static_cast<size_t>(j)].appearance.modes());
-    }
-    const auto utterances = trainingUtterances(model, nodes, training, speech, "synth");
-    const speech2face::SynthModel synth = speech2face::trainSynthModel(
-        utterances, names, dims, speech, options, [](const std::string& line) { std::fprintf(stderr, "%s\n", line.c_str()); });
+    const speech2face::SynthModel synth = trainSynthModelFor(model, training, speech, options, "synth");
+    const std::string names = synth.nodes.front();
     auto w = io::ModelWriter::update(modelPath);
     synth.save(w);
     w.commit();
     const double s = std::chrono::duration<double>(std::chrono::steady_clock::now() - t0).count();
     std::printf("synth: %zu clips, nodes %s (%d dims), HMCM %d states on %d appearance modes, %d candidates%s, in %.0f s -> %s\n",
-                training.size(), names.front().c_str(), synth.outputDims(), synth.hmcm->states(),
+                training.size(), names.c_str(), synth.outputDims(), synth.hmcm->states(),
                 synth.hmcm->truncatedDims(), synth.hmcm->candidates(),
                 synth.sam ? (", SAM " + std::to_string(synth.sam->clusters()) + " clusters").c_str() : "", s,
                 modelPath.c_str());

@@ -37,6 +37,12 @@ audio::SpeechModel speechModelFor(const std::string& modelPath, const std::vecto
 void addSynthOptions(class ArgParser& p);
 speech2face::SynthTrainingOptions synthOptionsFrom(const class ArgParser& p);
 
+// /synth for `model` trained on `trainingClips` (each one of its training
+// clips) with `speech`, in memory; progress lines on stderr.
+speech2face::SynthModel trainSynthModelFor(const model::SpeakerModel& model, const std::vector<ClipEntry>& trainingClips,
+                                           const audio::SpeechModel& speech,
+                                           const speech2face::SynthTrainingOptions& options, const std::string& command);
+
 // Trains /synth for `model` (loaded from `modelPath`) from the model's
 // training clips found in `clips` (all of them must be there unless
 // `subset`, which trains on just those of `clips` that are training clips)

@@ -123,7 +123,7 @@ ToolResult runTool(const std::string& args, const std::string& dir)
     return r;
 }
 
-ToolModel buildToolModel(const std::string& name, const std::string& layout, int clips)
+ToolModel buildToolModel(const std::string& name, const std::string& layout, int clips, const std::string& buildArgs)
 {
     ToolModel m;
     m.dir = scratchDir(name);
@@ -133,7 +133,7 @@ ToolModel buildToolModel(const std::string& name, const std::string& layout, int
         return m;
     }
     r = runTool("build " + m.dir + "/corpus -o " + m.dir + "/m.hface --layout " + layout + " --landmarks " + m.dir +
-                    "/corpus/truth",
+                    "/corpus/truth " + buildArgs,
                 m.dir);
     if (r.status != 0) {
         m.error = "hierface build failed: " + r.err;
@@ -145,12 +145,8 @@ ToolModel buildToolModel(const std::string& name, const std::string& layout, int
 
 ToolModel buildSynthToolModel(const std::string& name, const std::string& layout, int clips)
 {
-    ToolModel m = buildToolModel(name, layout, clips);
-    if (!m.error.empty()) return m;
-    const ToolResult r = runTool(
-        "synth " + m.path + " " + m.dir + "/corpus --states 8 --clusters 8 --restarts 1 --iterations 5", m.dir);
-    if (r.status != 0) m.error = "hierface synth failed: " + r.err;
-    return m;
+    // One command, as a user makes a complete model (hierface build trains /synth too).
+    return buildToolModel(name, layout, clips, "--states 8 --clusters 8 --restarts 1 --iterations 5");
 }
 
 std::vector<std::string> toolModelClips(const ToolModel& m)

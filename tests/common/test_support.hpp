@@ -38,16 +38,18 @@ struct ToolResult {
 ToolResult runTool(const std::string& args, const std::string& dir);
 
 // A small speaker model made as a user would: `hierface synthetic` (`clips`
-// clips) then `hierface build --layout LAYOUT` on the corpus's ground-truth
-// landmarks, in scratchDir(name). `path` is the model, or `error` says which
-// step failed (with its stderr).
+// clips) then `hierface build --layout LAYOUT BUILD_ARGS` on the corpus's
+// ground-truth landmarks, in scratchDir(name). `path` is the model, or
+// `error` says which step failed (with its stderr). The default builds the
+// appearance model only (--no-synth).
 struct ToolModel {
     std::string dir, path, error;
 };
-ToolModel buildToolModel(const std::string& name, const std::string& layout, int clips = 3);
-// buildToolModel, then `hierface synth` with small settings (8 HMM states
-// and SAM clusters, one restart of 5 iterations): a model with /speech and
-// /synth for the speech-driven stages.
+ToolModel buildToolModel(const std::string& name, const std::string& layout, int clips = 3,
+                         const std::string& buildArgs = "--no-synth");
+// `hierface build` with its synthesis training at small settings (8 HMM
+// states and SAM clusters, one restart of 5 iterations): a model with
+// /speech and /synth for the speech-driven stages.
 ToolModel buildSynthToolModel(const std::string& name, const std::string& layout, int clips = 3);
 // The clips of a tool model's corpus (dir/corpus/video), sorted, and the
 // exact landmark file of one of them (dir/corpus/truth/<id>.landmarks).

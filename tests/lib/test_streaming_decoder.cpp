@@ -4,7 +4,9 @@
 // (Synthesiser::fromFeatures / fromSpeechPca) with the same segment length,
 // memory bounded by the segment length. The model is trained here on a
 // known source: a hidden phone sequence sets both MFCC-like features and a
-// 5-value mouth, with silent (low c0) phones where cuts should go.
+// 5-value mouth, with silent (low c0) phones where cuts should go. Also:
+// speech with nothing in it (silence, digital silence, clipped audio) gives
+// every method a finite mouth at rest.
 #include "hierface/audio/speech_pca.hpp"
 #include "hierface/core/error.hpp"
 #include "hierface/speech2face/streaming_decoder.hpp"
@@ -189,4 +191,47 @@ TEST(StreamingDecoder, ResetDropsHeldFramesAndRejectsBadSettings)
     syn.maxSegmentFrames = 4;
     EXPECT_THROW(StreamingDecoder(syn, SpeechInput::Features, f.cols()), InvalidArgument);
     EXPECT_THROW(syn.fromFeatures(f, Segment{5, 5}), InvalidArgument);
+}
+
+// Speech with nothing in it (issue 11, bad input): silent frames only give
+// every method the mouth at rest (the source's silent phone has mouth 0 ±
+// 0.2 noise, speech phones reach ±4), finite and steady (no chatter); the
+// features of digital silence and of a full-scale square wave (clipped
+// audio) give finite, bounded parameters.
+TEST(Synthesiser, SilenceAndClippedSpeechGiveAFiniteMouthAtRest)
+{
+    const Trained& t = trained(2);
+    std::mt19937_64 rng(9);
+    std::normal_distribution<double> noise(0.0, 1.0);
+    Eigen::MatrixXf silent(150, kMfcc.outputDims());
+    for (Eigen::Index i = 0; i < silent.size(); ++i) silent.data()[i] = float(0.3 * noise(rng));
+    silent.col(0).array() -= 8.0f;  // phone 0's c0
+    std::vector<float> zeros(16000 * 3, 0.0f), square(16000 * 3);
+    for (size_t i = 0; i < square.size(); ++i) square[i] = (i / 20) % 2 ? 1.0f : -1.0f;
+    const Eigen::MatrixXf digitalSilence = t.speech.features(zeros), clipped = t.speech.features(square);
+    for (Method method : {Method::Nn, Method::Hmcm, Method::Sam}) {
+        for (TrellisSearch search : {TrellisSearch::Thesis, TrellisSearch::Viterbi}) {
+            if (method != Method::Hmcm && search == TrellisSearch::Thesis) continue;
+            SynthesisOptions o = t.synth.defaults;
+            o.method = method;
+            o.hmcm.search = search;
+            const Synthesiser syn(t.synth, t.speech, o);
+            const std::string name = std::string(methodName(method)) + "/" + searchName(search);
+            const Eigen::MatrixXd rest = syn.fromFeatures(silent);
+            ASSERT_TRUE(rest.allFinite()) << name;
+            EXPECT_LT(rest.cwiseAbs().maxCoeff(), 1.5) << name << ": the mouth moves in silence";
+            for (const Eigen::MatrixXf* f : {&digitalSilence, &clipped}) {
+                const Eigen::MatrixXd c = syn.fromFeatures(*f);
+                ASSERT_TRUE(c.allFinite()) << name;
+                EXPECT_LT(c.cwiseAbs().maxCoeff(), 10.0) << name;
+            }
+            // Digital silence: every frame the same speech, so no chatter —
+            // except from the thesis search, whose greedy per-column choice
+            // need not repeat a candidate (it moves by 0.26 here, within the
+            // rest bound above: reported, not the default).
+            if (method == Method::Hmcm && search == TrellisSearch::Thesis) continue;
+            const Eigen::MatrixXd still = syn.fromFeatures(digitalSilence);
+            EXPECT_LT((still.rowwise() - still.colwise().mean()).cwiseAbs().maxCoeff(), 1e-9) << name;
+        }
+    }
 }

@@ -35,7 +35,7 @@ std::string BuildTool::dir_;
 TEST_F(BuildTool, WritesAModelThatInspectAndH5pyRead)
 {
     const std::string model = dir_ + "/m2.hface";
-    const auto r = runTool("build " + dir_ + "/corpus --landmarks " + dir_ + "/corpus/truth -o " + model, dir_);
+    const auto r = runTool("build " + dir_ + "/corpus --no-synth --landmarks " + dir_ + "/corpus/truth -o " + model, dir_);
     ASSERT_EQ(r.status, 0) << r.err;
     EXPECT_NE(r.out.find("frames: 225 used"), std::string::npos) << r.out;
     EXPECT_NE(r.out.find("peak memory"), std::string::npos) << r.out;
@@ -67,6 +67,58 @@ TEST_F(BuildTool, WritesAModelThatInspectAndH5pyRead)
     EXPECT_NE(text.find("ok hierface-model"), std::string::npos) << text;
 }
 
+// One command makes a complete model: the appearance model, then /speech
+// and /synth from the same clips, with progress per iteration; --no-synth
+// skips them (and warns that an existing /synth no longer matches).
+TEST_F(BuildTool, TrainsTheSynthesisPartUnlessToldNotTo)
+{
+    const std::string model = dir_ + "/full.hface";
+    const std::string args = "build " + dir_ + "/corpus --landmarks " + dir_ + "/corpus/truth -o " + model;
+    auto r = runTool(args + " --states 6 --clusters 6 --restarts 1 --iterations 3", dir_);
+    ASSERT_EQ(r.status, 0) << r.err;
+    EXPECT_NE(r.err.find("hmcm: restart 1 iteration 3"), std::string::npos) << r.err;
+    EXPECT_NE(r.err.find("sam: restart 1 iteration 3"), std::string::npos) << r.err;
+    EXPECT_NE(r.out.find("HMCM 6 states"), std::string::npos) << r.out;
+    {
+        const hf::io::ModelReader reader(model);
+        EXPECT_TRUE(reader.has("/nodes/mouth"));
+        EXPECT_TRUE(reader.has("/speech"));
+        EXPECT_TRUE(reader.has("/synth/hmcm"));
+        EXPECT_TRUE(reader.has("/synth/sam"));
+    }
+    // The retrain-only command still works on it.
+    r = runTool("synth " + model + " " + dir_ + "/corpus --states 4 --no-sam --restarts 1 --iterations 2", dir_);
+    ASSERT_EQ(r.status, 0) << r.err;
+    EXPECT_NE(r.out.find("HMCM 4 states"), std::string::npos) << r.out;
+    EXPECT_FALSE(hf::io::ModelReader(model).has("/synth/sam"));
+
+    r = runTool(args + " --no-synth", dir_);
+    ASSERT_EQ(r.status, 0) << r.err;
+    EXPECT_EQ(r.err.find("hmcm:"), std::string::npos) << r.err;
+    EXPECT_NE(r.err.find("keeps its /synth"), std::string::npos) << r.err;
+
+    const std::string bare = dir_ + "/bare.hface";
+    r = runTool("build " + dir_ + "/corpus --no-synth --landmarks " + dir_ + "/corpus/truth -o " + bare, dir_);
+    ASSERT_EQ(r.status, 0) << r.err;
+    const hf::io::ModelReader reader(bare);
+    EXPECT_FALSE(reader.has("/synth"));
+    EXPECT_FALSE(reader.has("/speech"));
+}
+
+// Training the synthesis part can fail after the appearance model is
+// written (too few frames for the states asked for): one sentence saying
+// both, and how to go on.
+TEST_F(BuildTool, SaysTheAppearanceModelIsWrittenWhenSynthesisTrainingFails)
+{
+    const std::string model = dir_ + "/half.hface";
+    const auto r = runTool("build " + dir_ + "/corpus --landmarks " + dir_ + "/corpus/truth -o " + model +
+                               " --states 5000 --restarts 1 --iterations 2", dir_);
+    EXPECT_EQ(r.status, 1) << r.err;
+    EXPECT_NE(r.err.find("the appearance model is written to " + model), std::string::npos) << r.err;
+    EXPECT_NE(r.err.find("--no-synth"), std::string::npos) << r.err;
+    EXPECT_TRUE(hf::io::ModelReader(model).has("/nodes/mouth"));
+}
+
 // The landmark files beside the clips of corpus/video.
 int filesBesideTheClips(const std::string& corpus)
 {
@@ -82,18 +134,18 @@ TEST_F(BuildTool, TrackedLandmarksGoToTheUserCacheUnlessAsked)
         const auto r = runTool("synthetic " + corpus + " --clips 1 --seed " + seed, dir_);
         ASSERT_EQ(r.status, 0) << r.err;
     }
-    auto r = runTool("build " + cached + " --layout model1 -o " + dir_ + "/c.hface", dir_);
+    auto r = runTool("build " + cached + " --no-synth --layout model1 -o " + dir_ + "/c.hface", dir_);
     ASSERT_EQ(r.status, 0) << r.err;
     EXPECT_NE(r.err.find("1 clips (1 tracked now)"), std::string::npos) << r.err;
     EXPECT_EQ(filesBesideTheClips(cached), 0) << "build wrote into the user's corpus";
-    r = runTool("build " + cached + " --layout model1 -o " + dir_ + "/c.hface", dir_);
+    r = runTool("build " + cached + " --no-synth --layout model1 -o " + dir_ + "/c.hface", dir_);
     ASSERT_EQ(r.status, 0) << r.err;
     EXPECT_NE(r.err.find("1 clips (0 tracked now)"), std::string::npos) << "the cached file was not reused: " << r.err;
 
-    r = runTool("build " + beside + " --layout model1 --beside-clips -o " + dir_ + "/b.hface", dir_);
+    r = runTool("build " + beside + " --no-synth --layout model1 --beside-clips -o " + dir_ + "/b.hface", dir_);
     ASSERT_EQ(r.status, 0) << r.err;
     EXPECT_EQ(filesBesideTheClips(beside), 1);
-    r = runTool("build " + beside + " --layout model1 -o " + dir_ + "/b.hface", dir_);
+    r = runTool("build " + beside + " --no-synth --layout model1 -o " + dir_ + "/b.hface", dir_);
     ASSERT_EQ(r.status, 0) << r.err;
     EXPECT_NE(r.err.find("1 clips (0 tracked now)"), std::string::npos) << "the file beside the clip was not read: " << r.err;
 }
@@ -104,7 +156,7 @@ TEST_F(BuildTool, KeepsTheOtherGroupsOfAnExistingModel)
     auto r = runTool("speech " + dir_ + "/corpus -o " + model, dir_);
     ASSERT_EQ(r.status, 0) << r.err;
     const std::string id = hf::io::ModelReader(model).modelId();
-    r = runTool("build " + dir_ + "/corpus --landmarks " + dir_ + "/corpus/truth --layout model1 -o " + model, dir_);
+    r = runTool("build " + dir_ + "/corpus --no-synth --landmarks " + dir_ + "/corpus/truth --layout model1 -o " + model, dir_);
     ASSERT_EQ(r.status, 0) << r.err;
     const hf::io::ModelReader reader(model);
     EXPECT_TRUE(reader.has("/speech"));
@@ -124,6 +176,8 @@ TEST_F(BuildTool, BadInputFailsWithOneSentenceAndNoFile)
         {"build " + dir_ + "/corpus --landmarks " + dir_ + "/nowhere -o " + model, "landmark file"},
         {"build " + dir_ + "/nowhere -o " + model, "nowhere"},
         {"build " + dir_ + "/corpus --landmarks " + dir_ + "/corpus/truth --energy 2 -o " + model, "energy"},
+        {"build " + dir_ + "/corpus --landmarks " + dir_ + "/corpus/truth --states 0 -o " + model, "states"},
+        {"build " + dir_ + "/corpus --landmarks " + dir_ + "/corpus/truth --default-method nosuch -o " + model, "nosuch"},
         {"inspect " + dir_ + "/nothing.hface", "nothing.hface"},
     };
     for (const auto& c : cases) {

@@ -56,7 +56,7 @@ protected:
             setupError_ = "synthetic failed: " + r.err;
             return;
         }
-        r = runTool("build " + dir_ + "/corpus -o " + dir_ + "/m1.hface --layout model1 --landmarks " + dir_ + "/corpus/truth", dir_);
+        r = runTool("build " + dir_ + "/corpus --no-synth -o " + dir_ + "/m1.hface --layout model1 --landmarks " + dir_ + "/corpus/truth", dir_);
         if (r.status != 0) setupError_ = "build failed: " + r.err;
     }
     void SetUp() override { ASSERT_TRUE(setupError_.empty()) << setupError_; }

@@ -187,9 +187,9 @@ TEST(Redub, BadInputFailsWithOneSentenceAndNoFile)
     REQUIRE_FIXTURE();
     const std::string dir = hf::test::scratchDir("redub-bad");
     const std::string speech = speechWav("bad", 1.0, 16000, 1);
-    // A model without /synth: the built model before `synth`.
+    // A model without /synth: built with --no-synth.
     const std::string noSynth = dir + "/plain.hface";
-    ASSERT_EQ(runTool("build " + fixture().dir + "/corpus -o " + noSynth + " --layout model2 --landmarks " +
+    ASSERT_EQ(runTool("build " + fixture().dir + "/corpus --no-synth -o " + noSynth + " --layout model2 --landmarks " +
                           fixture().dir + "/corpus/truth",
                       dir).status,
               0);

@@ -67,9 +67,9 @@ protected:
             if (e.path().extension() == ".mpg") ids_.push_back(e.path().stem().string());
         std::sort(ids_.begin(), ids_.end());
         ASSERT_EQ(ids_.size(), 3u);
-        r = runTool("build " + dir_ + "/corpus --landmarks " + dir_ + "/corpus/truth -o " + dir_ + "/m2.hface", dir_);
+        r = runTool("build " + dir_ + "/corpus --no-synth --landmarks " + dir_ + "/corpus/truth -o " + dir_ + "/m2.hface", dir_);
         ASSERT_EQ(r.status, 0) << r.err;
-        r = runTool("build " + dir_ + "/corpus --landmarks " + dir_ + "/corpus/truth --layout model1 -o " + dir_ + "/m1.hface",
+        r = runTool("build " + dir_ + "/corpus --no-synth --landmarks " + dir_ + "/corpus/truth --layout model1 -o " + dir_ + "/m1.hface",
                     dir_);
         ASSERT_EQ(r.status, 0) << r.err;
         std::ofstream(dir_ + "/blink.json")

@@ -1,0 +1,123 @@
+// `hierface select` run as a user would on a 3-clip synthetic speaker's
+// model: one table row per (model, energy, k), a held-out clip that is not
+// among the fit ones, progress per fit, a PNG plot that decodes, and bad
+// input failing with one sentence.
+#include "test_support.hpp"
+
+#include <gtest/gtest.h>
+#include <opencv2/imgcodecs.hpp>
+
+#include <cmath>
+#include <filesystem>
+#include <fstream>
+#include <map>
+#include <sstream>
+
+namespace fsys = std::filesystem;
+
+namespace {
+
+using hf::test::runTool;
+
+const hf::test::ToolModel& model()
+{
+    static const hf::test::ToolModel m = hf::test::buildToolModel("tool-select", "model2", 3);
+    return m;
+}
+
+std::vector<std::map<std::string, std::string>> readCsv(const std::string& path)
+{
+    std::ifstream in(path);
+    std::string line;
+    std::vector<std::string> header;
+    std::vector<std::map<std::string, std::string>> rows;
+    while (std::getline(in, line)) {
+        std::vector<std::string> fields;
+        std::stringstream s(line);
+        std::string f;
+        while (std::getline(s, f, ',')) fields.push_back(f);
+        if (header.empty()) {
+            header = fields;
+            continue;
+        }
+        std::map<std::string, std::string> row;
+        for (size_t i = 0; i < header.size() && i < fields.size(); ++i) row[header[i]] = fields[i];
+        rows.push_back(row);
+    }
+    return rows;
+}
+
+}  // namespace
+
+TEST(Select, WritesTheTableAndPlotOverKAndEnergy)
+{
+    ASSERT_TRUE(model().error.empty()) << model().error;
+    const std::string out = model().dir + "/select";
+    const auto r = runTool("select " + model().path + " -o " + out +
+                               " --states 1,3,6 --energies 0.6,0.95 --restarts 2 --iterations 8 --holdout-every 3",
+                           model().dir);
+    ASSERT_EQ(r.status, 0) << r.err;
+    for (int k = 1; k <= 12; ++k)
+        EXPECT_NE(r.err.find("select: [" + std::to_string(k) + "/12]"), std::string::npos) << "fit " << k << ": " << r.err;
+    EXPECT_NE(r.out.find("2 fit sentences, 1 held out"), std::string::npos) << r.out;
+    EXPECT_NE(r.err.find("restart 2/2"), std::string::npos) << r.err;
+
+    const auto rows = readCsv(out + "/select.csv");
+    ASSERT_EQ(rows.size(), 12u);
+    std::map<std::string, int> dimsOf;
+    for (const auto& row : rows) {
+        const double train = std::stod(row.at("train_nll")), worst = std::stod(row.at("worst_restart_train_nll")),
+                     held = std::stod(row.at("heldout_nll"));
+        EXPECT_TRUE(std::isfinite(train) && std::isfinite(held)) << row.at("model") << " k " << row.at("k");
+        EXPECT_GE(worst, train - 1e-9);  // the best restart is reported
+        if (dimsOf.count(row.at("energy"))) {
+            EXPECT_EQ(dimsOf[row.at("energy")], std::stoi(row.at("dims")));
+        }
+        dimsOf[row.at("energy")] = std::stoi(row.at("dims"));
+    }
+    EXPECT_LT(dimsOf.at("0.6"), dimsOf.at("0.95"));  // more energy, more modes
+    // More components fit the fit frames better (GMM, k 1 → 6, either energy).
+    for (const char* e : {"0.6", "0.95"}) {
+        double k1 = 0, k6 = 0;
+        for (const auto& row : rows) {
+            if (row.at("model") != "gmm" || row.at("energy") != e) continue;
+            if (row.at("k") == "1") k1 = std::stod(row.at("train_nll"));
+            if (row.at("k") == "6") k6 = std::stod(row.at("train_nll"));
+        }
+        EXPECT_LT(k6, k1) << "energy " << e;
+    }
+
+    std::ifstream md(out + "/select.md");
+    const std::string text((std::istreambuf_iterator<char>(md)), {});
+    EXPECT_NE(text.find("held out (the clips at positions N, 2N, ... of the model's training list, N = 3: "),
+              std::string::npos) << text;
+    EXPECT_NE(text.find("plateau k"), std::string::npos) << text;
+    const cv::Mat png = cv::imread(out + "/select.png");
+    ASSERT_FALSE(png.empty());
+    EXPECT_EQ(png.cols, 900);
+    EXPECT_EQ(png.rows, 840);  // two panels: HMM and GMM
+}
+
+TEST(Select, BadInputFailsWithOneSentence)
+{
+    ASSERT_TRUE(model().error.empty()) << model().error;
+    const std::string out = model().dir + "/bad-select";
+    const std::string base = "select " + model().path + " -o " + out;
+    struct Case {
+        std::string args, named;
+    };
+    for (const Case& c : std::vector<Case>{{base + " --states 0,4", "--states"},
+                                           {base + " --energies 0.5,1.5", "--energies"},
+                                           {base + " --models hmm,lda", "lda"},
+                                           {base + " --holdout-every 1", "--holdout-every"},
+                                           {base + " --holdout-every 4", "too few"},
+                                           {base + " --states 100000 --holdout-every 3", "fewer than k"},
+                                           {"select " + model().dir + "/none.hface -o " + out, "none.hface"},
+                                           {"select " + model().path, "-o DIR"}}) {
+        const auto r = runTool(c.args, model().dir);
+        EXPECT_NE(r.status, 0) << c.args;
+        EXPECT_NE(r.err.find(c.named), std::string::npos) << c.args << "\n" << r.err;
+        EXPECT_EQ(std::count(r.err.begin(), r.err.end(), '\n'), 1) << r.err;
+    }
+    EXPECT_FALSE(fsys::exists(out + "/select.csv"));
+}

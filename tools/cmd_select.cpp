@@ -1,0 +1,199 @@
+// hierface select MODEL -o DIR: the thesis's model selection for the
+// speech-driven part (model_selection.hpp) on a built model's own training
+// frames — NLL over states / clusters and retained appearance energy,
+// restarts per fit, scored on sentences held out of the fit — written as
+// select.csv, select.md and select.png.
+#include "cli.hpp"
+#include "commands.hpp"
+#include "model_input.hpp"
+#include "model_selection.hpp"
+#include "plot.hpp"
+
+#include "hierface/core/error.hpp"
+#include "hierface/core/paths.hpp"
+#include "hierface/core/text.hpp"
+#include "hierface/speech2face/synth_model.hpp"
+#include "hierface/speech2face/training_set.hpp"
+
+#include <cmath>
+#include <cstdio>
+#include <sstream>
+
+namespace hf::cli {
+
+namespace {
+
+template <typename T>
+std::vector<T> parseList(const ArgParser& p, const std::string& name, T lo, T hi)
+{
+    std::vector<T> out;
+    for (const auto& field : splitCommas(p.get(name), EmptyFields::Skip)) {
+        std::istringstream in(field);
+        T v{};
+        if (!(in >> v) || !in.eof() || !(v >= lo && v <= hi))
+            throw UsageError("--" + name + " takes a comma-separated list of numbers in " + std::to_string(lo) + ".." +
+                             std::to_string(hi) + ", not '" + field + "'");
+        out.push_back(v);
+    }
+    if (out.empty()) throw UsageError("--" + name + " is empty");
+    return out;
+}
+
+std::string format(const char* fmt, double v)
+{
+    char b[64];
+    std::snprintf(b, sizeof b, fmt, v);
+    return b;
+}
+
+std::string csvOf(const std::vector<SelectionRow>& rows)
+{
+    std::string s = "model,energy,dims,k,restarts,train_nll,worst_restart_train_nll,heldout_nll,seconds\n";
+    for (const auto& r : rows)
+        s += r.model + "," + format("%.4g", r.energy) + "," + std::to_string(r.dims) + "," + std::to_string(r.k) + "," +
+             std::to_string(r.restarts) + "," + format("%.6f", r.trainNll) + "," + format("%.6f", r.worstTrainNll) +
+             "," + format("%.6f", r.heldOutNll) + "," + format("%.2f", r.seconds) + "\n";
+    return s;
+}
+
+std::string markdownOf(const std::vector<SelectionRow>& rows, const std::vector<SelectionChoice>& choices,
+                       const std::string& header)
+{
+    std::string s = "# Model selection\n\n" + header + "\n\n";
+    s += "| model | energy | dims | k | train NLL/frame | worst restart | held-out NLL/frame | s |\n";
+    s += "|---|---|---|---|---|---|---|---|\n";
+    for (const auto& r : rows)
+        s += "| " + r.model + " | " + format("%.2f", r.energy) + " | " + std::to_string(r.dims) + " | " +
+             std::to_string(r.k) + " | " + format("%.4f", r.trainNll) + " | " + format("%.4f", r.worstTrainNll) + " | " +
+             format("%.4f", r.heldOutNll) + " | " + format("%.1f", r.seconds) + " |\n";
+    s += "\n| model | energy | best k (held-out) | its NLL/frame | plateau k (95 % of the fall) |\n|---|---|---|---|---|\n";
+    for (const auto& c : choices)
+        s += "| " + c.model + " | " + format("%.2f", c.energy) + " | " + std::to_string(c.bestK) + " | " +
+             format("%.4f", c.bestNll) + " | " + std::to_string(c.plateauK) + " |\n";
+    s += "\nNLL values of different energies have different dimensions (the truncated c): compare k within one\n"
+         "energy; the HMM's NLL is of whole sequences (with the chain), the GMM's of independent frames.\n";
+    return s;
+}
+
+cv::Mat plotOf(const std::vector<SelectionRow>& rows)
+{
+    std::vector<cv::Mat> panels;
+    for (const char* kind : {"hmm", "gmm"}) {
+        plot::Axes ax;
+        ax.title = std::string(kind) == "hmm" ? "HMM (HMCM lambda_A): NLL per frame, held-out (solid) and train (thin)"
+                                               : "GMM (SAM): NLL per frame, held-out (solid) and train (thin)";
+        ax.xLabel = std::string(kind) == "hmm" ? "states k" : "clusters k";
+        ax.yLabel = "NLL / frame";
+        std::vector<double> energies;
+        for (const auto& r : rows)
+            if (r.model == kind && std::find(energies.begin(), energies.end(), r.energy) == energies.end())
+                energies.push_back(r.energy);
+        for (size_t e = 0; e < energies.size(); ++e) {
+            plot::Line held, train;
+            plot::Markers dots;
+            held.label = "energy " + format("%.2f", energies[e]);
+            held.colour = train.colour = dots.colour = plot::paletteColour(static_cast<int>(e));
+            held.thickness = 2;
+            for (const auto& r : rows) {
+                if (r.model != kind || r.energy != energies[e]) continue;
+                held.x.push_back(r.k);
+                held.y.push_back(r.heldOutNll);
+                train.x.push_back(r.k);
+                train.y.push_back(r.trainNll);
+            }
+            dots.x = held.x;
+            dots.y = held.y;
+            ax.lines.push_back(held);
+            ax.lines.push_back(train);
+            ax.markers.push_back(dots);
+        }
+        if (!ax.lines.empty()) panels.push_back(plot::draw(ax, cv::Size(900, 420)));
+    }
+    return plot::stack(panels);
+}
+
+}  // namespace
+
+int runSelect(int argc, char** argv)
+{
+    ArgParser p("select", "MODEL -o DIR [--states LIST] [--energies LIST] [options]",
+                "The thesis's model selection for the speech-driven part: fits the HMCM's HMM and the SAM's GMM\n"
+                "on the model's own training frames (its speech-driven nodes' c at 50 Hz, truncated to each\n"
+                "retained energy) for every k, with restarts, and reports the negative log-likelihood per frame\n"
+                "of the best restart on the fit sentences and on held-out ones: every Nth of the model's training\n"
+                "clips (--holdout-every N, in the model's clip order) is left out of the fits and only scored,\n"
+                "so the held-out figure is sentence-disjoint. Needs no audio. Writes DIR/select.csv, select.md\n"
+                "(with the best and plateau k per energy) and select.png. Progress: one line per restart and fit.");
+    p.option("out", "DIR", "folder for select.csv, select.md and select.png");
+    p.option("states", "LIST", "k values (HMM states and GMM clusters)", "10,20,40,80,120,160");
+    p.option("energies", "LIST", "retained appearance energies", "0.5,0.65,0.8,0.95");
+    p.option("models", "LIST", "which to fit: hmm, gmm or both", "hmm,gmm");
+    p.option("restarts", "N", "EM / Baum-Welch restarts per fit (thesis: 20)", "3");
+    p.option("iterations", "N", "EM / Baum-Welch iterations per restart", "30");
+    p.option("holdout-every", "N", "hold out every Nth training clip for the held-out NLL (>= 2)", "5");
+    p.positionals(1, 1);
+    if (!p.parse(argc, argv)) return 0;
+    if (!p.has("out")) throw UsageError("-o DIR is required");
+    SelectionGrid grid;
+    grid.ks = parseList<int>(p, "states", 1, 100000);
+    grid.energies = parseList<double>(p, "energies", 1e-6, 1.0);
+    const auto models = splitCommas(p.get("models"), EmptyFields::Skip);
+    grid.hmm = std::find(models.begin(), models.end(), "hmm") != models.end();
+    grid.gmm = std::find(models.begin(), models.end(), "gmm") != models.end();
+    for (const auto& m : models)
+        if (m != "hmm" && m != "gmm") throw UsageError("--models takes hmm, gmm or both, not '" + m + "'");
+    if (!grid.hmm && !grid.gmm) throw UsageError("--models is empty");
+    grid.restarts = p.getInt("restarts");
+    grid.iterations = p.getInt("iterations");
+    const int every = p.getInt("holdout-every");
+    if (grid.restarts < 1 || grid.iterations < 1) throw UsageError("--restarts and --iterations must be at least 1");
+    if (every < 2) throw UsageError("--holdout-every must be at least 2");
+
+    const std::string path = p.args().front(), dir = p.get("out");
+    const auto model = loadAppearanceModel(path);
+    const std::vector<int> nodes = speech2face::speechDrivenNodes(*model);
+    const std::vector<Eigen::MatrixXd> c25 = speech2face::appearanceByClip(*model, nodes);
+    SelectionData data;
+    std::vector<std::string> heldIds;
+    const double fps = model->corpus.fps, rate = 50.0;
+    for (size_t i = 0; i < c25.size(); ++i) {
+        const int frames = static_cast<int>(std::floor(c25[i].rows() / fps * rate));
+        Eigen::MatrixXd c50 = speech2face::resampleToSpeechRate(c25[i], fps, frames, rate);
+        if (static_cast<int>(i % every) == every - 1) {
+            data.heldOut.push_back(std::move(c50));
+            heldIds.push_back(model->corpus.clipIds[i]);
+        } else {
+            data.fit.push_back(std::move(c50));
+        }
+    }
+    if (data.heldOut.empty())
+        throw DataError("The model has " + std::to_string(c25.size()) + " training clips: too few to hold out one in " +
+                        std::to_string(every) + " (lower --holdout-every).");
+    plot::prepareOutputDir(dir);
+    std::string names;
+    for (int j : nodes) names += (names.empty() ? "" : "+") + model->nodes[static_cast<size_t>(j)].name;
+    std::printf("select: %s, nodes %s: %zu fit sentences, %zu held out (positions N, 2N, ... of its training list, N = %d)\n",
+                path.c_str(), names.c_str(), data.fit.size(), data.heldOut.size(), every);
+    std::fflush(stdout);
+
+    const auto rows = runSelection(data, grid, [](const std::string& line) { std::fprintf(stderr, "%s\n", line.c_str()); });
+    const auto choices = chooseFromSelection(rows);
+    std::string held;
+    for (const auto& id : heldIds) held += (held.empty() ? "" : " ") + id;
+    const std::string header = "Model " + path + ", nodes " + names + "; " + std::to_string(data.fit.size()) +
+                               " fit sentences, " + std::to_string(data.heldOut.size()) +
+                               " held out (the clips at positions N, 2N, ... of the model's training list, N = " +
+                               std::to_string(every) + ": " + held + "); " +
+                               std::to_string(grid.restarts) + " restarts of at most " +
+                               std::to_string(grid.iterations) + " iterations per fit.";
+    writeTextAtomically(dir + "/select.csv", csvOf(rows));
+    writeTextAtomically(dir + "/select.md", markdownOf(rows, choices, header));
+    plot::writePng(dir + "/select.png", plotOf(rows));
+    for (const auto& c : choices)
+        std::printf("select: %s energy %.2f: best held-out k %d (NLL/frame %.4f), plateau k %d\n", c.model.c_str(),
+                    c.energy, c.bestK, c.bestNll, c.plateauK);
+    std::printf("select: %zu fits -> %s/select.md, select.csv, select.png\n", rows.size(), dir.c_str());
+    return 0;
+}
+
+}  // namespace hf::cli
