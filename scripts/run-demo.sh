@@ -111,9 +111,10 @@ echo "held out: ${test_ids[*]}"
 
 stage model "the default model from $(wc -l < "$train_list") training clips: speech PCA, hierarchical model 2, speech-driven synthesis"
 "$hf" speech "$corpus" --clips "$train_list" --standardise -o "$OUT/speaker.hface"
-"$hf" build "$corpus" --clips "$train_list" "${landmark_args[@]}" -o "$OUT/speaker.hface"
-# Explicit, so /synth is the demo-sized one whether or not build trains it.
-"$hf" synth "$OUT/speaker.hface" "$corpus" --states "${DEMO_STATES:-40}" --clusters "${DEMO_STATES:-40}"
+# build trains the speech-driven synthesis too: a demo-sized one (fewer
+# HMCM states and SAM clusters than the thesis's 120 for a few clips).
+"$hf" build "$corpus" --clips "$train_list" "${landmark_args[@]}" -o "$OUT/speaker.hface" \
+  --states "${DEMO_STATES:-40}" --clusters "${DEMO_STATES:-40}"
 
 stage redub "re-dubs: each held-out sentence onto its own clip, and each onto the next one's footage"
 # One pairs file, one model load. Cross: sentence i's speech onto sentence
@@ -171,7 +172,7 @@ if [ "${DEMO_FULL:-0}" = 1 ]; then
   "$hf" track "${test_clips[@]}" --method dsm --bootstrap 50 --model "$OUT/speaker-dsm.hface" \
     --out "$OUT/landmarks-dsm" --overlay
   "$hf" modes "$OUT/speaker.hface" -o "$OUT/modes"
-  "$hf" build "$corpus" --clips "$train_list" "${landmark_args[@]}" --layout model1 -o "$OUT/speaker-m1.hface"
+  "$hf" build "$corpus" --clips "$train_list" "${landmark_args[@]}" --layout model1 --no-synth -o "$OUT/speaker-m1.hface"
   bash pipelines/expressions.sh "$OUT/speaker-m1.hface" data/keyframes/expressions.json "$OUT/expressions.mp4"
   "$hf" render --model "$OUT/speaker-m1.hface" --blink --seed 7 --background "${test_clips[0]}" \
     --landmarks "$lm" -o "$OUT/blinking.mp4"

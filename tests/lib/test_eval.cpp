@@ -674,6 +674,9 @@ TEST(Silence, PoolsOnlySilentFramesAndJudgesCalm)
     EXPECT_FALSE(gaping.result().calm());  // mean 6 s.d. above the real one
     EXPECT_NEAR(gaping.result().meanOffset(), 6.0, 1e-9);
     EXPECT_THROW(gaping.add({1, 2}, truth, frames, still), InvalidArgument);
+    SilenceAccumulator pooled = acc;
+    pooled.merge(b);
+    EXPECT_EQ(pooled.result().frames, 10);
     SilenceAccumulator none;
     none.add(calm, truth, frames, {});  // no alignment: nothing pooled
     EXPECT_EQ(none.result().frames, 0);

@@ -25,6 +25,12 @@ void SilenceAccumulator::add(const std::vector<double>& openingSynth, const std:
         }
 }
 
+void SilenceAccumulator::merge(const SilenceAccumulator& other)
+{
+    synth_.insert(synth_.end(), other.synth_.begin(), other.synth_.end());
+    truth_.insert(truth_.end(), other.truth_.begin(), other.truth_.end());
+}
+
 namespace {
 void meanSd(const std::vector<double>& v, double& mean, double& sd)
 {

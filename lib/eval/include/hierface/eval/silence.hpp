@@ -29,6 +29,7 @@ public:
     // detail_meter.hpp: GRID sil, 2 frames in from each edge).
     void add(const std::vector<double>& openingSynth, const std::vector<double>& openingTruth,
              const std::vector<int>& frames, const std::vector<bool>& still);
+    void merge(const SilenceAccumulator& other);  // pools another's frames in
     SilenceScores result() const;
 
 private:
