@@ -1,9 +1,11 @@
 # Evaluation: the lip-sync judge (judge.hpp), blinks in eye-open
-# trajectories (blinks.hpp) and face-region PSNR (face_psnr.hpp).
+# trajectories (blinks.hpp), face-region PSNR (face_psnr.hpp) and SSIM
+# (ssim.hpp).
 hf_lib_incdirs += include_directories('include')
 hf_lib_sources += files(
   'src/blinks.cpp',
   'src/face_psnr.cpp',
+  'src/ssim.cpp',
   'src/judge.cpp',
   'src/judge_json.cpp',
   'src/loudness_baseline.cpp',
