@@ -91,13 +91,16 @@ int main(int argc, char** argv)
                     repeat > 1 ? (" (" + std::to_string(repeat) + " passes)").c_str() : "");
         using hf::speech2face::Method;
         using hf::speech2face::TrellisSearch;
-        const Config configs[] = {{"nn", Method::Nn, TrellisSearch::Viterbi},
+        const Config configs[] = {{"mlp", Method::Mlp, TrellisSearch::Viterbi},
+                                  {"nn", Method::Nn, TrellisSearch::Viterbi},
                                   {"hmcm-thesis", Method::Hmcm, TrellisSearch::Thesis},
                                   {"hmcm-viterbi", Method::Hmcm, TrellisSearch::Viterbi},
                                   {"sam", Method::Sam, TrellisSearch::Viterbi}};
         std::printf("%-14s %10s %12s %10s\n", "method", "cpu s", "x real time", "checksum");
         for (const Config& c : configs) {
-            if ((c.method == Method::Sam && !synth.sam) || (c.method != Method::Sam && !synth.hmcm)) continue;
+            const bool have = c.method == Method::Sam ? bool(synth.sam) : c.method == Method::Mlp ? bool(synth.mlp)
+                                                                                                 : bool(synth.hmcm);
+            if (!have) continue;
             hf::speech2face::SynthesisOptions o = synth.defaults;
             o.method = c.method;
             o.hmcm.search = c.search;
