@@ -28,17 +28,6 @@ namespace fsys = std::filesystem;
 
 namespace hf::cli {
 
-namespace {
-
-std::string shortNumber(double v)
-{
-    char buf[32];
-    std::snprintf(buf, sizeof buf, "%g", v);
-    return buf;
-}
-
-}  // namespace
-
 int runDetail(int argc, char** argv)
 {
     ArgParser p("detail", "MODEL CORPUS -o OUT.hface [--landmarks DIR] [--nodes mouth] [--stride 4]",

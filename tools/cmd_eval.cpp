@@ -31,6 +31,7 @@
 #include <algorithm>
 #include <cstdio>
 #include <filesystem>
+#include <memory>
 #include <set>
 
 namespace fsys = std::filesystem;
@@ -190,9 +191,11 @@ EvalResult evaluateSentences(const EvalInputs& in)
         std::function<Eigen::MatrixXd(size_t)> run;
     };
     auto fromSynth = [&](speech2face::SynthesisOptions o) {
-        return [&, o](size_t i) {
-            const speech2face::Synthesiser syn(synth, speech, o);
-            const Eigen::MatrixXd c = syn.fromFeatures(sentences[i].features).leftCols(d);
+        // One synthesiser per configuration: method nn standardises its whole
+        // candidate table when it is made.
+        auto syn = std::make_shared<const speech2face::Synthesiser>(synth, speech, o);
+        return [&, syn](size_t i) {
+            const Eigen::MatrixXd c = syn->fromFeatures(sentences[i].features).leftCols(d);
             return eval::sampleAtVideoFrames(c, rate, fps, static_cast<int>(sentences[i].truth.size()));
         };
     };

@@ -108,13 +108,6 @@ std::string jsonString(const std::string& s)
     return o + "\"";
 }
 
-std::string shortNumber(double v)
-{
-    char buf[32];
-    std::snprintf(buf, sizeof buf, "%g", v);
-    return buf;
-}
-
 std::string jsonNumber(double v)
 {
     if (!std::isfinite(v)) return "null";

@@ -1,5 +1,7 @@
 #include "hierface/core/text.hpp"
 
+#include <cstdio>
+
 namespace hf {
 
 std::vector<std::string> splitCommas(const std::string& text, EmptyFields empty)
@@ -13,6 +15,13 @@ std::vector<std::string> splitCommas(const std::string& text, EmptyFields empty)
         if (comma == std::string::npos) return out;
         from = comma + 1;
     }
+}
+
+std::string shortNumber(double v)
+{
+    char buf[32];
+    std::snprintf(buf, sizeof buf, "%g", v);
+    return buf;
 }
 
 }  // namespace hf

@@ -34,21 +34,24 @@ Eigen::MatrixXf Mlp::predict(const Eigen::MatrixXf& inputs) const
         throw InvalidArgument("The network takes " + std::to_string(inputDims()) + " inputs per row; " +
                               std::to_string(inputs.cols()) + " were given.");
     Eigen::MatrixXf out(inputs.rows(), outputDims());
-    size_t widest = 0;
-    for (const auto& L : layers_) widest = std::max(widest, static_cast<size_t>(L.weights.rows()));
-    Eigen::VectorXf a, z;
-    a.resize(static_cast<Eigen::Index>(widest));
-    z.resize(static_cast<Eigen::Index>(widest));
+    // Two buffers as wide as the widest layer, swapped layer by layer: no
+    // allocation per row on the decoding path.
+    Eigen::Index widest = inputs.cols();
+    for (const auto& L : layers_) widest = std::max(widest, L.weights.rows());
+    Eigen::VectorXf a(widest), z(widest);
     for (Eigen::Index r = 0; r < inputs.rows(); ++r) {
-        Eigen::VectorXf in = inputs.row(r).transpose();
+        Eigen::Index width = inputs.cols();
+        a.head(width) = inputs.row(r).transpose();
         for (size_t l = 0; l < layers_.size(); ++l) {
             const auto& L = layers_[l];
-            Eigen::VectorXf next = L.bias;
-            next.noalias() += L.weights * in;
-            if (l + 1 < layers_.size()) next = next.cwiseMax(0.0f);
-            in.swap(next);
+            const Eigen::Index n = L.weights.rows();
+            z.head(n) = L.bias;
+            z.head(n).noalias() += L.weights * a.head(width);
+            if (l + 1 < layers_.size()) z.head(n) = z.head(n).cwiseMax(0.0f);
+            a.swap(z);
+            width = n;
         }
-        out.row(r) = in.transpose();
+        out.row(r) = a.head(width).transpose();
     }
     return out;
 }

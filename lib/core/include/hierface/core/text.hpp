@@ -17,4 +17,8 @@ enum class EmptyFields {
 // The fields of `text` between commas, in order, without trimming blanks.
 std::vector<std::string> splitCommas(const std::string& text, EmptyFields empty = EmptyFields::Keep);
 
+// A number in its shortest printf "%g" form (6 significant digits), for
+// messages and generated option text.
+std::string shortNumber(double v);
+
 }  // namespace hf
