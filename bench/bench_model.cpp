@@ -74,8 +74,7 @@ int main(int argc, char** argv)
                     shapeN += truth.size();
                     lumSq += (node.denormalise(s.grey, a.alpha, a.beta) - a.y).squaredNorm();
                     const Eigen::VectorXf lum0 = node.denormalise(s.grey, node.alphaMean, node.betaMean);
-                    const int row = node.lut.nearest(
-                        (node.y.basis().transpose() * (lum0.cast<double>() - node.y.mean())).cast<float>());
+                    const int row = node.lut.nearest(node.y.project(lum0));
                     lutSq += (node.denormalise(s.grey, node.lut.alpha()(row), node.lut.beta()(row)) - a.y).squaredNorm();
                     lumN += a.y.size();
                     sum += a.y.cast<double>();

@@ -41,8 +41,8 @@ int main(int argc, char** argv)
         for (int k = 0; k < n; ++k) {
             for (size_t j = 0; j < params.size(); ++j) {
                 const auto& node = model->nodes[j];
-                if (!node.animated || node.trainingParams.rows() == 0) continue;
-                params[j] = node.trainingParams.row((k * 7) % node.trainingParams.rows()).transpose().cast<double>();
+                if (!node.animated || node.trainingParams().rows() == 0) continue;
+                params[j] = node.trainingParams().row((k * 7) % node.trainingParams().rows()).transpose().cast<double>();
             }
             r.render(params, out);
         }

@@ -28,6 +28,20 @@ void readAll(const hf::io::ModelReader& r, const std::string& group, int depth)
             r.readIntVector(path);
         } catch (const hf::Error&) {
         }
+        // Tables may be mapped: touch every value so that a mapping past
+        // the end of the file would fault here.
+        try {
+            const hf::io::FloatTable t = r.floatTable(path);
+            volatile float sum = t.size() ? t.sum() : 0.0f;
+            (void)sum;
+        } catch (const hf::Error&) {
+        }
+        try {
+            const hf::io::Int8Table t = r.int8Table(path);
+            volatile int sum = t.size() ? t.cast<int>().sum() : 0;
+            (void)sum;
+        } catch (const hf::Error&) {
+        }
         try {
             readAll(r, path, depth + 1);
         } catch (const hf::Error&) {

@@ -152,7 +152,7 @@ int runAnalyse(int argc, char** argv)
 
     for (const auto* n : nodes) {
         const int k = std::min(modes, n->appearance.modes());
-        const Eigen::MatrixXf& P = n->trainingParams;
+        const io::FloatTable& P = n->trainingParams();
         if (k < 1 || P.rows() == 0) {
             std::printf("node %s: no appearance parameters, skipped\n", n->name.c_str());
             continue;

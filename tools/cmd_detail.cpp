@@ -131,11 +131,7 @@ int runDetail(int argc, char** argv)
     }
     bar.finish();
 
-    std::error_code ec;
-    if (!fsys::equivalent(modelPath, out, ec)) {
-        fsys::copy_file(modelPath, out, fsys::copy_options::overwrite_existing, ec);
-        if (ec) throw IoError(withPath(out, "cannot copy the model there: " + ec.message()));
-    }
+    copyModelFile(modelPath, out);
     io::ModelWriter w = io::ModelWriter::update(out);
     for (size_t k = 0; k < nodes.size(); ++k) {
         const model::DetailLayer layer = builders[k]->finish();

@@ -12,7 +12,9 @@ namespace hf::cli {
 
 namespace {
 
-void printPca(const char* what, const stats::PcaModel& m)
+// Any PCA-like model (stats::PcaModel, model::TextureModel).
+template <typename Pca>
+void printPca(const char* what, const Pca& m)
 {
     std::printf("    %-11s %4d modes of %6d dims, %5.1f %% of the variance\n", what, m.modes(), m.dims(),
                 100.0 * m.keptEnergy());

@@ -11,6 +11,7 @@ int runSynthetic(int argc, char** argv);
 int runTrack(int argc, char** argv);
 int runBuild(int argc, char** argv);
 int runDetail(int argc, char** argv);
+int runUpgrade(int argc, char** argv);
 int runInspect(int argc, char** argv);
 int runModes(int argc, char** argv);
 int runAnalyse(int argc, char** argv);

@@ -22,6 +22,7 @@ const Command kCommands[] = {
     {"track", "find the 68 landmarks in every frame of clips (cached landmark files)", hf::cli::runTrack},
     {"build", "train the hierarchical appearance model of a corpus into a model file", hf::cli::runBuild},
     {"detail", "add sample-based detail layers (training frames' fine texture) to a built model", hf::cli::runDetail},
+    {"upgrade", "rewrite a model made before issue 12 in the current, faster-loading layout", hf::cli::runUpgrade},
     {"inspect", "print a model file: layout, dimensions, energies, corpus, groups", hf::cli::runInspect},
     {"modes", "write images of every node's first modes at -3..+3 s.d. and an index.html", hf::cli::runModes},
     {"analyse", "plot appearance-parameter trajectories over the training clips (PNG)", hf::cli::runAnalyse},

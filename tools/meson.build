@@ -5,7 +5,7 @@ tool_sources = files('main.cpp', 'cli.cpp', 'audio_input.cpp', 'feature_output.c
 # hierface redub: the model side, the pipeline, the plugin in-process.
 tool_sources += files('redub_model.cpp', 'redub_pipeline.cpp', 'hierface_elements.cpp')
 foreach c : ['features', 'speech', 'synthetic', 'track', 'build', 'inspect', 'modes', 'analyse',
-          'judge', 'render', 'resynth', 'synth', 'select', 'eval', 'redub', 'detail']
+          'judge', 'render', 'resynth', 'synth', 'select', 'eval', 'redub', 'detail', 'upgrade']
   tool_sources += files('cmd_' + c + '.cpp')
 endforeach
 # Figures go through lib/png (libpng); the tool links no OpenCV module

@@ -17,6 +17,20 @@ std::shared_ptr<const model::SpeakerModel> loadAppearanceModel(const std::string
     return std::make_shared<const model::SpeakerModel>(model::SpeakerModel::load(reader));
 }
 
+void copyModelFile(const std::string& from, const std::string& to)
+{
+    std::error_code ec;
+    if (std::filesystem::equivalent(from, to, ec)) return;
+    const std::string copy = to + ".copy-tmp";
+    std::filesystem::copy_file(from, copy, std::filesystem::copy_options::overwrite_existing, ec);
+    if (!ec) std::filesystem::rename(copy, to, ec);
+    if (ec) {
+        std::error_code ignored;
+        std::filesystem::remove(copy, ignored);
+        throw IoError(withPath(to, "cannot copy the model there: " + ec.message()));
+    }
+}
+
 std::vector<const model::NodeModel*> selectNodes(const model::SpeakerModel& m, const std::string& name,
                                                  const std::string& path)
 {

@@ -15,6 +15,12 @@ namespace hf::cli {
 // hierface model or has no /nodes (not built yet).
 std::shared_ptr<const model::SpeakerModel> loadAppearanceModel(const std::string& path);
 
+// Copies the model file `from` to `to` (unless they are the same file) for
+// a ModelWriter::update of the copy: written beside `to` and renamed over
+// it, never in place, since a running pipeline may have `to` mapped
+// (io/table.hpp). Throws hf::IoError naming `to`.
+void copyModelFile(const std::string& from, const std::string& to);
+
 // The node named `name`, or every node when `name` is empty. Throws
 // hf::InvalidArgument naming the model's nodes when there is no such node.
 std::vector<const model::NodeModel*> selectNodes(const model::SpeakerModel& m, const std::string& name,

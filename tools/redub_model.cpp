@@ -69,7 +69,7 @@ double backgroundResidualRatio(const RedubModel& m, const std::string& video, co
         try {
             const model::NodeAnalysis a = node.analyse(bgr, model::extendedShape(lm[i]));
             const Eigen::VectorXd g = texture::normaliseSample(a.y.cast<double>(), node.greyReference).g;
-            const Eigen::VectorXd r = g - node.grey.mean() - node.grey.basis() * a.bg;
+            const Eigen::VectorXd r = g - node.grey.reconstruct(a.bg.cast<float>()).cast<double>();
             ratios.push_back(r.squaredNorm() / training);
         } catch (const DataError&) {
             ratios.push_back(std::numeric_limits<double>::infinity());  // nothing like the model

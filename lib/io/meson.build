@@ -12,6 +12,7 @@ hf_lib_sources += files(
 # libraries (src/model_backend.hpp).
 hf_hdf5_backend_sources = files(
   'src/hdf5_backend.cpp',
+  'src/file_mapping.cpp',
   'src/hdf5_handle.cpp',
   'src/model_reader.cpp',
   'src/model_writer.cpp',

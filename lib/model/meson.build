@@ -18,4 +18,5 @@ hf_lib_sources += files(
   'src/node_model_io.cpp',
   'src/patch_spill.cpp',
   'src/speaker_model.cpp',
+  'src/texture_model.cpp',
 )

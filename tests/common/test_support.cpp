@@ -8,6 +8,8 @@
 #include <algorithm>
 #include <cstdlib>
 #include <filesystem>
+#include <fstream>
+#include <sstream>
 #include <vector>
 
 namespace fsys = std::filesystem;
@@ -109,6 +111,24 @@ bool havePythonModule(const std::string& name)
 {
     // Debian's python3: a pyenv python3 earlier on PATH would not see python3-* packages.
     return std::system(("/usr/bin/python3 -c 'import " + name + "' >/dev/null 2>&1").c_str()) == 0;
+}
+
+bool damageFirstChunk(const std::string& file, const std::string& dataset)
+{
+    const std::string where = file + ".chunk";
+    const std::string cmd = "/usr/bin/python3 -c \"import h5py, sys; d = h5py.File(sys.argv[1], 'r')[sys.argv[2]]; "
+                            "c = d.id.get_chunk_info(0) if d.chunks else sys.exit(3); print(c.byte_offset, c.size)\" '" +
+                            file + "' '" + dataset + "' >'" + where + "'";
+    if (std::system(cmd.c_str()) != 0) return false;
+    std::istringstream in(readTextFile(where));
+    long long offset = -1, size = -1;
+    in >> offset >> size;
+    if (offset < 0 || size < 64) return false;
+    std::fstream f(file, std::ios::in | std::ios::out | std::ios::binary);
+    f.seekp(offset + size / 2 - 16);
+    const std::string junk(32, '\xa5');
+    f.write(junk.data(), static_cast<std::streamsize>(junk.size()));
+    return static_cast<bool>(f);
 }
 
 ToolResult runTool(const std::string& args, const std::string& dir)

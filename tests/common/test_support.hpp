@@ -29,6 +29,13 @@ bool fileExists(const std::string& path);
 bool haveProgram(const std::string& name);     // on PATH
 bool havePythonModule(const std::string& name);  // importable by /usr/bin/python3
 
+// Overwrites bytes in the middle of the first stored chunk of a chunked
+// (deflate-compressed) dataset of an HDF5 file in place, leaving its header
+// intact: the values can then no longer be read. Found with h5py (callers
+// check HF_REQUIRE_PYTHON_MODULE("h5py")); false if the dataset is not
+// chunked or h5py fails.
+bool damageFirstChunk(const std::string& file, const std::string& dataset);
+
 // Runs `hierface ARGS` through the shell, capturing stdout and stderr
 // separately in files under `dir`.
 struct ToolResult {

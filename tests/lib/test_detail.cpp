@@ -205,7 +205,7 @@ TEST(DetailRender, AStoredTrainingFrameComesBackCloserWithItsDetail)
         const shape::Shape2d ext = extendedShape(clip.frames[static_cast<size_t>(fi)].landmarks);
         std::vector<Eigen::VectorXd> params(d.model->nodes.size());
         for (size_t k = 0; k < params.size(); ++k)
-            if (d.model->nodes[k].animated) params[k] = d.model->nodes[k].trainingParams.row(j).transpose().cast<double>();
+            if (d.model->nodes[k].animated) params[k] = d.model->nodes[k].trainingParams().row(j).transpose().cast<double>();
         render::ReconstructOptions on, off;
         off.detail = false;
         render::Reconstructor a(d.model, on), b(d.model, off);

@@ -5,6 +5,7 @@
 #include "hierface/io/model_file.hpp"
 #include "hierface/model/colour_lut.hpp"
 #include "hierface/model/model_builder.hpp"
+#include "hierface/render/reconstructor.hpp"
 #include "hierface/shape/procrustes.hpp"
 #include "hierface/synthetic/grid_speech.hpp"
 #include "hierface/synthetic/speaker.hpp"
@@ -82,8 +83,8 @@ TEST(ModelBuild, Model2HasItsNodesAndTables)
     for (const auto& c : corpus().clips) frames += static_cast<long>(c.frames.size());
     EXPECT_EQ(m.corpus.framesUsed, frames);
     EXPECT_EQ(mouth.lut.rows(), frames);
-    EXPECT_EQ(mouth.trainingParams.rows(), frames);
-    EXPECT_EQ(mouth.trainingParams.cols(), mouth.appearance.modes());
+    EXPECT_EQ(mouth.trainingParams().rows(), frames);
+    EXPECT_EQ(mouth.trainingParams().cols(), mouth.appearance.modes());
     EXPECT_GE(mouth.appearance.combined().keptEnergy(), 0.98 - 1e-9);
     // The mesh covers the mean shape's hull.
     EXPECT_GT(mouth.pixels(), 500);
@@ -254,6 +255,108 @@ TEST(ModelFile, DamagedFilesGiveClearErrors)
         FAIL() << "loaded a model with a wrong basis";
     } catch (const FormatError& e) {
         EXPECT_NE(std::string(e.what()).find("grey/basis"), std::string::npos) << e.what();
+    }
+}
+
+// Issue 12: a model loads without reading its large tables, and a pipeline
+// reads only what it uses. Model 2's face has no input when only the mouth
+// is driven (hierrecon with speech), so its grey-level basis and training
+// parameters are never read — even damaged, they change nothing — and are
+// reported, naming the dataset, as soon as the face is driven.
+TEST(ModelFile, AMouthOnlyRenderNeverReadsTheFacesGreyLevelBasis)
+{
+    HF_REQUIRE_PYTHON_MODULE("h5py");  // to find the chunk to damage
+    const std::string dir = test::scratchDir("model_lazy");
+    const std::string good = dir + "/good.hface", damaged = dir + "/damaged.hface";
+    {
+        io::ModelWriter w = io::ModelWriter::create(good);
+        model2().save(w);
+        w.commit();
+    }
+    std::filesystem::copy_file(good, damaged);
+    {
+        // The same values, stored compressed (as a double array) so that a
+        // damaged chunk can be made without touching the header.
+        io::ModelWriter w = io::ModelWriter::update(damaged);
+        const SpeakerModel m = SpeakerModel::load(good);
+        w.writeMatrix("/nodes/face/grey/basis", m.node("face").grey.basis().cast<double>(), false);
+        w.commit();
+    }
+    ASSERT_TRUE(test::damageFirstChunk(damaged, "/nodes/face/grey/basis")) << "the face's basis is not chunked";
+
+    const auto render = [](const SpeakerModel& m, bool driveFace) {
+        render::Reconstructor r(std::make_shared<const SpeakerModel>(m));
+        std::vector<Eigen::VectorXd> params(m.nodes.size());
+        const NodeModel& mouth = m.node("mouth");
+        params[static_cast<size_t>(m.find("mouth"))] = mouth.trainingParams().row(7).transpose().cast<double>();
+        if (driveFace)
+            params[static_cast<size_t>(m.find("face"))] = m.node("face").trainingParams().row(7).transpose().cast<double>();
+        render::FaceRender out;
+        r.render(params, out);
+        return out.rgba.clone();
+    };
+    const SpeakerModel intact = SpeakerModel::load(good), broken = SpeakerModel::load(damaged);
+    for (const SpeakerModel* m : {&intact, &broken}) {
+        const NodeModel& face = m->node("face");
+        EXPECT_FALSE(face.grey.basisFetched());
+        EXPECT_FALSE(face.y.basisFetched());
+        EXPECT_FALSE(face.trainingParamsTable.fetched());
+        EXPECT_FALSE(m->node("mouth").grey.basisFetched());
+    }
+    const cv::Mat a = render(intact, false), b = render(broken, false);
+    EXPECT_EQ(cv::norm(a, b, cv::NORM_INF), 0.0);
+    for (const SpeakerModel* m : {&intact, &broken}) {
+        EXPECT_FALSE(m->node("face").grey.basisFetched());
+        EXPECT_FALSE(m->node("face").trainingParamsTable.fetched());
+        EXPECT_TRUE(m->node("face").y.basisFetched());  // the parent approximation projects through it
+        EXPECT_TRUE(m->node("mouth").grey.basisFetched());
+    }
+    // Driving the face needs its basis: the intact model renders, the
+    // damaged one names what it cannot read.
+    EXPECT_GT(cv::norm(render(intact, true), a, cv::NORM_INF), 0.0);
+    try {
+        render(broken, true);
+        FAIL() << "rendered the face through a damaged basis";
+    } catch (const FormatError& e) {
+        EXPECT_NE(std::string(e.what()).find("/nodes/face/grey/basis"), std::string::npos) << e.what();
+        EXPECT_NE(std::string(e.what()).find(damaged), std::string::npos) << e.what();
+    }
+}
+
+// Float16 colour tables (issue 12: half their bytes): a table rounded in
+// memory renders exactly as it does after saving and loading, close to the
+// float32 one, and the file is smaller by about half the tables' size.
+TEST(ModelFile, Float16ColourTablesRenderAsTheyWillLoad)
+{
+    const std::string dir = test::scratchDir("model_lut16");
+    const std::string wide = dir + "/f32.hface", half = dir + "/f16.hface";
+    SpeakerModel rounded = model2();
+    long tableBytes = 0;
+    for (auto& n : rounded.nodes) {
+        tableBytes += 4L * n.lut.rows() * (n.y.modes() + n.i.modes() + n.q.modes());
+        n.lut.setPrecision(LutPrecision::Float16);
+    }
+    for (const auto& [path, m] : {std::pair{wide, &model2()}, std::pair{half, static_cast<const SpeakerModel*>(&rounded)}}) {
+        io::ModelWriter w = io::ModelWriter::create(path);
+        m->save(w);
+        w.commit();
+    }
+    const SpeakerModel loaded = SpeakerModel::load(half);
+    EXPECT_EQ(loaded.node("mouth").lut.precision(), LutPrecision::Float16);
+    EXPECT_EQ(SpeakerModel::load(wide).node("mouth").lut.precision(), LutPrecision::Float32);
+    const long saved = static_cast<long>(std::filesystem::file_size(wide)) - static_cast<long>(std::filesystem::file_size(half));
+    EXPECT_GT(saved, tableBytes * 45 / 100);
+    EXPECT_LT(saved, tableBytes * 55 / 100);
+    for (int row : {0, 17, 40}) {
+        const Eigen::VectorXd c = model2().node("mouth").trainingParams().row(row).transpose().cast<double>();
+        const cv::Mat a = rounded.node("mouth").renderShapeFree(c), b = loaded.node("mouth").renderShapeFree(c),
+                      f = model2().node("mouth").renderShapeFree(c);
+        EXPECT_EQ(cv::norm(a, b, cv::NORM_INF), 0.0) << row;
+        EXPECT_LE(cv::norm(a, f, cv::NORM_INF), 2.0) << row;
+        const int r = loaded.node("mouth").lut.nearest(loaded.node("mouth").y.project(
+            loaded.node("mouth").denormalise(loaded.node("mouth").synthesise(c).grey, 1.0, 0.0)));
+        EXPECT_LT((loaded.node("mouth").lut.iRow(r) - model2().node("mouth").lut.iRow(r)).cwiseAbs().maxCoeff(),
+                  1e-3 * (1.0 + model2().node("mouth").lut.iRow(r).cwiseAbs().maxCoeff()));
     }
 }
 

@@ -37,6 +37,25 @@ bool objectExists(hid_t file, const std::string& path)
     return H5Oexists_by_name(file, path.c_str(), H5P_DEFAULT) > 0;
 }
 
+Handle float16Type()
+{
+    Handle t(H5Tcopy(H5T_IEEE_F32LE), H5Tclose);
+    // Sign bit 15, exponent bits 10-14, mantissa bits 0-9, bias 15.
+    if (H5Tset_fields(t, 15, 10, 5, 0, 10) < 0 || H5Tset_precision(t, 16) < 0 || H5Tset_size(t, 2) < 0 ||
+        H5Tset_ebias(t, 15) < 0)
+        throw FormatError("libhdf5 cannot describe a float16 type");
+    return t;
+}
+
+bool isFloat16(hid_t type)
+{
+    if (H5Tget_class(type) != H5T_FLOAT || H5Tget_size(type) != 2 || H5Tget_order(type) != H5T_ORDER_LE) return false;
+    size_t spos = 0, epos = 0, esize = 0, mpos = 0, msize = 0;
+    if (H5Tget_fields(type, &spos, &epos, &esize, &mpos, &msize) < 0) return false;
+    return spos == 15 && epos == 10 && esize == 5 && mpos == 0 && msize == 10 && H5Tget_ebias(type) == 15 &&
+           H5Tget_norm(type) == H5T_NORM_IMPLIED;
+}
+
 void writeStringAttribute(hid_t file, const std::string& object, const std::string& name,
                           const std::string& value, const std::string& fileName)
 {

@@ -54,6 +54,12 @@ hid_t check(hid_t id, const std::string& file, const std::string& what);
 // each link on the way so that missing parents are not an error.
 bool objectExists(hid_t file, const std::string& path);
 
+// IEEE 754 binary16, little-endian (HDF5 1.10 has no predefined half
+// type; h5py reads this one as numpy float16).
+Handle float16Type();
+// Whether a stored float type is exactly that layout.
+bool isFloat16(hid_t type);
+
 // Attribute helpers on an object path.
 void writeStringAttribute(hid_t file, const std::string& object, const std::string& name,
                           const std::string& value, const std::string& fileName);

@@ -9,6 +9,7 @@
 #pragma once
 
 #include "hierface/io/model_file.hpp"
+#include "hierface/io/table.hpp"
 
 #include <Eigen/Core>
 
@@ -18,6 +19,16 @@
 #include <vector>
 
 namespace hf::io::detail {
+
+// The element types ReaderBackend::table serves.
+enum class TableType { Float32, Int8, Float16 };
+
+struct RawTable {
+    std::shared_ptr<const void> owner;  // the file mapping, or a heap copy
+    const void* data = nullptr;
+    Eigen::Index rows = 0, cols = 0;
+    bool mapped = false;
+};
 
 // The operations of ModelReader (model_file.hpp documents them).
 class ReaderBackend {
@@ -33,6 +44,13 @@ public:
     virtual Eigen::VectorXd readVector(const std::string& path, int size) const = 0;
     virtual std::vector<int> readIntVector(const std::string& path) const = 0;
     virtual ::hf::io::Int8Rows readInt8Matrix(const std::string& path, int rows, int cols) const = 0;
+    // A 2-D dataset of `type` where it lies in the mapped file when it can
+    // be (ModelReader::floatTable); `data` points into `owner`.
+    virtual RawTable table(const std::string& path, TableType type, int rows, int cols) const = 0;
+    // Opens a dataset and checks only its header: a matrix of rows × cols
+    // (-1 any) of numbers (TableType::Int8: of 8-bit integers; Float16: of
+    // IEEE halfs).
+    virtual void checkTable(const std::string& path, TableType type, int rows, int cols) const = 0;
     virtual std::string stringAttribute(const std::string& object, const std::string& name) const = 0;
     virtual double doubleAttribute(const std::string& object, const std::string& name) const = 0;
     virtual std::int64_t intAttribute(const std::string& object, const std::string& name) const = 0;
@@ -48,6 +66,8 @@ public:
     virtual void writeVector(const std::string& path, const Eigen::VectorXd& v, bool asFloat32) = 0;
     virtual void writeIntVector(const std::string& path, const std::vector<int>& v) = 0;
     virtual void writeInt8Matrix(const std::string& path, const ::hf::io::Int8Rows& m) = 0;
+    virtual void writeFloat16Matrix(const std::string& path, const Eigen::MatrixXf& m) = 0;
+    virtual void copyGroup(const std::string& sourceFile, const std::string& group) = 0;
     virtual void setAttribute(const std::string& object, const std::string& name, const std::string& value) = 0;
     virtual void setAttribute(const std::string& object, const std::string& name, double value) = 0;
     virtual void setAttribute(const std::string& object, const std::string& name, std::int64_t value) = 0;
@@ -57,7 +77,7 @@ public:
 
 // Bumped whenever the classes above or this table change, so a module from
 // another build is refused instead of called through a different layout.
-constexpr int kBackendInterface = 2;  // 2: int8 matrices
+constexpr int kBackendInterface = 3;  // 2: int8 matrices; 3: mapped tables, float16
 
 // What the module hands to libhierface: its factories. They throw the same
 // hf::Error types ModelReader and ModelWriter document.

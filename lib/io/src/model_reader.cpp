@@ -1,4 +1,5 @@
 // The HDF5 back-end of ModelReader (in the libhierface-hdf5.so module).
+#include "file_mapping.hpp"
 #include "hdf5_handle.hpp"
 #include "hierface/core/error.hpp"
 #include "hierface/io/model_file.hpp"
@@ -8,6 +9,7 @@
 #include <cstring>
 #include <filesystem>
 #include <fstream>
+#include <mutex>
 #include <vector>
 
 namespace hf::io::detail {
@@ -26,6 +28,8 @@ public:
     Eigen::MatrixXd readMatrix(const std::string& path, int rows, int cols) const override;
     Eigen::MatrixXf readMatrixFloat(const std::string& path, int rows, int cols) const override;
     Int8Rows readInt8Matrix(const std::string& path, int rows, int cols) const override;
+    RawTable table(const std::string& path, TableType type, int rows, int cols) const override;
+    void checkTable(const std::string& path, TableType type, int rows, int cols) const override;
     Eigen::VectorXd readVector(const std::string& path, int size) const override;
     std::vector<int> readIntVector(const std::string& path) const override;
     std::string stringAttribute(const std::string& object, const std::string& name) const override;
@@ -38,6 +42,15 @@ private:
     std::string modelId_;
     int version_ = 0;
     Handle file_;
+    // The whole file mapped read-only, on the first table that can use it.
+    mutable std::once_flag mapOnce_;
+    mutable std::shared_ptr<const FileMapping> mapping_;
+
+    // Where the dataset's values lie in the file when they can be used in
+    // place: contiguous, unfiltered, allocated, little-endian (as this
+    // host), inside the file. -1 otherwise.
+    std::int64_t mappableOffset(hid_t ds, hid_t type, hsize_t bytes) const;
+    Handle openTable(const std::string& path, TableType kind, int rows, int cols, std::vector<hsize_t>& dims) const;
 
     Handle openDataset(const std::string& name, std::vector<hsize_t>& dims) const
     {
@@ -172,6 +185,16 @@ std::vector<std::string> Hdf5Reader::children(const std::string& group) const
     return names;
 }
 
+// A matrix's shape against the expected one (-1 = any).
+void checkMatrixShape(const std::vector<hsize_t>& dims, const std::string& file, const std::string& path, int rows, int cols)
+{
+    const auto r = static_cast<Eigen::Index>(dims[0]), c = static_cast<Eigen::Index>(dims[1]);
+    if ((rows >= 0 && r != rows) || (cols >= 0 && c != cols))
+        throw FormatError(withPath(file, "dataset " + path + " is " + std::to_string(r) + "x" + std::to_string(c) + " but " +
+                                             (rows >= 0 ? std::to_string(rows) : std::string("any")) + "x" +
+                                             (cols >= 0 ? std::to_string(cols) : std::string("any")) + " was expected"));
+}
+
 // Reads a 2-D dataset as row-major Scalar values (memType) after checking
 // its shape against the expected one (-1 = any).
 template <typename Scalar>
@@ -182,12 +205,8 @@ Eigen::Matrix<Scalar, Eigen::Dynamic, Eigen::Dynamic, Eigen::RowMajor> readMatri
     if (dims.size() != 2)
         throw FormatError(withPath(file, "dataset " + path + " should be a matrix but has " +
                                              std::to_string(dims.size()) + " dimensions"));
+    checkMatrixShape(dims, file, path, rows, cols);
     const auto r = static_cast<Eigen::Index>(dims[0]), c = static_cast<Eigen::Index>(dims[1]);
-    if ((rows >= 0 && r != rows) || (cols >= 0 && c != cols))
-        throw FormatError(withPath(file, "dataset " + path + " is " + std::to_string(r) + "x" + std::to_string(c) +
-                                             " but " + (rows >= 0 ? std::to_string(rows) : std::string("any")) + "x" +
-                                             (cols >= 0 ? std::to_string(cols) : std::string("any")) +
-                                             " was expected"));
     Eigen::Matrix<Scalar, Eigen::Dynamic, Eigen::Dynamic, Eigen::RowMajor> rm(r, c);
     if (r * c > 0)
         check(H5Dread(ds, memType, H5S_ALL, H5S_ALL, H5P_DEFAULT, rm.data()), file,
@@ -222,6 +241,99 @@ Int8Rows Hdf5Reader::readInt8Matrix(const std::string& path, int rows, int cols)
     if (H5Tget_class(type) != H5T_INTEGER || H5Tget_size(type) != 1)
         throw FormatError(withPath(fileName_, "dataset " + path + " should hold 8-bit integers"));
     return readMatrixAs<std::int8_t>(ds, dims, fileName_, path, rows, cols, H5T_NATIVE_SCHAR);
+}
+
+std::int64_t Hdf5Reader::mappableOffset(hid_t ds, hid_t type, hsize_t bytes) const
+{
+    static_assert(__BYTE_ORDER__ == __ORDER_LITTLE_ENDIAN__, "mapped tables assume a little-endian host");
+    if (H5Tget_size(type) > 1 && H5Tget_order(type) != H5T_ORDER_LE) return -1;
+    Handle dcpl(H5Dget_create_plist(ds), H5Pclose);
+    if (!dcpl.valid() || H5Pget_layout(dcpl) != H5D_CONTIGUOUS || H5Pget_nfilters(dcpl) != 0) return -1;
+    const haddr_t offset = H5Dget_offset(ds);
+    // Values must be aligned to their size to be used in place (files
+    // written before issue 12 did not align their datasets: those are read).
+    if (offset == HADDR_UNDEF || offset % H5Tget_size(type) != 0) return -1;
+    std::call_once(mapOnce_, [&] {
+        void* handle = nullptr;
+        check(H5Fget_vfd_handle(file_, H5P_DEFAULT, &handle), fileName_, "cannot find the model file's descriptor");
+        mapping_ = FileMapping::map(*static_cast<int*>(handle), fileName_);
+    });
+    if (offset > mapping_->size() || bytes > mapping_->size() - offset)
+        throw FormatError(withPath(fileName_, "a dataset lies beyond the end of the file (truncated file)"));
+    return static_cast<std::int64_t>(offset);
+}
+
+// Opens a table's dataset and checks its header (shape and element type).
+Handle Hdf5Reader::openTable(const std::string& path, TableType kind, int rows, int cols, std::vector<hsize_t>& dims) const
+{
+    Handle ds = openDataset(path, dims);
+    if (dims.size() != 2)
+        throw FormatError(withPath(fileName_, "dataset " + path + " should be a matrix but has " +
+                                                  std::to_string(dims.size()) + " dimensions"));
+    checkMatrixShape(dims, fileName_, path, rows, cols);
+    Handle type(H5Dget_type(ds), H5Tclose);
+    const H5T_class_t cls = H5Tget_class(type);
+    if (kind == TableType::Int8 && (cls != H5T_INTEGER || H5Tget_size(type) != 1 || H5Tget_sign(type) != H5T_SGN_2))
+        throw FormatError(withPath(fileName_, "dataset " + path + " should hold signed 8-bit integers"));
+    if (kind == TableType::Float32 && cls != H5T_FLOAT && cls != H5T_INTEGER)
+        throw FormatError(withPath(fileName_, "dataset " + path + " should hold numbers"));
+    if (kind == TableType::Float16 && !isFloat16(type))
+        throw FormatError(withPath(fileName_, "dataset " + path + " should hold IEEE float16 values"));
+    return ds;
+}
+
+void Hdf5Reader::checkTable(const std::string& path, TableType kind, int rows, int cols) const
+{
+    std::vector<hsize_t> dims;
+    openTable(path, kind, rows, cols, dims);
+}
+
+RawTable Hdf5Reader::table(const std::string& path, TableType kind, int rows, int cols) const
+{
+    std::vector<hsize_t> dims;
+    Handle ds = openTable(path, kind, rows, cols, dims);
+    RawTable t;
+    t.rows = static_cast<Eigen::Index>(dims[0]);
+    t.cols = static_cast<Eigen::Index>(dims[1]);
+    Handle type(H5Dget_type(ds), H5Tclose);
+    const H5T_class_t cls = H5Tget_class(type);
+    const size_t size = H5Tget_size(type);
+    const bool isFloat32 = cls == H5T_FLOAT && size == 4, isInt8 = cls == H5T_INTEGER && size == 1;
+    const size_t valueBytes = kind == TableType::Int8 ? 1 : kind == TableType::Float16 ? 2 : 4;
+    const hsize_t bytes = dims[0] * dims[1] * valueBytes;
+    if (bytes == 0) return t;
+    const Handle half = kind == TableType::Float16 ? float16Type() : Handle();
+    const hid_t memType = kind == TableType::Int8 ? H5T_NATIVE_SCHAR : kind == TableType::Float16 ? half.get() : H5T_NATIVE_FLOAT;
+    // (openTable made sure a float16 table is stored as float16.)
+    const bool sameType = kind == TableType::Int8 ? isInt8 : kind == TableType::Float16 ? true : isFloat32;
+    const std::int64_t offset = sameType ? mappableOffset(ds, type, bytes) : -1;
+    if (offset >= 0) {
+        const unsigned char* at = mapping_->data() + offset;
+        // Check the mapping against libhdf5's own reading of the first row,
+        // so a layout we misread fails here rather than rendering garbage.
+        std::vector<unsigned char> first(static_cast<size_t>(dims[1]) * valueBytes);
+        Handle space(H5Dget_space(ds), H5Sclose);
+        const hsize_t start[2] = {0, 0}, count[2] = {1, dims[1]};
+        check(H5Sselect_hyperslab(space, H5S_SELECT_SET, start, nullptr, count, nullptr), fileName_,
+              "cannot select in dataset " + path);
+        Handle mem(H5Screate_simple(2, count, nullptr), H5Sclose);
+        check(H5Dread(ds, memType, mem, space, H5P_DEFAULT, first.data()), fileName_,
+              "cannot read dataset " + path + " (damaged or truncated file)");
+        if (std::memcmp(first.data(), at, first.size()) != 0)
+            throw FormatError(withPath(fileName_, "dataset " + path + " is not where its header says (damaged file)"));
+        t.owner = mapping_;
+        t.data = at;
+        t.mapped = true;
+        return t;
+    }
+    // Chunked, compressed or of another type: one read into our own buffer,
+    // converted by libhdf5 when the stored type differs.
+    auto buffer = std::shared_ptr<unsigned char[]>(new unsigned char[bytes]);
+    check(H5Dread(ds, memType, H5S_ALL, H5S_ALL, H5P_DEFAULT, buffer.get()), fileName_,
+          "cannot read dataset " + path + " (damaged or truncated file)");
+    t.data = buffer.get();
+    t.owner = std::move(buffer);
+    return t;
 }
 
 Eigen::VectorXd Hdf5Reader::readVector(const std::string& path, int size) const

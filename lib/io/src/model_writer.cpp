@@ -1,5 +1,6 @@
 // The HDF5 back-end of ModelWriter (in the libhierface-hdf5.so module).
 #include "hdf5_handle.hpp"
+#include "hierface/io/half_float.hpp"
 #include "hierface/core/error.hpp"
 #include "hierface/io/model_file.hpp"
 #include "model_backend.hpp"
@@ -19,6 +20,19 @@ namespace fsys = std::filesystem;
 namespace hf::io::detail {
 
 namespace {
+
+// How writers open files: the 1.8+ format (checksummed metadata, see
+// docs/file-formats.md), and every allocation of 1 KiB or more (the data
+// of any sizeable dataset) aligned to 64 bytes, so readers can use float
+// and int8 tables in place in a mapping of the file (io/table.hpp).
+Handle writerAccess()
+{
+    Handle fapl(H5Pcreate(H5P_FILE_ACCESS), H5Pclose);
+    H5Pset_libver_bounds(fapl, H5F_LIBVER_V18, H5F_LIBVER_LATEST);
+    H5Pset_alignment(fapl, 1024, 64);
+    return fapl;
+}
+
 
 std::string newModelId()
 {
@@ -73,6 +87,8 @@ public:
     void writeVector(const std::string& path, const Eigen::VectorXd& v, bool asFloat32) override;
     void writeIntVector(const std::string& path, const std::vector<int>& v) override;
     void writeInt8Matrix(const std::string& path, const Int8Rows& m) override;
+    void writeFloat16Matrix(const std::string& path, const Eigen::MatrixXf& m) override;
+    void copyGroup(const std::string& sourceFile, const std::string& group) override;
     void setAttribute(const std::string& object, const std::string& name, const std::string& value) override;
     void setAttribute(const std::string& object, const std::string& name, double value) override;
     void setAttribute(const std::string& object, const std::string& name, std::int64_t value) override;
@@ -161,8 +177,7 @@ std::unique_ptr<WriterBackend> createHdf5Writer(const std::string& path, const s
     // checksums, so a damaged file is refused by the checksum check instead
     // of being parsed (libhdf5 1.10 can crash on corrupt v0/v1 metadata —
     // found by fuzzing; see ModelReader).
-    Handle fapl(H5Pcreate(H5P_FILE_ACCESS), H5Pclose);
-    H5Pset_libver_bounds(fapl, H5F_LIBVER_V18, H5F_LIBVER_LATEST);
+    Handle fapl = writerAccess();
     const hid_t f = H5Fcreate(impl->tmp.c_str(), H5F_ACC_TRUNC, H5P_DEFAULT, fapl);
     if (f < 0) throw IoError(withPath(path, "cannot create model file (is the folder writable?)"));
     impl->file = Handle(f, H5Fclose);
@@ -181,7 +196,8 @@ std::unique_ptr<WriterBackend> updateHdf5Writer(const std::string& path)
     std::error_code ec;
     fsys::copy_file(path, impl->tmp, fsys::copy_options::overwrite_existing, ec);
     if (ec) throw IoError(withPath(path, "cannot copy model for update: " + ec.message()));
-    const hid_t f = H5Fopen(impl->tmp.c_str(), H5F_ACC_RDWR, H5P_DEFAULT);
+    const Handle fapl = writerAccess();
+    const hid_t f = H5Fopen(impl->tmp.c_str(), H5F_ACC_RDWR, fapl);
     if (f < 0) throw IoError(withPath(path, "cannot open model file for update"));
     impl->file = Handle(f, H5Fclose);
     writeStringAttribute(f, "/", "modified", timestampUtc(), path);
@@ -234,6 +250,37 @@ void Hdf5Writer::writeInt8Matrix(const std::string& path, const Int8Rows& m)
     if (m.size() > 0)
         check(H5Dwrite(ds, H5T_NATIVE_SCHAR, H5S_ALL, H5S_ALL, H5P_DEFAULT, m.data()), target,
               "cannot write dataset " + path);
+}
+
+void Hdf5Writer::writeFloat16Matrix(const std::string& path, const Eigen::MatrixXf& m)
+{
+    ensureGroup(parentOf(path));
+    removeIfPresent(path);
+    const hsize_t dims[2] = {static_cast<hsize_t>(m.rows()), static_cast<hsize_t>(m.cols())};
+    Handle space(H5Screate_simple(2, dims, nullptr), H5Sclose);
+    const Handle half = float16Type();
+    Handle ds(check(H5Dcreate2(file, path.c_str(), half, space, H5P_DEFAULT, H5P_DEFAULT, H5P_DEFAULT), target,
+                    "cannot create dataset " + path),
+              H5Dclose);
+    if (m.size() == 0) return;
+    // Rounded here (half_float.hpp), written without libhdf5 conversion.
+    std::vector<std::uint16_t> rowMajor(static_cast<size_t>(m.size()));
+    for (Eigen::Index r = 0; r < m.rows(); ++r)
+        for (Eigen::Index c = 0; c < m.cols(); ++c) rowMajor[static_cast<size_t>(r * m.cols() + c)] = floatToHalf(m(r, c));
+    check(H5Dwrite(ds, half, H5S_ALL, H5S_ALL, H5P_DEFAULT, rowMajor.data()), target, "cannot write dataset " + path);
+}
+
+void Hdf5Writer::copyGroup(const std::string& sourceFile, const std::string& group)
+{
+    // Validated as ours first, like update().
+    openHdf5Reader(sourceFile);
+    const hid_t sf = H5Fopen(sourceFile.c_str(), H5F_ACC_RDONLY, H5P_DEFAULT);
+    if (sf < 0) throw IoError(withPath(sourceFile, "cannot open the model file to copy " + group + " from"));
+    const Handle source(sf, H5Fclose);
+    ensureGroup(parentOf(group));
+    removeIfPresent(group);
+    check(H5Ocopy(source, group.c_str(), file, group.c_str(), H5P_DEFAULT, H5P_DEFAULT), target,
+          "cannot copy " + group + " from " + sourceFile);
 }
 
 void Hdf5Writer::setAttribute(const std::string& object, const std::string& name, const std::string& value)

@@ -28,10 +28,11 @@ void buildAppearance(NodeWork& w, const std::vector<ShapeRow>& rows, const std::
     shapes.reserve(static_cast<size_t>(N));
     for (auto r : used) shapes.push_back(selectPoints(rows[r].ext, n.points));
     n.pdm = shape::Pdm::train(shapes, pdm);
-    n.grey = w.pca[kGrey];
-    n.y = w.pca[kY];
-    n.i = w.pca[kI];
-    n.q = w.pca[kQ];
+    n.grey = TextureModel(w.pca[kGrey]);
+    n.y = TextureModel(w.pca[kY]);
+    n.i = TextureModel(w.pca[kI]);
+    n.q = TextureModel(w.pca[kQ]);
+    n.deriveYOfGrey();
     Eigen::VectorXf alpha(N), beta(N);
     for (std::int64_t j = 0; j < N; ++j) {
         alpha(j) = static_cast<float>(w.alpha(used[j]));
@@ -56,7 +57,8 @@ void buildAppearance(NodeWork& w, const std::vector<ShapeRow>& rows, const std::
     ao.energy = energy;
     n.appearance = AppearanceModel(stats::fitPca(b, ao), kx, kg, weight);
     const stats::PcaModel& q = n.appearance.combined();
-    n.trainingParams = (q.basis().transpose() * (b.colwise() - q.mean())).transpose().cast<float>();
+    n.trainingParamsTable = io::LazyTable<float>(
+        io::FloatTable(io::RowMatrix<float>((q.basis().transpose() * (b.colwise() - q.mean())).transpose().cast<float>())));
 }
 
 void findMeanings(NodeModel& n, const std::vector<ShapeRow>& rows, const std::vector<std::int64_t>& used)
@@ -75,7 +77,7 @@ void findMeanings(NodeModel& n, const std::vector<ShapeRow>& rows, const std::ve
         best.feature = f;
         double bestAbs = -1;
         for (int m = 0; m < n.appearance.modes(); ++m) {
-            const double r = pearson(n.trainingParams.col(m).cast<double>(), feat);
+            const double r = pearson(n.trainingParams().col(m).cast<double>(), feat);
             if (std::abs(r) > bestAbs) {
                 bestAbs = std::abs(r);
                 best.mode = m;

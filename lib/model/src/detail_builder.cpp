@@ -33,13 +33,13 @@ Eigen::VectorXf highPass(const shape::PiecewiseAffineWarp& warp, const Eigen::Ve
 DetailBuilder::DetailBuilder(const NodeModel& node, const DetailOptions& options) : node_(node), options_(options)
 {
     options_.validate();
-    if (!node.warp || node.lut.empty() || node.trainingParams.rows() != node.lut.rows())
+    if (!node.warp || node.lut.empty() || node.trainingParams().rows() != node.lut.rows())
         throw InvalidArgument("node " + node.name + " has no training parameters and colour table to build detail from.");
 }
 
 bool DetailBuilder::wants(int j) const
 {
-    return j >= 0 && j < node_.trainingParams.rows() && j % options_.stride == 0;
+    return j >= 0 && j < node_.trainingParams().rows() && j % options_.stride == 0;
 }
 
 void DetailBuilder::add(int j, const cv::Mat& bgr, const shape::Shape2d& extended)
@@ -53,7 +53,7 @@ void DetailBuilder::add(int j, const cv::Mat& bgr, const shape::Shape2d& extende
         return;
     }
     // What the renderer gives this frame: its own c with its own α, β.
-    const NodeSynthesis s = node_.synthesise(node_.trainingParams.row(j).transpose().cast<double>());
+    const NodeSynthesis s = node_.synthesise(node_.trainingParams().row(j).transpose().cast<double>());
     const Eigen::VectorXf rendered = node_.denormalise(s.grey, node_.lut.alpha()(j), node_.lut.beta()(j));
     const Eigen::VectorXf r = highPass(*node_.warp, a.y - rendered, options_.highPassSigma);
     const float inv = static_cast<float>(1.0 / options_.step);
@@ -72,11 +72,11 @@ DetailLayer DetailBuilder::finish() const
                 order.end());
     std::vector<int> frames;
     io::Int8Rows residual(static_cast<Eigen::Index>(order.size()), node_.pixels());
-    Eigen::MatrixXf keys(static_cast<Eigen::Index>(order.size()), node_.trainingParams.cols());
+    Eigen::MatrixXf keys(static_cast<Eigen::Index>(order.size()), node_.trainingParams().cols());
     for (size_t k = 0; k < order.size(); ++k) {
         frames.push_back(order[k].first);
         residual.row(static_cast<Eigen::Index>(k)) = *order[k].second;
-        keys.row(static_cast<Eigen::Index>(k)) = node_.trainingParams.row(order[k].first);
+        keys.row(static_cast<Eigen::Index>(k)) = node_.trainingParams().row(order[k].first);
     }
     return DetailLayer(std::move(frames), std::move(residual), options_.step, options_.highPassSigma, keys,
                        node_.appearance.standardDeviations(), options_.gain);

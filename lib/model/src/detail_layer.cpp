@@ -9,13 +9,25 @@ namespace hf::model {
 
 DetailLayer::DetailLayer(std::vector<int> frames, io::Int8Rows residual, double step, double highPassSigma,
                          const Eigen::MatrixXf& keys, const Eigen::VectorXd& sd, double gain)
-    : frames_(std::move(frames)), residual_(std::move(residual)), step_(step), highPassSigma_(highPassSigma), gain_(gain)
+    : DetailLayer(std::move(frames), io::LazyTable<std::int8_t>(), static_cast<int>(residual.cols()), step, highPassSigma, keys,
+                  sd, gain)
+{
+    if (residual.rows() != static_cast<Eigen::Index>(frames_.size()))
+        throw InvalidArgument("detail layer: " + std::to_string(frames_.size()) + " frames, " +
+                              std::to_string(residual.rows()) + " residual rows.");
+    residual_ = io::LazyTable<std::int8_t>(io::Int8Table(std::move(residual)));
+}
+
+DetailLayer::DetailLayer(std::vector<int> frames, io::LazyTable<std::int8_t> residual, int pixels, double step,
+                         double highPassSigma, const Eigen::MatrixXf& keys, const Eigen::VectorXd& sd, double gain)
+    : frames_(std::move(frames)), residual_(std::move(residual)), pixels_(pixels), step_(step), highPassSigma_(highPassSigma),
+      gain_(gain)
 {
     if (!(gain > 0)) throw InvalidArgument("detail layer: the gain must be > 0.");
     const auto n = static_cast<Eigen::Index>(frames_.size());
-    if (residual_.rows() != n || keys.rows() != n || keys.cols() != sd.size() || !(step > 0) || !(highPassSigma >= 0))
-        throw InvalidArgument("detail layer: " + std::to_string(n) + " frames, " + std::to_string(residual_.rows()) +
-                              " residual rows, " + std::to_string(keys.rows()) + " keys of " + std::to_string(keys.cols()) +
+    if (keys.rows() != n || keys.cols() != sd.size() || !(step > 0) || !(highPassSigma >= 0))
+        throw InvalidArgument("detail layer: " + std::to_string(n) + " frames, " + std::to_string(keys.rows()) + " keys of " +
+                              std::to_string(keys.cols()) +
                               " modes for " + std::to_string(sd.size()) + " s.d.; the step must be > 0.");
     for (size_t k = 1; k < frames_.size(); ++k)
         if (frames_[k] <= frames_[k - 1]) throw InvalidArgument("detail layer: the frame list is not ascending.");
@@ -61,11 +73,10 @@ double DetailLayer::distance(int row, const Eigen::Ref<const Eigen::VectorXd>& c
 
 void DetailLayer::addTo(int row, float weight, Eigen::Ref<Eigen::VectorXf> y) const
 {
-    if (row < 0 || row >= rows() || y.size() != residual_.cols())
+    if (row < 0 || row >= rows() || y.size() != pixels_)
         throw InvalidArgument("detail layer: row " + std::to_string(row) + " or a texture of " + std::to_string(y.size()) +
-                              " pixels does not fit (" + std::to_string(rows()) + " rows of " +
-                              std::to_string(residual_.cols()) + ").");
-    y += (weight * static_cast<float>(step_)) * residual_.row(row).transpose().cast<float>();
+                              " pixels does not fit (" + std::to_string(rows()) + " rows of " + std::to_string(pixels_) + ").");
+    y += (weight * static_cast<float>(step_)) * residual().row(row).transpose().cast<float>();
 }
 
 float detailWeight(double distance, double near, double far)
@@ -83,10 +94,10 @@ void DetailLayer::save(io::ModelWriter& w, const std::string& g) const
     w.setAttribute(g, "high_pass_sigma", highPassSigma_);
     w.setAttribute(g, "gain", gain_);
     w.writeIntVector(g + "/frames", frames_);
-    w.writeInt8Matrix(g + "/residual", residual_);
+    w.writeInt8Matrix(g + "/residual", residual());
 }
 
-DetailLayer DetailLayer::load(const io::ModelReader& r, const std::string& g, const Eigen::MatrixXf& trainingParams,
+DetailLayer DetailLayer::load(const io::ModelReader& r, const std::string& g, const io::FloatTable& trainingParams,
                               const Eigen::VectorXd& sd, int pixels)
 {
     const auto bad = [&](const std::string& what) { return FormatError(withPath(r.path(), g + ": " + what + ".")); };
@@ -95,7 +106,7 @@ DetailLayer DetailLayer::load(const io::ModelReader& r, const std::string& g, co
         throw bad("the detail layer has version " + std::to_string(version) + "; this hierface reads version " +
                   std::to_string(kDetailFormatVersion));
     std::vector<int> frames = r.readIntVector(g + "/frames");
-    io::Int8Rows residual = r.readInt8Matrix(g + "/residual", static_cast<int>(frames.size()), pixels);
+    io::LazyTable<std::int8_t> residual(r, g + "/residual", static_cast<int>(frames.size()), pixels);
     Eigen::MatrixXf keys(static_cast<Eigen::Index>(frames.size()), trainingParams.cols());
     for (size_t k = 0; k < frames.size(); ++k) {
         if (frames[k] < 0 || frames[k] >= trainingParams.rows())
@@ -103,7 +114,7 @@ DetailLayer DetailLayer::load(const io::ModelReader& r, const std::string& g, co
         keys.row(static_cast<Eigen::Index>(k)) = trainingParams.row(frames[k]);
     }
     try {
-        return DetailLayer(std::move(frames), std::move(residual), r.doubleAttribute(g, "step"),
+        return DetailLayer(std::move(frames), std::move(residual), pixels, r.doubleAttribute(g, "step"),
                            r.doubleAttribute(g, "high_pass_sigma"), keys, sd, r.hasAttribute(g, "gain") ? r.doubleAttribute(g, "gain") : 1.0);
     } catch (const InvalidArgument& e) {
         throw bad(e.what());

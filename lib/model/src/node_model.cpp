@@ -26,6 +26,20 @@ shape::Shape2d selectPoints(const shape::Shape2d& s, const std::vector<int>& ind
     return out;
 }
 
+void NodeModel::deriveYOfGrey()
+{
+    if (!animated) {
+        yOfGreyTable = io::LazyTable<float>();
+        return;
+    }
+    // Copies of the texture models share their (lazy) bases.
+    yOfGreyTable = io::LazyTable<float>([yModel = y, greyModel = grey] {
+        // Products of unit-length bases: single precision is plenty.
+        io::RowMatrix<float> p = yModel.basis().transpose() * greyModel.basis();
+        return io::FloatTable(std::move(p));
+    });
+}
+
 void NodeModel::prepareWarp()
 {
     warp = std::make_shared<const shape::PiecewiseAffineWarp>(reference, triangles, frameSize);
@@ -57,7 +71,7 @@ NodeAnalysis NodeModel::analyse(const cv::Mat& bgr, const shape::Shape2d& extend
     const texture::NormalisedSample ns = texture::normaliseSample(a.y.cast<double>(), greyReference);
     a.alpha = ns.alpha;
     a.beta = ns.beta;
-    a.bg = grey.basis().transpose() * (ns.g - grey.mean());
+    a.bg = grey.project(ns.g.cast<float>()).cast<double>();
     a.c = appearance.toParams(a.bx, a.bg);
     return a;
 }
@@ -68,7 +82,7 @@ NodeSynthesis NodeModel::synthesise(const Eigen::Ref<const Eigen::VectorXd>& c) 
     appearance.fromParams(c, bx, bg);
     NodeSynthesis s;
     s.shape = shape::unflatten(pdm.mean() + pdm.pca().basis() * bx);
-    s.grey = grey.mean() + grey.basis() * bg;
+    s.grey = grey.reconstruct(bg.cast<float>()).cast<double>();
     return s;
 }
 
@@ -82,19 +96,18 @@ cv::Mat NodeModel::renderShapeFree(const Eigen::Ref<const Eigen::VectorXd>& c, s
     if (!warp) throw InvalidArgument("node " + name + " has no warp (prepareWarp not called).");
     const NodeSynthesis s = synthesise(c);
     const Eigen::VectorXf lum = denormalise(s.grey, alphaMean, betaMean);
-    Eigen::VectorXd iv = i.mean(), qv = q.mean();
+    Eigen::VectorXf iv = i.mean(), qv = q.mean();
     if (!lut.empty()) {
-        const Eigen::VectorXf yc = (y.basis().transpose() * (lum.cast<double>() - y.mean())).cast<float>();
-        const int r = lut.nearest(yc);
-        iv += i.basis() * lut.i().row(r).transpose().cast<double>();
-        qv += q.basis() * lut.q().row(r).transpose().cast<double>();
+        const int r = lut.nearest(y.project(lum));
+        iv = i.reconstruct(lut.iRow(r));
+        qv = q.reconstruct(lut.qRow(r));
     }
     const Eigen::Index n = pixels();
     Eigen::VectorXf v(3 * n);
     for (Eigen::Index k = 0; k < n; ++k) {
         v(3 * k) = lum(k);
-        v(3 * k + 1) = static_cast<float>(iv(k));
-        v(3 * k + 2) = static_cast<float>(qv(k));
+        v(3 * k + 1) = iv(k);
+        v(3 * k + 2) = qv(k);
     }
     cv::Mat bgr;
     texture::yiqToBgr(warp->scatter(v, CV_32FC3), bgr);

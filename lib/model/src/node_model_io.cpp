@@ -3,8 +3,6 @@
 // (docs/file-formats.md).
 #include "hierface/model/node_model.hpp"
 
-#include "hierface/io/pca_io.hpp"
-
 #include "hierface/core/error.hpp"
 #include "hierface/io/model_file.hpp"
 
@@ -25,13 +23,13 @@ void NodeModel::save(io::ModelWriter& w, const std::string& g) const
     w.writeMatrix(g + "/reference", reference);
     w.writeVector(g + "/grey_reference", greyReference, true);
     pdm.save(w, g + "/pdm");
-    io::savePca(w, g + "/grey", grey, true);
+    grey.save(w, g + "/grey");
     appearance.save(w, g + "/appearance");
-    io::savePca(w, g + "/y", y, true);
-    io::savePca(w, g + "/i", i, true);
-    io::savePca(w, g + "/q", q, true);
+    y.save(w, g + "/y");
+    i.save(w, g + "/i");
+    q.save(w, g + "/q");
     if (!lut.empty()) lut.save(w, g + "/lut");
-    if (trainingParams.size()) w.writeMatrix(g + "/training_params", trainingParams.cast<double>(), true);
+    if (trainingParams().size()) w.writeMatrix(g + "/training_params", trainingParams().cast<double>(), true);
     if (!detail.empty()) detail.save(w, g + "/detail");
     w.resetGroup(g + "/meanings");
     for (const auto& m : meanings) {
@@ -69,26 +67,28 @@ NodeModel NodeModel::load(const io::ModelReader& r, const std::string& g)
     n.reference = r.readMatrix(g + "/reference", np, 2);
     n.pdm = shape::Pdm::load(r, g + "/pdm");
     if (n.pdm.points() != np) throw bad("the PDM and the point list disagree");
-    n.grey = io::loadPca(r, g + "/grey");
+    n.grey = TextureModel::load(r, g + "/grey");
     n.greyReference = r.readVector(g + "/grey_reference", n.grey.dims());
     n.appearance = AppearanceModel::load(r, g + "/appearance");
     if (n.appearance.shapeModes() != n.pdm.modes() || n.appearance.greyModes() != n.grey.modes())
         throw bad("the appearance model's shape/grey modes disagree with the PDM and grey-level model");
-    n.y = io::loadPca(r, g + "/y");
-    n.i = io::loadPca(r, g + "/i");
-    n.q = io::loadPca(r, g + "/q");
+    n.y = TextureModel::load(r, g + "/y");
+    n.i = TextureModel::load(r, g + "/i");
+    n.q = TextureModel::load(r, g + "/q");
     if (n.y.dims() != n.grey.dims() || n.i.dims() != n.grey.dims() || n.q.dims() != n.grey.dims())
         throw bad("the Y, I, Q and grey-level models cover different pixel counts");
-    if (r.has(g + "/lut")) {
-        n.lut = ColourLut::load(r, g + "/lut");
-        if (n.lut.y().cols() != n.y.modes() || n.lut.i().cols() != n.i.modes() || n.lut.q().cols() != n.q.modes())
-            throw bad("the colour look-up table does not match the Y/I/Q models");
-    }
+    // The colour table's Y, I, Q columns are checked against these models
+    // when first used (a table of another shape is a FormatError then).
+    if (r.has(g + "/lut")) n.lut = ColourLut::load(r, g + "/lut", n.y.modes(), n.i.modes(), n.q.modes());
+    n.deriveYOfGrey();
     if (r.has(g + "/training_params"))
-        n.trainingParams = r.readMatrixFloat(g + "/training_params", -1, n.appearance.modes());
+        n.trainingParamsTable = io::LazyTable<float>(r, g + "/training_params", n.lut.empty() ? -1 : n.lut.rows(),
+                                                     n.appearance.modes());
     if (r.has(g + "/detail")) {
-        if (!n.trainingParams.size()) throw bad("it has a detail layer but no training parameters to key it");
-        n.detail = DetailLayer::load(r, g + "/detail", n.trainingParams, n.appearance.standardDeviations(), n.grey.dims());
+        if (!r.has(g + "/training_params")) throw bad("it has a detail layer but no training parameters to key it");
+        // The layer's keys are rows of the training parameters: mapped, only
+        // those rows are read.
+        n.detail = DetailLayer::load(r, g + "/detail", n.trainingParams(), n.appearance.standardDeviations(), n.grey.dims());
     }
     if (r.has(g + "/meanings"))
         for (const std::string& f : r.children(g + "/meanings")) {

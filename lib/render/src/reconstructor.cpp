@@ -97,27 +97,30 @@ Reconstructor::Reconstructor(std::shared_ptr<const model::SpeakerModel> model, c
     for (size_t k = 0; k < nn; ++k) {
         const model::NodeModel& n = model_->nodes[k];
         NodeCache& c = cache_[k];
-        c.grey = n.grey.basis().cast<float>();
-        c.greyMean = n.grey.mean().cast<float>();
-        c.y = n.y.basis().cast<float>();
-        c.yMean = n.y.mean().cast<float>();
-        c.i = n.i.basis().cast<float>();
-        c.iMean = n.i.mean().cast<float>();
-        c.q = n.q.basis().cast<float>();
-        c.qMean = n.q.mean().cast<float>();
-        const auto limit = [&](const stats::PcaModel& m) {
+        c.greyMean = n.grey.mean();
+        c.yMean = n.y.mean();
+        c.iMean = n.i.mean();
+        c.qMean = n.q.mean();
+        const auto limit = [&](const model::TextureModel& m) {
             return (options.parentClampSd * m.eigenvalues().cwiseMax(0.0).cwiseSqrt()).cast<float>().eval();
         };
         c.yLimit = limit(n.y);
         c.iLimit = limit(n.i);
         c.qLimit = limit(n.q);
         // In double, then rounded: ḡ and μ_Y are large next to the modes.
-        c.yOfGreyMean = (n.y.basis().transpose() * n.grey.mean()).cast<float>();
-        c.yOfOnes = n.y.basis().colwise().sum().transpose().cast<float>();
-        c.yOfYMean = (n.y.basis().transpose() * n.y.mean()).cast<float>();
-        // Nodes without input keep b_g = 0 and never need P_Yᵀ G. Products
-        // of unit-length bases: single precision is plenty, and twice as fast.
-        if (n.animated) c.yOfGrey.noalias() = c.y.transpose() * c.grey;
+        // One pass over the (row-major) basis, without a double copy of it.
+        const io::FloatTable& yb = n.y.basis();
+        Eigen::VectorXd ofGreyMean = Eigen::VectorXd::Zero(yb.cols()), ofOnes = ofGreyMean, ofYMean = ofGreyMean;
+        Eigen::VectorXd row(yb.cols());
+        for (Eigen::Index d = 0; d < yb.rows(); ++d) {
+            row = yb.row(d).transpose().cast<double>();
+            ofGreyMean += double(c.greyMean(d)) * row;
+            ofOnes += row;
+            ofYMean += double(c.yMean(d)) * row;
+        }
+        c.yOfGreyMean = ofGreyMean.cast<float>();
+        c.yOfOnes = ofOnes.cast<float>();
+        c.yOfYMean = ofYMean.cast<float>();
     }
     memo_.resize(nn);
     detailUse_.resize(nn);
@@ -155,15 +158,14 @@ void Reconstructor::buildParentProjection()
             }
             ++index;
         }
-    const NodeCache& rc = cache_[0];
-    const auto rows = [&](const Eigen::MatrixXf& basis) {
+    const auto rows = [&](const io::FloatTable& basis) {
         Eigen::MatrixXf r(static_cast<Eigen::Index>(parent_.pixels.size()), basis.cols());
         for (size_t j = 0; j < parent_.pixels.size(); ++j) r.row(static_cast<Eigen::Index>(j)) = basis.row(parent_.pixels[j]);
         return r;
     };
-    parent_.y = rows(rc.y);
-    parent_.i = rows(rc.i);
-    parent_.q = rows(rc.q);
+    parent_.y = rows(root.y.basis());
+    parent_.i = rows(root.i.basis());
+    parent_.q = rows(root.q.basis());
 }
 
 void Reconstructor::synthesiseAll(const std::vector<Eigen::VectorXd>& params)
@@ -189,9 +191,16 @@ void Reconstructor::synthesiseAll(const std::vector<Eigen::VectorXd>& params)
         Eigen::VectorXd bx, bg;
         n.appearance.fromParams(c, bx, bg);
         const NodeCache& nc = cache_[k];
-        m.greyCoefficients = bg.cast<float>();
         grey_[k] = nc.greyMean;
-        grey_[k].noalias() += nc.grey * m.greyCoefficients;
+        if (c.isZero(0.0)) {
+            // The mean: b_g is the appearance mean's grey part, zero up to
+            // round-off (b is centred), so a node without input never
+            // needs its grey-level basis (model 2's face never reads it).
+            m.greyCoefficients.setZero(n.grey.modes());
+        } else {
+            m.greyCoefficients = bg.cast<float>();
+            grey_[k].noalias() += n.grey.basis() * m.greyCoefficients;
+        }
         shape_[k] = shape::unflatten(n.pdm.mean() + n.pdm.pca().basis() * bx);
         const int lastRow = detailLast_[k];
         detailUse_[k] = DetailUse();
@@ -229,19 +238,22 @@ std::vector<NodeColour> Reconstructor::coloursOfSynthesised()
             c.iCoefficients = Eigen::VectorXf::Zero(n.i.modes());
             c.qCoefficients = Eigen::VectorXf::Zero(n.q.modes());
         } else {
-            NodeCache& nc = cache_[k];
+            const NodeCache& nc = cache_[k];
             // Y coefficients of the luminance de-normalised with the
             // training means (see NodeCache).
             Eigen::VectorXf yc = nc.yOfGreyMean;
             if (!m.greyCoefficients.isZero(0.0)) {
-                if (nc.yOfGrey.size() == 0) nc.yOfGrey.noalias() = nc.y.transpose() * nc.grey;
-                yc.noalias() += nc.yOfGrey * m.greyCoefficients;
+                const io::FloatTable& yOfGrey = n.yOfGrey();
+                if (yOfGrey.size())
+                    yc.noalias() += yOfGrey * m.greyCoefficients;
+                else  // a node without it (no input but driven anyway): Y (G b_g) with G b_g = grey − ḡ
+                    yc.noalias() += n.y.basis().transpose() * (grey_[k] - nc.greyMean);
             }
             yc = static_cast<float>(n.alphaMean) * yc + static_cast<float>(n.betaMean) * nc.yOfOnes - nc.yOfYMean;
             c.lutRow = n.lut.nearest(yc, m.lutHint);
             m.lutHint = c.lutRow;
-            c.iCoefficients = n.lut.i().row(c.lutRow).transpose();
-            c.qCoefficients = n.lut.q().row(c.lutRow).transpose();
+            c.iCoefficients = n.lut.iRow(c.lutRow);
+            c.qCoefficients = n.lut.qRow(c.lutRow);
             if (options_.photometric == Photometric::LutRow) {
                 c.alpha = n.lut.alpha()(c.lutRow);
                 c.beta = n.lut.beta()(c.lutRow);
@@ -291,8 +303,8 @@ void Reconstructor::composeSynthesised(const std::vector<NodeColour>& colours, F
             const NodeCache& nc = cache_[ks];
             const Eigen::VectorXf y = (static_cast<float>(col.alpha) * grey_[ks].array() + static_cast<float>(col.beta)).matrix();
             Eigen::VectorXf i = nc.iMean, q = nc.qMean;
-            i.noalias() += nc.i * col.iCoefficients;
-            q.noalias() += nc.q * col.qCoefficients;
+            i.noalias() += n.i.basis() * col.iCoefficients;
+            q.noalias() += n.q.basis() * col.qCoefficients;
             interleave(y, i, q, m.yiq);
             m.yiqColour = col;
             m.textured = true;
@@ -375,9 +387,9 @@ void Reconstructor::approximateThroughParent()
     const Eigen::Index np = root.pixels();
     using Strided = Eigen::Map<const Eigen::VectorXf, 0, Eigen::InnerStride<3>>;
     if (!parent_.valid) {
-        parent_.rootY = rc.y.transpose() * (Strided(x0.data(), np) - rc.yMean);
-        parent_.rootI = rc.i.transpose() * (Strided(x0.data() + 1, np) - rc.iMean);
-        parent_.rootQ = rc.q.transpose() * (Strided(x0.data() + 2, np) - rc.qMean);
+        parent_.rootY = root.y.basis().transpose() * (Strided(x0.data(), np) - rc.yMean);
+        parent_.rootI = root.i.basis().transpose() * (Strided(x0.data() + 1, np) - rc.iMean);
+        parent_.rootQ = root.q.basis().transpose() * (Strided(x0.data() + 2, np) - rc.qMean);
         parent_.valid = true;
     }
     // d_S: what the children changed.
@@ -393,7 +405,7 @@ void Reconstructor::approximateThroughParent()
         deltaQ_(j) = px[2] - x0(r + 2);
     }
     const auto reconstruct = [&](const Eigen::MatrixXf& subset, const Eigen::VectorXf& rootCoefficients,
-                                 const Eigen::VectorXf& d, const Eigen::MatrixXf& basis, const Eigen::VectorXf& mean,
+                                 const Eigen::VectorXf& d, const io::FloatTable& basis, const Eigen::VectorXf& mean,
                                  const Eigen::VectorXf& limit, Eigen::VectorXf& b, Eigen::VectorXf& x) {
         b = rootCoefficients;
         b.noalias() += subset.transpose() * d;
@@ -401,9 +413,9 @@ void Reconstructor::approximateThroughParent()
         x = mean;
         x.noalias() += basis * b;
     };
-    reconstruct(parent_.y, parent_.rootY, deltaY_, rc.y, rc.yMean, rc.yLimit, coefY_, texY_);
-    reconstruct(parent_.i, parent_.rootI, deltaI_, rc.i, rc.iMean, rc.iLimit, coefI_, texI_);
-    reconstruct(parent_.q, parent_.rootQ, deltaQ_, rc.q, rc.qMean, rc.qLimit, coefQ_, texQ_);
+    reconstruct(parent_.y, parent_.rootY, deltaY_, root.y.basis(), rc.yMean, rc.yLimit, coefY_, texY_);
+    reconstruct(parent_.i, parent_.rootI, deltaI_, root.i.basis(), rc.iMean, rc.iLimit, coefI_, texI_);
+    reconstruct(parent_.q, parent_.rootQ, deltaQ_, root.q.basis(), rc.qMean, rc.qLimit, coefQ_, texQ_);
     interleave(texY_, texI_, texQ_, yiq_);
     merged_ = root.warp->scatter(yiq_, CV_32FC3);
 }

@@ -41,7 +41,7 @@ std::vector<Eigen::MatrixXd> appearanceByClip(const model::SpeakerModel& model, 
     int d = 0;
     for (int j : nodes) {
         if (j < 0 || j >= static_cast<int>(model.nodes.size())) throw InvalidArgument("Node index out of range.");
-        d += static_cast<int>(model.nodes[static_cast<size_t>(j)].trainingParams.cols());
+        d += static_cast<int>(model.nodes[static_cast<size_t>(j)].trainingParams().cols());
     }
     std::vector<Eigen::MatrixXd> out;
     for (size_t c = 0; c < corpus.clipIds.size(); ++c)
@@ -49,7 +49,7 @@ std::vector<Eigen::MatrixXd> appearanceByClip(const model::SpeakerModel& model, 
     const size_t rows = corpus.frameClip.size();
     int offset = 0;
     for (int j : nodes) {
-        const auto& params = model.nodes[static_cast<size_t>(j)].trainingParams;
+        const auto& params = model.nodes[static_cast<size_t>(j)].trainingParams();
         if (static_cast<size_t>(params.rows()) != rows)
             throw DataError("Node " + model.nodes[static_cast<size_t>(j)].name + " has " + std::to_string(params.rows()) +
                             " training frames; the corpus table lists " + std::to_string(rows) + ".");

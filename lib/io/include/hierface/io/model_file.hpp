@@ -15,9 +15,17 @@
 // never open one do not load libhdf5 and its ~35 libraries; if the module
 // is missing, opening a model throws hf::IoError naming it.
 //
-// Thread safety: HDF5 (Debian's serial build) is not thread-safe; use one
-// reader or writer at a time per process.
+// Large tables are mapped, not copied: floatTable / int8Table return views
+// of contiguous datasets where they lie in the file (table.hpp), so a
+// pipeline reads only the pages it touches.
+//
+// Thread safety: HDF5 (Debian's serial build) is not thread-safe, so every
+// ModelReader and ModelWriter call holds one process-wide lock; readers
+// and writers may be used from several threads (lazily loaded tables are
+// fetched from streaming threads), one call at a time.
 #pragma once
+
+#include "hierface/io/table.hpp"
 
 #include <Eigen/Core>
 #include <cstdint>
@@ -61,6 +69,11 @@ public:
     void writeIntVector(const std::string& path, const std::vector<int>& v);
     // Contiguous int8 (never compressed: quantised residuals are noise-like).
     void writeInt8Matrix(const std::string& path, const Int8Rows& m);
+    // Contiguous IEEE float16, each value rounded to nearest (half_float.hpp).
+    void writeFloat16Matrix(const std::string& path, const Eigen::MatrixXf& m);
+    // Copies group `group` (and everything below it) of the model file
+    // `sourceFile` into this one, replacing it if present.
+    void copyGroup(const std::string& sourceFile, const std::string& group);
 
     // Attributes on a group (created if missing) or dataset.
     void setAttribute(const std::string& object, const std::string& name, const std::string& value);
@@ -83,7 +96,11 @@ public:
     // the file cannot be opened and hf::FormatError when it is not a
     // hierface model, is truncated, or has an unknown version.
     explicit ModelReader(const std::string& path);
+    // Copies share the open file, which closes with the last copy (lazily
+    // loaded parts of a model keep one).
+    ModelReader(const ModelReader&);
     ModelReader(ModelReader&&) noexcept;
+    ModelReader& operator=(const ModelReader&);
     ~ModelReader();
 
     const std::string& path() const;
@@ -106,6 +123,21 @@ public:
     // An int8 matrix (writeInt8Matrix); other integer or float types are
     // refused with hf::FormatError. Sizes as readMatrix.
     Int8Rows readInt8Matrix(const std::string& path, int rows = -1, int cols = -1) const;
+    // A 2-D dataset as a shared read-only table (table.hpp): mapped in place
+    // when it is stored contiguous and uncompressed in this type, else read
+    // once (float tables convert other number types). Errors as readMatrix;
+    // int8Table refuses anything but int8.
+    FloatTable floatTable(const std::string& path, int rows = -1, int cols = -1) const;
+    Int8Table int8Table(const std::string& path, int rows = -1, int cols = -1) const;
+    // Float16 bit patterns of a dataset stored as float16 (others refused).
+    HalfTable halfTable(const std::string& path, int rows = -1, int cols = -1) const;
+    // Whether a dataset holds float16 values.
+    bool isFloat16(const std::string& path) const;
+    // The checks of floatTable / int8Table / halfTable that need only the
+    // dataset's header (existence, shape, element type), reading no values.
+    void checkFloatTable(const std::string& path, int rows = -1, int cols = -1) const;
+    void checkInt8Table(const std::string& path, int rows = -1, int cols = -1) const;
+    void checkHalfTable(const std::string& path, int rows = -1, int cols = -1) const;
 
     std::string stringAttribute(const std::string& object, const std::string& name) const;
     double doubleAttribute(const std::string& object, const std::string& name) const;
@@ -113,7 +145,7 @@ public:
     bool hasAttribute(const std::string& object, const std::string& name) const;
 
 private:
-    std::unique_ptr<detail::ReaderBackend> impl_;
+    std::shared_ptr<detail::ReaderBackend> impl_;
 };
 
 }  // namespace hf::io

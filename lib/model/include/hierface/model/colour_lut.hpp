@@ -5,8 +5,19 @@
 // Colour for a synthesised luminance comes from the row whose Y is nearest
 // in Y-PCA space.
 //
+// Loading reads α and β; the Y, I and Q tables are mapped from the file on
+// first use (io/lazy_table.hpp) — a node rendered with constant parameters
+// touches one I and one Q row of its 16 851.
+//
+// Precision: float32, or float16 (issue 12: half the bytes; 11 significant
+// bits, so a row's colour changes by about 2^-12 of its coefficients'
+// size). A float16 table's Y is widened to float32 on first use (the
+// search reads it all); its I and Q rows are widened when looked up.
+//
 // Thread safety: immutable after construction; nearest() is reentrant.
 #pragma once
+
+#include "hierface/io/lazy_table.hpp"
 
 #include <Eigen/Core>
 #include <string>
@@ -18,9 +29,7 @@ class ModelReader;
 
 namespace hf::model {
 
-// Y coefficients row-major: the nearest search reads each row's leading
-// (high-variance) modes first and abandons the row early.
-using LutMatrix = Eigen::Matrix<float, Eigen::Dynamic, Eigen::Dynamic, Eigen::RowMajor>;
+enum class LutPrecision { Float32, Float16 };
 
 class ColourLut {
 public:
@@ -29,11 +38,18 @@ public:
     // counts >= 1, alpha/beta of that length (else hf::InvalidArgument).
     ColourLut(Eigen::MatrixXf y, Eigen::MatrixXf i, Eigen::MatrixXf q, Eigen::VectorXf alpha, Eigen::VectorXf beta);
 
-    int rows() const { return static_cast<int>(y_.rows()); }
-    bool empty() const { return y_.rows() == 0; }
-    const LutMatrix& y() const { return y_; }          // rows × modes(Y PCA)
-    const Eigen::MatrixXf& i() const { return i_; }   // rows × modes(I PCA)
-    const Eigen::MatrixXf& q() const { return q_; }   // rows × modes(Q PCA)
+    int rows() const { return static_cast<int>(alpha_.size()); }
+    bool empty() const { return alpha_.size() == 0; }
+    // Row-major (the nearest search reads each row's leading, high-variance
+    // modes first and abandons the row early). The first call on a loaded
+    // model fetches the table: hf::FormatError when it is missing or of
+    // another shape.
+    const io::FloatTable& y() const { return y_.get(); }  // rows × modes(Y PCA)
+    // Row r's I and Q coefficients (modes of the I / Q PCA).
+    Eigen::VectorXf iRow(int r) const;
+    Eigen::VectorXf qRow(int r) const;
+    int iModes() const { return iModes_; }
+    int qModes() const { return qModes_; }
     const Eigen::VectorXf& alpha() const { return alpha_; }
     const Eigen::VectorXf& beta() const { return beta_; }
 
@@ -46,12 +62,27 @@ public:
     // Requires yCoefficients.size() == y().cols() and !empty().
     int nearest(const Eigen::Ref<const Eigen::VectorXf>& yCoefficients, int hint = -1) const;
 
+    LutPrecision precision() const { return precision_; }
+    // Stores Y, I and Q at `p` from now on: to float16 rounds every value
+    // now (reading all three tables), so the table renders exactly as it
+    // will after saving and loading. Float16 to float32 keeps the values.
+    void setPrecision(LutPrecision p);
+
+    // Y, I and Q as float32 or float16 datasets (the precision()).
     void save(io::ModelWriter& writer, const std::string& group) const;
-    static ColourLut load(const io::ModelReader& reader, const std::string& group);
+    // yModes, iModes, qModes: the columns the tables must have (the node's
+    // Y, I, Q models' modes). The precision is the stored type's.
+    static ColourLut load(const io::ModelReader& reader, const std::string& group, int yModes, int iModes, int qModes);
 
 private:
-    LutMatrix y_;
-    Eigen::MatrixXf i_, q_;
+    // The whole I or Q table in float32 (save, setPrecision).
+    io::RowMatrix<float> wide(const io::LazyTable<float>& f, const io::LazyTable<std::uint16_t>& h) const;
+
+    LutPrecision precision_ = LutPrecision::Float32;
+    io::LazyTable<float> y_;
+    io::LazyTable<float> i_, q_;                // Float32
+    io::LazyTable<std::uint16_t> iHalf_, qHalf_;  // Float16: bit patterns
+    int iModes_ = 0, qModes_ = 0;
     Eigen::VectorXf alpha_, beta_;
 };
 

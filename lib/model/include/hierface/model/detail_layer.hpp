@@ -21,6 +21,7 @@
 // Thread safety: immutable after construction; const methods reentrant.
 #pragma once
 
+#include "hierface/io/lazy_table.hpp"
 #include "hierface/io/model_file.hpp"
 
 #include <Eigen/Core>
@@ -47,12 +48,14 @@ public:
 
     bool empty() const { return frames_.empty(); }
     int rows() const { return static_cast<int>(frames_.size()); }
-    int pixels() const { return static_cast<int>(residual_.cols()); }
+    int pixels() const { return pixels_; }
     double step() const { return step_; }
     double highPassSigma() const { return highPassSigma_; }
     double gain() const { return gain_; }
     const std::vector<int>& frames() const { return frames_; }
-    const io::Int8Rows& residual() const { return residual_; }
+    // rows × pixels; a loaded layer maps it from the file on first use
+    // (hf::FormatError when it is missing or of another shape).
+    const io::Int8Table& residual() const { return residual_.get(); }
 
     struct Match {
         int row = -1;
@@ -72,13 +75,17 @@ public:
     // attributes version, step, high_pass_sigma, gain. The keys are the node's
     // training_params rows, not stored twice.
     void save(io::ModelWriter& w, const std::string& group) const;
-    // trainingParams: the node's per-frame c; sd its modes' s.d.
-    static DetailLayer load(const io::ModelReader& r, const std::string& group, const Eigen::MatrixXf& trainingParams,
+    // trainingParams: the node's per-frame c; sd its modes' s.d. The
+    // residuals are read on first use.
+    static DetailLayer load(const io::ModelReader& r, const std::string& group, const io::FloatTable& trainingParams,
                             const Eigen::VectorXd& sd, int pixels);
 
 private:
+    DetailLayer(std::vector<int> frames, io::LazyTable<std::int8_t> residual, int pixels, double step, double highPassSigma,
+                const Eigen::MatrixXf& keys, const Eigen::VectorXd& sd, double gain);
     std::vector<int> frames_;
-    io::Int8Rows residual_;
+    io::LazyTable<std::int8_t> residual_;
+    int pixels_ = 0;
     double step_ = 1.0, highPassSigma_ = 0.0, gain_ = 1.0;
     Eigen::Matrix<float, Eigen::Dynamic, Eigen::Dynamic, Eigen::RowMajor> keys_;  // c / sd per row
     Eigen::VectorXf inverseSd_;

@@ -10,6 +10,11 @@
 // shape::fitReferenceFrame; `reference` holds it in frame coordinates.
 // Luminance g (n mask pixels, 0..255) is normalised as (g − β)/α (§3).
 //
+// Loading reads the small parts; the texture bases, colour tables,
+// training parameters and detail residuals are mapped from the file when
+// first used (texture_model.hpp, colour_lut.hpp), so what a pipeline never
+// uses is never read.
+//
 // Thread safety: immutable after build/load; const methods are reentrant
 // (per-call scratch only).
 #pragma once
@@ -19,6 +24,7 @@
 #include "hierface/model/colour_lut.hpp"
 #include "hierface/model/detail_layer.hpp"
 #include "hierface/model/mode_meaning.hpp"
+#include "hierface/model/texture_model.hpp"
 #include "hierface/shape/pdm.hpp"
 #include "hierface/shape/piecewise_affine.hpp"
 #include "hierface/stats/pca.hpp"
@@ -74,16 +80,28 @@ struct NodeModel {
     std::shared_ptr<const shape::PiecewiseAffineWarp> warp;  // from the three above
 
     Eigen::VectorXd greyReference;   // ḡ of the photometric normalisation (unit, zero mean)
-    stats::PcaModel grey;            // GLM of normalised luminance
+    TextureModel grey;               // GLM of normalised luminance
     double alphaMean = 1.0, betaMean = 0.0;  // training means of α and β
     AppearanceModel appearance;
-    stats::PcaModel y, i, q;         // raw shape-free channel models (0..255 units)
+    TextureModel y, i, q;            // raw shape-free channel models (0..255 units)
     ColourLut lut;                   // per training frame (rows as SpeakerModel::frames)
-    Eigen::MatrixXf trainingParams;  // rows as lut: each training frame's c
+    io::LazyTable<float> trainingParamsTable;  // rows as lut: each training frame's c (see trainingParams())
     DetailLayer detail;              // optional (hierface detail): residuals of some training frames
     std::vector<ModeMeaning> meanings;
 
+    // P_Yᵀ P_g (k_Y × k_g): the Y coefficients of a grey-level variation,
+    // which lets the colour search skip the Y basis (render/reconstructor.hpp).
+    // Animated nodes only (empty for the others), computed on first use
+    // (deriveYOfGrey sets that up after build or load; a derived table
+    // the file does not store).
+    io::LazyTable<float> yOfGreyTable;
+    const io::FloatTable& yOfGrey() const { return yOfGreyTable.get(); }
+    void deriveYOfGrey();
+
     int pixels() const { return warp ? warp->pixelCount() : 0; }
+    // Each training frame's c (frames × modes, row-major; empty when the
+    // model has none). Fetched on first use (hf::FormatError when damaged).
+    const io::FloatTable& trainingParams() const { return trainingParamsTable.get(); }
 
     // Builds `warp` from reference/triangles/frameSize (after load or build).
     void prepareWarp();

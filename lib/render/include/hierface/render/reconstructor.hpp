@@ -109,14 +109,15 @@ public:
     const std::vector<DetailUse>& detailUse() const { return detailUse_; }
 
 private:
-    // Single-precision copies of the texture models used per frame (the
-    // products through 400-mode bases dominate the cost), and the algebra
-    // that lets the colour search skip the Y basis: the Y coefficients of
-    // α(ḡ + G b_g) + β are α(YG b_g + Yḡ) + β Y1 − Yμ_Y with Y = P_Yᵀ.
+    // The texture bases are used from the model (single precision, its
+    // mapped tables, never copied); the algebra that lets the colour search
+    // skip the Y basis: the Y coefficients of α(ḡ + G b_g) + β are
+    // α(YG b_g + Yḡ) + β Y1 − Yμ_Y with Y = P_Yᵀ (YG: NodeModel::yOfGrey,
+    // which animated nodes have; a node without input that is driven
+    // anyway, like model 2's face in a resynthesis, projects G b_g through
+    // Y each frame instead: 400 frames of that cost what building YG would).
     struct NodeCache {
-        Eigen::MatrixXf grey, y, i, q;            // bases
         Eigen::VectorXf greyMean, yMean, iMean, qMean;
-        Eigen::MatrixXf yOfGrey;                  // P_Yᵀ G
         Eigen::VectorXf yOfGreyMean, yOfOnes, yOfYMean;  // P_Yᵀḡ, P_Yᵀ1, P_Yᵀμ_Y
         Eigen::VectorXf yLimit, iLimit, qLimit;   // parent clamps (root only)
     };
