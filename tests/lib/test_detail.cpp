@@ -101,13 +101,14 @@ TEST(DetailLayer, SavedAndLoadedWithItsNodesTrainingParameters)
         w.commit();
     }
     const io::ModelReader r(path);
-    const DetailLayer back = DetailLayer::load(r, "/nodes/mouth/detail", params, sd, 9);
+    const io::FloatTable table{io::RowMatrix<float>(params)}, first10{io::RowMatrix<float>(params.topRows(10))};
+    const DetailLayer back = DetailLayer::load(r, "/nodes/mouth/detail", table, sd, 9);
     EXPECT_EQ(back.frames(), layer.frames());
     EXPECT_EQ(back.residual(), layer.residual());
     EXPECT_DOUBLE_EQ(back.step(), 0.5);
     EXPECT_EQ(back.nearest(params.row(7).transpose().cast<double>()).row, 2);
-    EXPECT_THROW(DetailLayer::load(r, "/nodes/mouth/detail", params, sd, 8), FormatError);
-    EXPECT_THROW(DetailLayer::load(r, "/nodes/mouth/detail", params.topRows(10), sd, 9), FormatError);
+    EXPECT_THROW(DetailLayer::load(r, "/nodes/mouth/detail", table, sd, 8), FormatError);
+    EXPECT_THROW(DetailLayer::load(r, "/nodes/mouth/detail", first10, sd, 9), FormatError);
 }
 
 TEST(DetailLayer, HighPassRemovesSlowChangesAndKeepsFineOnes)

@@ -171,8 +171,8 @@ TEST(ModelBuild, BlockMergedTexturePcaAgreesWithDirect)
     direct.blockSize = static_cast<int>(frames);  // one block: a direct fit
     RenderedFrames f(corpus());
     const SpeakerModel d = buildSpeakerModel(corpus().training, f, direct);
-    const stats::PcaModel& a = model2().node("mouth").grey;
-    const stats::PcaModel& b = d.node("mouth").grey;
+    const TextureModel& a = model2().node("mouth").grey;
+    const TextureModel& b = d.node("mouth").grey;
     ASSERT_EQ(a.modes(), b.modes());
     EXPECT_NEAR(a.totalVariance(), b.totalVariance(), 1e-9 * b.totalVariance());
     for (int k = 0; k < std::min(5, a.modes()); ++k) {
