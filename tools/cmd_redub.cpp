@@ -53,9 +53,9 @@ void printResult(const RedubJob& job, const RedubResult& r)
 {
     for (const auto& w : r.warnings) std::fprintf(stderr, "hierface redub: warning: %s\n", w.c_str());
     std::printf("redub: %s onto %s: %ld frames (%.2f s; speech %.2f s; %ld without a face; face fit %.2f x the "
-                "training residual) in %.1f s -> %s\n",
+                "training residual) in %.1f s (CPU %.1f s) -> %s\n",
                 job.speech.c_str(), job.background.c_str(), r.frames, r.outSeconds, r.speechSeconds, r.passedThrough,
-                r.residualRatio, r.wallSeconds, job.out.c_str());
+                r.residualRatio, r.wallSeconds, r.cpuSeconds, job.out.c_str());
 }
 
 }  // namespace

@@ -77,6 +77,9 @@ struct RedubResult {
     double speechSeconds = 0.0;
     double outSeconds = 0.0;
     double wallSeconds = 0.0;
+    // CPU time of the whole process during the job (every thread): on a
+    // shared machine wall time includes waiting for a core, this does not.
+    double cpuSeconds = 0.0;
     double residualRatio = 0.0;         // backgroundResidualRatio (NaN: no face)
     std::vector<std::string> warnings;  // one line each, naming the clip
 };

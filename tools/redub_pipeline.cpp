@@ -21,6 +21,7 @@
 #include <atomic>
 #include <chrono>
 #include <cmath>
+#include <ctime>
 #include <filesystem>
 #include <limits>
 #include <mutex>
@@ -286,6 +287,7 @@ struct TempFile {
 RedubResult redub(const RedubModel& m, const RedubJob& job, const RedubOptions& o)
 {
     const auto t0 = std::chrono::steady_clock::now();
+    const std::clock_t cpu0 = std::clock();  // process CPU time: all pipeline threads
     RedubResult result;
     requireHierfaceElements();
     const std::filesystem::path outDir = std::filesystem::path(job.out).parent_path();
@@ -432,6 +434,7 @@ RedubResult redub(const RedubModel& m, const RedubJob& job, const RedubOptions& 
     result.passedThrough = long(passed);
     result.outSeconds = double(result.frames) / fps.value();
     result.wallSeconds = std::chrono::duration<double>(std::chrono::steady_clock::now() - t0).count();
+    result.cpuSeconds = double(std::clock() - cpu0) / CLOCKS_PER_SEC;
     return result;
 }
 
