@@ -95,6 +95,14 @@ void HmcmModel::prepare()
     candidateTruncated_ = truncation_.project(candidateC_.cast<double>().transpose()).transpose();
     stateCandidates_.assign(static_cast<size_t>(states()), {});
     for (Eigen::Index r = 0; r < n; ++r) stateCandidates_[static_cast<size_t>(candidateState_(r))].push_back(static_cast<int>(r));
+    whitenedSpeech_.assign(static_cast<size_t>(states()), {});
+    for (int q = 0; q < states(); ++q) {
+        const auto& ids = stateCandidates_[static_cast<size_t>(q)];
+        Eigen::MatrixXd w(candidateS_.cols(), static_cast<Eigen::Index>(ids.size()));
+        for (size_t k = 0; k < ids.size(); ++k) w.col(static_cast<Eigen::Index>(k)) = candidateS_.row(ids[k]).transpose();
+        speechStates_[static_cast<size_t>(q)].choleskyFactor().triangularView<Eigen::Lower>().solveInPlace(w);
+        whitenedSpeech_[static_cast<size_t>(q)] = std::move(w);
+    }
     appearancePrecision_.clear();
     for (const auto& g : lambdaA_.emissions())
         appearancePrecision_.push_back(g.covariance().llt().solve(Eigen::MatrixXd::Identity(g.dims(), g.dims())));
@@ -131,13 +139,11 @@ Eigen::MatrixXd HmcmModel::synthesise(const Eigen::MatrixXd& speech, const HmcmS
         auto& col = columns[static_cast<size_t>(t)];
         col.ids = stateCandidates_[static_cast<size_t>(q)];
         // Speech Mahalanobis distance of every candidate to s_t under Σ_q:
-        // ‖L⁻¹ (s_j − s_t)‖² with Σ_q = L Lᵀ.
+        // ‖L⁻¹ (s_j − s_t)‖² = ‖L⁻¹ s_j − L⁻¹ s_t‖² with Σ_q = L Lᵀ.
         const auto& g = speechStates_[static_cast<size_t>(q)];
-        Eigen::MatrixXd diff(g.dims(), static_cast<Eigen::Index>(col.ids.size()));
-        for (size_t k = 0; k < col.ids.size(); ++k)
-            diff.col(static_cast<Eigen::Index>(k)) = (candidateS_.row(col.ids[k]) - speech.row(t)).transpose();
-        g.choleskyFactor().triangularView<Eigen::Lower>().solveInPlace(diff);
-        col.target = diff.colwise().squaredNorm().transpose();
+        Eigen::VectorXd w = speech.row(t).transpose();
+        g.choleskyFactor().triangularView<Eigen::Lower>().solveInPlace(w);
+        col.target = (whitenedSpeech_[static_cast<size_t>(q)].colwise() - w).colwise().squaredNorm().transpose();
         precision[static_cast<size_t>(t)] = &appearancePrecision_[static_cast<size_t>(q)];
         if (statesOut) statesOut->push_back(q);
     }

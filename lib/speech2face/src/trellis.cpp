@@ -6,7 +6,6 @@
 #include <limits>
 #include <numeric>
 #include <string>
-#include <unordered_map>
 
 namespace hf::speech2face {
 
@@ -50,6 +49,9 @@ std::vector<int> viterbiSearch(const std::vector<TrellisColumn>& columns, const 
     // costs, and the position in the previous kept list each came from.
     std::vector<std::vector<int>> kept(T), from(T);
     std::vector<Eigen::VectorXd> cost(T);
+    // Candidate id -> its position in the current column (-1: not in it),
+    // one table for the whole search instead of a hash map per column.
+    std::vector<int> position(static_cast<size_t>(joins.join.rows()), -1);
 
     auto prune = [&](size_t t, const Eigen::VectorXd& all, const std::vector<int>& back) {
         std::vector<int> order(static_cast<size_t>(all.size()));
@@ -78,15 +80,13 @@ std::vector<int> viterbiSearch(const std::vector<TrellisColumn>& columns, const 
         d.rowwise() += b.rowwise().squaredNorm().transpose();
         d = d.cwiseMax(0.0) * options.joinWeight;
         // A natural continuation joins for free.
-        std::unordered_map<int, int> position;
-        position.reserve(col.ids.size() * 2);
-        for (size_t j = 0; j < col.ids.size(); ++j) position.emplace(col.ids[j], static_cast<int>(j));
+        for (size_t j = 0; j < col.ids.size(); ++j) position[static_cast<size_t>(col.ids[j])] = static_cast<int>(j);
         for (size_t i = 0; i < prevIds.size(); ++i) {
             const int n = joins.next[static_cast<size_t>(prevIds[i])];
-            if (n < 0) continue;
-            const auto it = position.find(n);
-            if (it != position.end()) d(static_cast<Eigen::Index>(i), it->second) = 0.0;
+            if (n >= 0 && position[static_cast<size_t>(n)] >= 0)
+                d(static_cast<Eigen::Index>(i), position[static_cast<size_t>(n)]) = 0.0;
         }
+        for (int id : col.ids) position[static_cast<size_t>(id)] = -1;
         d.colwise() += cost[t - 1];
         Eigen::VectorXd all(static_cast<Eigen::Index>(col.ids.size()));
         std::vector<int> back(col.ids.size());

@@ -104,6 +104,11 @@ private:
     // derived
     Eigen::MatrixXd candidateTruncated_;    // N × p
     std::vector<std::vector<int>> stateCandidates_;
+    // Per state q: its candidates' speech whitened by that state's
+    // covariance, L_q⁻¹ s_j (S × its candidate count, Σ_q = L_q L_qᵀ), so a
+    // frame's target costs are one solve of s_t and column norms, not one
+    // solve per candidate.
+    std::vector<Eigen::MatrixXd> whitenedSpeech_;
     std::vector<Eigen::MatrixXd> appearancePrecision_;  // per state, p × p
     CandidateJoins joins_;
 };
