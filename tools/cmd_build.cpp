@@ -48,6 +48,26 @@ private:
     std::unique_ptr<gst::VideoReader> reader_;
 };
 
+// Frames at the start of a clip that cannot be decoded (grey before the
+// first key frame, GRID bbizzn) are no training frames, whatever a landmark
+// file says about them: their landmarks are cleared and the clip named.
+void leaveOutUndecodable(const std::vector<ClipEntry>& clips, std::vector<model::TrainingClip>& tracks)
+{
+    for (size_t i = 0; i < clips.size(); ++i) {
+        const long n = gst::leadingCorruptedFrames(clips[i].videoPath);
+        if (n == 0) continue;
+        auto& frames = tracks[i].track.frames;
+        for (long k = 0; k < n && k < static_cast<long>(frames.size()); ++k) {
+            const LandmarkFrame blank;
+            frames[static_cast<size_t>(k)].method = blank.method;
+            frames[static_cast<size_t>(k)].confidence = 0.0;
+            frames[static_cast<size_t>(k)].points = blank.points;
+        }
+        std::fprintf(stderr, "build: %s: the first %ld frames cannot be decoded (grey before the first key frame); "
+                             "left out of training\n", clips[i].id.c_str(), n);
+    }
+}
+
 // Landmarks of every clip: --landmarks DIR, else an up-to-date file of
 // `hierface track` (any method; the user cache, then beside the clip), else
 // dlib now, written to `place` for next time.
@@ -73,6 +93,7 @@ std::vector<model::TrainingClip> landmarksFor(const std::vector<ClipEntry>& clip
         }
     }
     tracked = static_cast<int>(todo.size());
+    leaveOutUndecodable(clips, out);
     if (todo.empty()) return out;
     track::TrackerOptions opt;
     opt.dlib.predictorPath = predictor;

@@ -199,20 +199,24 @@ int runRender(int argc, char** argv)
             }
             offset += dims[t];
         }
-        recon.render(params, face);
         if (bgReader) {
             // A background shorter than the animation holds its last frame.
             if (!bgReader->next(bg, pts) && bg.empty())
                 throw FormatError(withPath(p.get("background"), "has no frames to composite onto."));
             const long f = std::min<long>(bgReader->framesRead() - 1, static_cast<long>(bgLandmarks.size()) - 1);
-            if (f >= 0 && bgLandmarks[static_cast<size_t>(f)].allFinite()) {
-                compositor.compose(bg, bgLandmarks[static_cast<size_t>(f)], face.rgba, face.shape, frame);
+            if (f >= 0 && bgLandmarks[static_cast<size_t>(f)].allFinite() && !bgReader->lastFrameCorrupted()) {
+                // Drawn at the footage's size, so the paste is about 1:1.
+                const Landmarks& at = bgLandmarks[static_cast<size_t>(f)];
+                recon.setRenderScale(render::pasteScale(recon.meanFaceShape(), at, co));
+                recon.render(params, face);
+                compositor.compose(bg, at, face.rgba, face.shape, frame);
                 writer.write(frame);
             } else {
                 ++noFace;
                 writer.write(bg);
             }
         } else {
+            recon.render(params, face);
             overNeutral(face.rgba, size, scaled, frame);
             writer.write(frame);
         }

@@ -20,9 +20,11 @@
 #include "hierface/core/progress.hpp"
 #include "hierface/core/text.hpp"
 #include "hierface/eval/face_psnr.hpp"
+#include "hierface/eval/ssim.hpp"
 #include "hierface/gst/media_reader.hpp"
 #include "hierface/render/colour_filter.hpp"
 #include "hierface/render/compositor.hpp"
+#include "hierface/render/footage_scale.hpp"
 #include "hierface/render/reconstructor.hpp"
 #include "hierface/track/landmark_tracker.hpp"
 
@@ -141,6 +143,8 @@ int runResynth(int argc, char** argv)
              "lut");
     p.flag("no-parent", "skip the parent approximation (docs/method.md section 11)");
     p.flag("no-filter", "do not smooth the colour trajectories");
+    p.flag("no-colour-match", "keep the LUT's colour: do not fit the face's light to the footage's skin at the border");
+    p.flag("no-scale-fit", "fit the face by rotation and translation only (the thesis's fit), at the model's size");
     p.flag("unsharp", "apply the unsharp mask of thesis eq 9.7");
     p.flag("no-detail", "leave out the model's detail layers (hierface detail)");
     p.flag("bilinear", "warp the textures bilinearly (before issue 12) instead of with cubic interpolation");
@@ -193,13 +197,24 @@ int runResynth(int argc, char** argv)
     // Opened before the work so an unwritable output fails at once.
     Mp4Output writer(out, cv::Size(info.width, info.height), fps, quality, std::move(audio), info.sampleRate);
 
+    render::CompositorOptions co;
+    co.feather = feather;
+    co.scaleFit = !p.has("no-scale-fit");
+    co.matchColour = !p.has("no-colour-match");
+    // The face's size in the footage over the model's (1 without scale fit):
+    // footage at another size is analysed at the model's scale and the face
+    // rendered at the footage's (docs/method.md §11, §12).
+    const Landmarks meanFace = recon.meanFaceShape();
+    const auto faceScale = [&](const Landmarks& at) { return render::pasteScale(meanFace, at, co); };
+
     // Pass 1: parameters and colours.
     const size_t nodes = model->nodes.size();
     std::vector<FrameParams> frames;
-    long unusable = 0;
+    long unusable = 0, corrupted = 0;
     {
         gst::VideoReader reader(clip.videoPath);
-        cv::Mat bgr;
+        cv::Mat bgr, analysed;
+        Landmarks analysedPoints;
         double pts = 0;
         std::vector<double> ownAlpha(nodes), ownBeta(nodes);  // the frame's own photometric normalisation
         // The landmark file knows the frame count; the container's guess can be
@@ -208,12 +223,15 @@ int runResynth(int argc, char** argv)
         while (reader.next(bgr, pts)) {
             FrameParams f;
             const size_t i = frames.size();
-            if (i < landmarks.size() && landmarks[i].allFinite()) {
+            if (reader.lastFrameCorrupted()) {
+                ++corrupted;  // grey before the first key frame: no face to replace
+            } else if (i < landmarks.size() && landmarks[i].allFinite()) {
                 try {
-                    const shape::Shape2d ext = model::extendedShape(landmarks[i]);
+                    render::toModelScale(bgr, landmarks[i], faceScale(landmarks[i]), analysed, analysedPoints);
+                    const shape::Shape2d ext = model::extendedShape(analysedPoints);
                     f.c.resize(nodes);
                     for (size_t k = 0; k < nodes; ++k) {
-                        const model::NodeAnalysis a = model->nodes[k].analyse(bgr, ext);
+                        const model::NodeAnalysis a = model->nodes[k].analyse(analysed, ext);
                         f.c[k] = p.has("mean-face") ? Eigen::VectorXd() : a.c;
                         ownAlpha[k] = a.alpha;
                         ownBeta[k] = a.beta;
@@ -261,11 +279,9 @@ int runResynth(int argc, char** argv)
         stripAt.push_back(static_cast<size_t>(std::lround(k * (frames.size() - 1) / double(kStripFrames - 1))));
     std::vector<cv::Mat> stripBefore, stripAfter;
     std::vector<Landmarks> stripShapes;
-    render::CompositorOptions co;
-    co.feather = feather;
     render::Compositor compositor(co);
     render::FaceRender face;
-    std::vector<double> psnr;
+    std::vector<double> psnr, upperSsim;
     std::vector<Comparison> compare;
     for (const auto& path : splitCommas(p.get("compare"), EmptyFields::Skip)) {
         compare.push_back({path, std::make_unique<gst::VideoReader>(path), {}, {}});
@@ -287,6 +303,7 @@ int runResynth(int argc, char** argv)
                 if (!c.reader->next(c.frame, pts))
                     throw DataError(withPath(c.path, "has fewer frames than " + clip.videoPath + "."));
             if (i < frames.size() && frames[i].face) {
+                recon.setRenderScale(faceScale(landmarks[i]));
                 recon.compose(frames[i].c, frames[i].colours, face);
                 for (const auto& u : recon.detailUse())
                     if (u.trainingFrame >= 0) {
@@ -299,6 +316,8 @@ int runResynth(int argc, char** argv)
                 const double db = eval::maskedPsnr(bgr, composed, mask);
                 if (std::isfinite(db)) {
                     psnr.push_back(db);
+                    const double s = eval::ssim(bgr, composed, eval::upperFaceBox(landmarks[i], bgr.size()));
+                    if (std::isfinite(s)) upperSsim.push_back(s);
                     for (auto& c : compare) c.psnr.push_back(eval::maskedPsnr(bgr, c.frame, mask));
                 }
                 outFrame = &composed;
@@ -322,6 +341,7 @@ int runResynth(int argc, char** argv)
     if (p.has("strip") && !stripBefore.empty()) plot::writePng(p.get("strip"), beforeAfterStrip(stripBefore, stripAfter, stripShapes));
 
     const auto [mean, minimum] = meanAndMin(psnr);
+    const auto [ssimMean, ssimMin] = meanAndMin(upperSsim);
     std::string compared;
     for (const auto& c : compare) {
         const auto [m, lo] = meanAndMin(c.psnr);
@@ -338,18 +358,24 @@ int runResynth(int argc, char** argv)
         const std::string line = std::string("{\"clip\":") + jsonString(clip.videoPath) + ",\"output\":" + jsonString(out) +
                                  ",\"frames\":" + std::to_string(frames.size()) + ",\"face_frames\":" +
                                  std::to_string(psnr.size()) + ",\"no_face\":" + std::to_string(noFace) +
+                                 ",\"undecodable\":" + std::to_string(corrupted) +
                                  ",\"psnr_mean\":" + jsonNumber(mean) + ",\"psnr_min\":" + jsonNumber(minimum) +
+                                 ",\"upper_ssim_mean\":" + jsonNumber(ssimMean) + ",\"upper_ssim_min\":" + jsonNumber(ssimMin) +
                                  ",\"parent\":" + (ro.parentApproximation ? "true" : "false") + ",\"filter\":" +
                                  (p.has("no-filter") ? "false" : "true") + ",\"photometric\":" + jsonString(photometric) +
+                                 ",\"scale_fit\":" + (co.scaleFit ? "true" : "false") +
+                                 ",\"colour_match\":" + (co.matchColour ? "true" : "false") +
                                  ",\"mean_face\":" + (p.has("mean-face") ? "true" : "false") + ",\"seconds\":" +
                                  jsonNumber(wall) + (compare.empty() ? "" : ",\"compare\":[" + compared + "]") + "}\n";
         std::ofstream f(p.get("psnr"), std::ios::app);
         if (!(f << line) || !f.flush()) throw IoError(withPath(p.get("psnr"), "cannot append the PSNR line."));
     }
-    std::printf("resynth: %s: %zu frames (%ld without a usable face copied through, %ld of them not like the model; "
-                "%lld background warps skipped as folding); face PSNR mean %s dB, min %s dB; %.1f s (%.1f ms/frame) -> %s\n",
-                clip.videoPath.c_str(), frames.size(), noFace, unusable, static_cast<long long>(compositor.foldedFrames()),
-                jsonNumber(mean).c_str(), jsonNumber(minimum).c_str(), wall, 1e3 * wall / frames.size(), out.c_str());
+    std::printf("resynth: %s: %zu frames (%ld without a usable face copied through, %ld of them not like the model, "
+                "%ld not decodable; "
+                "%lld background warps skipped as folding); face PSNR mean %s dB, min %s dB; upper-face SSIM mean %s; "
+                "%.1f s (%.1f ms/frame) -> %s\n",
+                clip.videoPath.c_str(), frames.size(), noFace, unusable, corrupted, static_cast<long long>(compositor.foldedFrames()),
+                jsonNumber(mean).c_str(), jsonNumber(minimum).c_str(), jsonNumber(ssimMean).c_str(), wall, 1e3 * wall / frames.size(), out.c_str());
     return 0;
 }
 

@@ -115,7 +115,13 @@ LandmarkTrack processClip(const ClipEntry& clip, track::LandmarkTracker& tracker
             // clips) comes back as GST_CLOCK_TIME_NONE; place it on the grid.
             if (!(pts >= 0 && pts < 1e7)) pts = k * static_cast<double>(t.fpsDen) / t.fpsNum;
             LandmarkFrame f;
-            if (cached) {
+            if (reader.lastFrameCorrupted()) {
+                // Grey garbage before the first key frame: no face, and the
+                // tracker must not follow it into the first real frame.
+                f.index = k;
+                f.time = pts;
+                if (!cached) tracker.reset();
+            } else if (cached) {
                 if (k < static_cast<int>(cached->frames.size())) f = cached->frames[k];
                 f.index = k;
             } else {

@@ -1,11 +1,13 @@
 # Evaluation: the lip-sync judge (judge.hpp), blinks in eye-open
-# trajectories (blinks.hpp), face-region PSNR (face_psnr.hpp), picture
-# sharpness and flicker against the original (sharpness.hpp, detail_meter.hpp).
+# trajectories (blinks.hpp), face-region PSNR (face_psnr.hpp) and SSIM
+# (ssim.hpp), picture sharpness and flicker against the original
+# (sharpness.hpp, detail_meter.hpp).
 hf_lib_incdirs += include_directories('include')
 hf_lib_sources += files(
   'src/blinks.cpp',
   'src/detail_meter.cpp',
   'src/face_psnr.cpp',
+  'src/ssim.cpp',
   'src/judge.cpp',
   'src/judge_json.cpp',
   'src/loudness_baseline.cpp',

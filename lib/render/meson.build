@@ -4,9 +4,12 @@
 hf_lib_incdirs += include_directories('include')
 hf_lib_sources += files(
   'src/colour_filter.cpp',
+  'src/colour_match.cpp',
   'src/compositor.cpp',
   'src/compositor_warp.cpp',
   'src/compositor_paste.cpp',
+  'src/antialias.cpp',
+  'src/footage_scale.cpp',
   'src/reconstructor.cpp',
   'src/temporal_filter.cpp',
 )

@@ -21,10 +21,17 @@
  * need resampling upstream.
  *
  * A background frame without landmarks, or without a face frame (or face
- * shape) at its time, passes through unchanged; such frames are counted in
+ * shape) at its time, or marked GST_BUFFER_FLAG_CORRUPTED (clipsrc marks the
+ * grey frames decoded before a clip's first key frame), passes through
+ * unchanged; such frames are counted in
  * `passed-through` and the first one logs a GST_WARNING. A frame whose
  * background warp would fold a triangle is composited without the warp and
  * counted in `folded-frames`.
+ *
+ * `scale-fit` (on) fits the face's scale too, for footage at another size
+ * than the model's; `colour-match` (off) fits the face's brightness,
+ * contrast and tint to the footage's skin at the paste border, for footage
+ * under other light.
  *
  * `region` (landmark indices, e.g. "48-67,31-35,4-12") pastes only the
  * convex hull of those face points and warps only those landmarks, so the
@@ -60,7 +67,7 @@ GST_DEBUG_CATEGORY_STATIC(bg_compose_debug);
 namespace {
 
 enum { PROP_0, PROP_FEATHER, PROP_WARP_BACKGROUND, PROP_SCALE_FIT, PROP_FACE_EOS, PROP_PASSED_THROUGH,
-       PROP_FOLDED_FRAMES, PROP_REGION };
+       PROP_FOLDED_FRAMES, PROP_REGION, PROP_COLOUR_MATCH };
 
 enum class FaceEos { Hold = 0, Stop = 1 };
 
@@ -152,6 +159,7 @@ static void gst_bg_compose_set_property(GObject* object, guint id, const GValue*
     case PROP_FEATHER: s.compositor.feather = g_value_get_int(value); break;
     case PROP_WARP_BACKGROUND: s.compositor.warpBackground = g_value_get_boolean(value); break;
     case PROP_SCALE_FIT: s.compositor.scaleFit = g_value_get_boolean(value); break;
+    case PROP_COLOUR_MATCH: s.compositor.matchColour = g_value_get_boolean(value); break;
     case PROP_FACE_EOS:
         s.faceEos = static_cast<FaceEos>(g_value_get_enum(value));
         g_object_set(self->face, "repeat-after-eos", s.faceEos == FaceEos::Hold, nullptr);
@@ -170,6 +178,7 @@ static void gst_bg_compose_get_property(GObject* object, guint id, GValue* value
     case PROP_FEATHER: g_value_set_int(value, s.compositor.feather); break;
     case PROP_WARP_BACKGROUND: g_value_set_boolean(value, s.compositor.warpBackground); break;
     case PROP_SCALE_FIT: g_value_set_boolean(value, s.compositor.scaleFit); break;
+    case PROP_COLOUR_MATCH: g_value_set_boolean(value, s.compositor.matchColour); break;
     case PROP_FACE_EOS: g_value_set_enum(value, static_cast<gint>(s.faceEos)); break;
     case PROP_PASSED_THROUGH: g_value_set_uint64(value, p->passedThrough.load()); break;
     case PROP_FOLDED_FRAMES: g_value_set_uint64(value, p->folded.load()); break;
@@ -325,7 +334,11 @@ static GstFlowReturn gst_bg_compose_aggregate_frames(GstVideoAggregator* vagg, G
     HfLandmarksMeta* keep = nullptr;
     bool composited = false;
     GstFlowReturn ret = GST_FLOW_OK;
-    if (!landmarks_of(bg->buffer, bgLm)) {
+    if (GST_BUFFER_FLAG_IS_SET(bg->buffer, GST_BUFFER_FLAG_CORRUPTED)) {
+        // Grey garbage decoded without its reference frames (clipsrc marks
+        // them): whatever landmarks it carries, it has no face to replace.
+        pass_through(self, bg, &out, "background frame marked corrupted (not decodable)", &keep);
+    } else if (!landmarks_of(bg->buffer, bgLm)) {
         pass_through(self, bg, &out, "background frame without landmarks", &keep);
     } else if (!face || !landmarks_of(face->buffer, faceShape)) {
         pass_through(self, bg, &out, face ? "face frame without its shape meta" : "no face frame at this time", &keep);
@@ -338,7 +351,8 @@ static GstFlowReturn gst_bg_compose_aggregate_frames(GstVideoAggregator* vagg, G
         try {
             if (o.feather != p->compositor->options().feather ||
                 o.warpBackground != p->compositor->options().warpBackground ||
-                o.scaleFit != p->compositor->options().scaleFit)
+                o.scaleFit != p->compositor->options().scaleFit ||
+                o.matchColour != p->compositor->options().matchColour)
                 p->compositor->setOptions(o);
             const cv::Mat faceMat = hf::gst::wrapFrame(face);
             const GstVideoFormat fmt = GST_VIDEO_FRAME_FORMAT(bg);
@@ -410,7 +424,13 @@ static void gst_bg_compose_class_init(GstBgComposeClass* klass)
                              playing));
     g_object_class_install_property(gobject, PROP_SCALE_FIT,
         g_param_spec_boolean("scale-fit", "Scale fit",
-                             "Fit scale as well as rotation and translation (footage at another zoom)", d.scaleFit,
+                             "Fit scale as well as rotation and translation (footage at another size than the "
+                             "model's; render the face at that size with hierrecon width/height)", d.scaleFit,
+                             playing));
+    g_object_class_install_property(gobject, PROP_COLOUR_MATCH,
+        g_param_spec_boolean("colour-match", "Colour match",
+                             "Fit the face's brightness, contrast and tint to the footage's skin along the inside of "
+                             "the paste border (footage under other light than the model's)", d.matchColour,
                              playing));
     g_object_class_install_property(gobject, PROP_FACE_EOS,
         g_param_spec_enum("face-eos", "Face EOS", "What to do when the face stream ends before the background",

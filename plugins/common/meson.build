@@ -3,6 +3,7 @@
 hierface_gst_sources += files(
   'src/media_reader.cpp',
   'src/clipsrc_bin.cpp',
+  'src/concealed_frames.cpp',
   'src/media_writer.cpp',
   'src/stream_caps.cpp',
   'src/frame_wrap.cpp',

@@ -134,6 +134,15 @@ static gboolean gst_hier_recon_start(GstHierRecon* self)
         GST_ELEMENT_WARNING(self, RESOURCE, SETTINGS, ("%s", all.c_str()), (nullptr));
     }
     p->outSize = output_size(p->recon->canvasSize(), s.width, s.height);
+    // An output in the canvas's proportions is drawn at its size (one warp
+    // from the shape-free texture, as sharp as the texture allows) instead of
+    // drawn at the model's size and resized; other proportions are resized.
+    {
+        const cv::Size c = p->recon->canvasSize();
+        const double scale = double(p->outSize.width) / c.width;
+        if (std::abs(c.height * scale - p->outSize.height) <= 1.0 && scale >= 1.0 / 16 && scale <= 16.0)
+            p->recon->setRenderScale(scale);
+    }
     GstCaps* caps = gst_caps_new_simple("video/x-raw", "format", G_TYPE_STRING, "RGBA", "width", G_TYPE_INT,
                                         p->outSize.width, "height", G_TYPE_INT, p->outSize.height, "framerate",
                                         GST_TYPE_FRACTION_RANGE, 1, 1, 1000, 1, "pixel-aspect-ratio",
@@ -278,7 +287,8 @@ static void gst_hier_recon_class_init(GstHierReconClass* klass)
             d.parentApproximation, flags));
     g_object_class_install_property(gobject, PROP_WIDTH,
         g_param_spec_int("width", "Width",
-            "Output width in pixels (0: the model's canvas width, or kept in proportion to height)", 0, kMaxSize, 0,
+            "Output width in pixels (0: the model's canvas width, or kept in proportion to height); in the "
+            "canvas's proportions the face is drawn at that size, not resized", 0, kMaxSize, 0,
             flags));
     g_object_class_install_property(gobject, PROP_HEIGHT,
         g_param_spec_int("height", "Height",

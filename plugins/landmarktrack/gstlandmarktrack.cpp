@@ -273,7 +273,11 @@ static GstFlowReturn gst_landmark_track_transform_frame_ip(GstVideoFilter* filte
     const int index = p->frame++;
     hf::track::FrameResult r;
     try {
-        if (p->input) {
+        if (GST_BUFFER_FLAG_IS_SET(frame->buffer, GST_BUFFER_FLAG_CORRUPTED)) {
+            // Grey garbage before the first key frame (clipsrc marks it): no
+            // face, and the tracker starts afresh on the first real frame.
+            if (!p->input) p->tracker->reset();
+        } else if (p->input) {
             r = frame_from_file(p, t);
         } else {
             hf::gst::frameToGray(frame, p->gray);

@@ -46,4 +46,14 @@ model::BuildOptions smallBlockOptions(const std::string& layout)
     return o;
 }
 
+std::shared_ptr<const model::SpeakerModel> syntheticModel1()
+{
+    static const auto m = [] {
+        RenderedFrames f(syntheticCorpus());
+        return std::make_shared<const model::SpeakerModel>(
+            model::buildSpeakerModel(syntheticCorpus().training, f, smallBlockOptions("model1")));
+    }();
+    return m;
+}
+
 }  // namespace hf::test

@@ -4,6 +4,7 @@
 #pragma once
 
 #include "hierface/model/model_builder.hpp"
+#include "hierface/model/speaker_model.hpp"
 #include "hierface/synthetic/speaker.hpp"
 
 #include <memory>
@@ -35,5 +36,9 @@ private:
 
 // Build options with small PCA blocks, so eigenspace merging is exercised.
 model::BuildOptions smallBlockOptions(const std::string& layout);
+
+// Model 1 built once per process from the synthetic corpus' training clips
+// (the render tests' shared fixture).
+std::shared_ptr<const model::SpeakerModel> syntheticModel1();
 
 }  // namespace hf::test

@@ -208,11 +208,13 @@ TEST(BgCompose, Pads)
         if (p) gst_object_unref(p);
     }
     gint feather = 0;
-    gboolean warp = FALSE, scale = TRUE;
-    g_object_get(e, "feather", &feather, "warp-background", &warp, "scale-fit", &scale, nullptr);
+    gboolean warp = FALSE, scale = FALSE, colour = TRUE;
+    g_object_get(e, "feather", &feather, "warp-background", &warp, "scale-fit", &scale, "colour-match", &colour,
+                 nullptr);
     EXPECT_EQ(feather, 10);
     EXPECT_TRUE(warp);
-    EXPECT_FALSE(scale);
+    EXPECT_TRUE(scale);  // footage at another size than the model's (issue 12)
+    EXPECT_FALSE(colour);
     gst_object_unref(e);
 }
 

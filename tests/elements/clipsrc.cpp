@@ -2,6 +2,7 @@
 // frames, samples and timestamp contiguity on GRID and on synthetic clips
 // made on the fly, errors for missing and foreign files.
 #include "hierface/core/error.hpp"
+#include "hierface/gst/concealed_frames.hpp"
 #include "hierface/gst/media_reader.hpp"
 #include "hierface/gst/media_writer.hpp"
 #include "test_support.hpp"
@@ -13,8 +14,10 @@
 
 #include <algorithm>
 #include <cmath>
+#include <cstring>
 #include <filesystem>
 #include <fstream>
+#include <functional>
 
 namespace {
 
@@ -140,6 +143,63 @@ TEST(MediaReader, SyntheticClipFramesAndColours)
     EXPECT_EQ(pts.size(), 50u);
     expectContiguous(pts, 0.04);
     EXPECT_TRUE(r.warnings().empty()) << r.warnings().front();
+    EXPECT_EQ(r.corruptedFrames(), 0);  // real pictures from the first frame on
+}
+
+// The concealment-grey measure on hand-made frames: exact neutral grey
+// counts, a grey one step off in chroma (or outside 126..130 in luma) does
+// not; RGB formats need R = G = B.
+TEST(ConcealedFrames, ExactNeutralGreyOnly)
+{
+    const auto fraction = [](GstVideoFormat format, const std::function<void(GstVideoFrame&)>& fill) {
+        GstVideoInfo vi;
+        gst_video_info_set_format(&vi, format, 64, 48);
+        GstBuffer* buf = gst_buffer_new_allocate(nullptr, GST_VIDEO_INFO_SIZE(&vi), nullptr);
+        GstVideoFrame f;
+        EXPECT_TRUE(gst_video_frame_map(&f, &vi, buf, GST_MAP_READWRITE));
+        fill(f);
+        const double v = hf::gst::concealedFraction(&f);
+        gst_video_frame_unmap(&f);
+        gst_buffer_unref(buf);
+        return v;
+    };
+    const auto planes = [](int y, int u, int v) {
+        return [=](GstVideoFrame& f) {
+            const int value[3] = {y, u, v};
+            for (int c = 0; c < 3; ++c)
+                for (int r = 0; r < GST_VIDEO_FRAME_COMP_HEIGHT(&f, c); ++r)
+                    memset(static_cast<guint8*>(GST_VIDEO_FRAME_COMP_DATA(&f, c)) + r * GST_VIDEO_FRAME_COMP_STRIDE(&f, c),
+                           value[c], size_t(GST_VIDEO_FRAME_COMP_WIDTH(&f, c)));
+        };
+    };
+    EXPECT_DOUBLE_EQ(fraction(GST_VIDEO_FORMAT_I420, planes(128, 128, 128)), 1.0);
+    EXPECT_DOUBLE_EQ(fraction(GST_VIDEO_FORMAT_I420, planes(126, 128, 128)), 1.0);
+    EXPECT_DOUBLE_EQ(fraction(GST_VIDEO_FORMAT_I420, planes(128, 129, 128)), 0.0);
+    EXPECT_DOUBLE_EQ(fraction(GST_VIDEO_FORMAT_I420, planes(131, 128, 128)), 0.0);
+    EXPECT_DOUBLE_EQ(fraction(GST_VIDEO_FORMAT_Y444, planes(128, 128, 128)), 1.0);
+    // A quarter of the picture grey, the rest coloured.
+    EXPECT_NEAR(fraction(GST_VIDEO_FORMAT_I420, [&](GstVideoFrame& f) {
+                    planes(128, 160, 100)(f);
+                    for (int r = 0; r < GST_VIDEO_FRAME_COMP_HEIGHT(&f, 1) / 2; ++r)
+                        for (int c = 1; c < 3; ++c)
+                            memset(static_cast<guint8*>(GST_VIDEO_FRAME_COMP_DATA(&f, c)) + r * GST_VIDEO_FRAME_COMP_STRIDE(&f, c),
+                                   128, size_t(GST_VIDEO_FRAME_COMP_WIDTH(&f, c) / 2));
+                }),
+                0.25, 1e-9);
+    const auto rgb = [](int r, int g, int b) {
+        return [=](GstVideoFrame& f) {
+            for (int y = 0; y < GST_VIDEO_FRAME_HEIGHT(&f); ++y)
+                for (int x = 0; x < GST_VIDEO_FRAME_WIDTH(&f); ++x) {
+                    guint8* p = static_cast<guint8*>(GST_VIDEO_FRAME_PLANE_DATA(&f, 0)) +
+                                y * GST_VIDEO_FRAME_PLANE_STRIDE(&f, 0) + 4 * x;
+                    p[GST_VIDEO_FRAME_COMP_OFFSET(&f, 0)] = guint8(r);
+                    p[GST_VIDEO_FRAME_COMP_OFFSET(&f, 1)] = guint8(g);
+                    p[GST_VIDEO_FRAME_COMP_OFFSET(&f, 2)] = guint8(b);
+                }
+        };
+    };
+    EXPECT_DOUBLE_EQ(fraction(GST_VIDEO_FORMAT_BGRx, rgb(128, 128, 128)), 1.0);
+    EXPECT_DOUBLE_EQ(fraction(GST_VIDEO_FORMAT_BGRx, rgb(128, 128, 127)), 0.0);
 }
 
 TEST(MediaReader, SyntheticClipAudio)
@@ -367,6 +427,29 @@ TEST(Grid, DamagedClipStillGivesIncreasingTimes)
     bool retimed = false;
     for (const auto& w : r.warnings()) retimed |= w.find("re-timed") != std::string::npos;
     EXPECT_TRUE(retimed);
+}
+
+// bbizzn starts mid-GOP: its first 12 frames are concealment grey plus
+// residuals. The reader marks exactly those, says how many, and the next
+// frames (the same speaker's face) are not marked.
+TEST(Grid, UndecodableLeadingFramesAreMarked)
+{
+    HF_REQUIRE_GRID();
+    const std::string clip = hf::test::gridDir() + "/video/bbizzn.mpg";
+    HF_REQUIRE_FILE(clip);
+    hf::gst::VideoReader r(clip);
+    cv::Mat bgr;
+    double t;
+    std::vector<bool> marked;
+    while (r.next(bgr, t)) marked.push_back(r.lastFrameCorrupted());
+    ASSERT_EQ(marked.size(), 75u);
+    for (size_t i = 0; i < marked.size(); ++i) EXPECT_EQ(marked[i], i < 12) << "frame " << i;
+    EXPECT_EQ(r.corruptedFrames(), 12);
+    bool counted = false;
+    for (const auto& w : r.warnings()) counted |= w.find("first 12 video frames") != std::string::npos;
+    EXPECT_TRUE(counted);
+    EXPECT_EQ(hf::gst::leadingCorruptedFrames(clip), 12);
+    EXPECT_EQ(hf::gst::leadingCorruptedFrames(gridClip()), 0);
 }
 
 TEST(Grid, AudioIsComplete)

@@ -12,6 +12,7 @@
 #include "hierface/eval/silence.hpp"
 #include "hierface/core/word_alignment.hpp"
 #include "test_support.hpp"
+#include "hierface/eval/ssim.hpp"
 
 #include <opencv2/imgproc.hpp>
 
@@ -640,6 +641,39 @@ TEST(FacePsnr, ReplacedMaskIsTheFaceAlphaMovedByTheFit)
     EXPECT_EQ(mask.at<uchar>(60, 35), 0);
     EXPECT_EQ(mask.at<uchar>(10, 10), 0);
     EXPECT_NEAR(cv::countNonZero(mask > 127), 20 * 20, 2 * 20 + 2);
+}
+
+// SSIM: 1 for identical images, lower for a blur (lost structure) than for
+// a small brightness offset (kept structure), independent of the channel
+// order only through the grey conversion; NaN outside the frame.
+TEST(Ssim, StructureNotBrightness)
+{
+    cv::Mat a(120, 160, CV_8UC3);
+    std::mt19937 rng(7);
+    cv::randu(a, cv::Scalar::all(40), cv::Scalar::all(200));
+    cv::GaussianBlur(a, a, cv::Size(0, 0), 1.0);
+    const cv::Rect box(30, 20, 80, 60);
+    EXPECT_NEAR(ssim(a, a, box), 1.0, 1e-12);
+    cv::Mat blurred, brighter;
+    cv::GaussianBlur(a, blurred, cv::Size(0, 0), 2.0);
+    a.convertTo(brighter, -1, 1.0, 8.0);
+    const double sb = ssim(a, blurred, box), sl = ssim(a, brighter, box);
+    EXPECT_LT(sb, 0.8);
+    EXPECT_GT(sl, 0.97);
+    EXPECT_LT(sl, 1.0);
+    EXPECT_NEAR(ssim(a, blurred, box), ssim(blurred, a, box), 1e-12);  // symmetric
+    EXPECT_TRUE(std::isnan(ssim(a, a, cv::Rect(500, 500, 10, 10))));
+    EXPECT_THROW(ssim(a, cv::Mat(10, 10, CV_8UC3), box), hf::InvalidArgument);
+}
+
+TEST(Ssim, UpperFaceBoxSpansBrowsToEyes)
+{
+    Landmarks p = Landmarks::Zero();
+    for (int i = 0; i < 68; ++i) p.row(i) << 100 + i, 50 + 2 * i;
+    const cv::Rect b = upperFaceBox(p, cv::Size(400, 400));
+    EXPECT_EQ(b, cv::Rect(cv::Point(117, 84), cv::Point(148, 145)));
+    p(20, 0) = std::numeric_limits<double>::quiet_NaN();
+    EXPECT_TRUE(upperFaceBox(p, cv::Size(400, 400)).empty());
 }
 
 }  // namespace

@@ -20,15 +20,7 @@
 namespace hf::render {
 namespace {
 
-std::shared_ptr<const model::SpeakerModel> model1()
-{
-    static const auto m = [] {
-        test::RenderedFrames f(test::syntheticCorpus());
-        return std::make_shared<const model::SpeakerModel>(
-            model::buildSpeakerModel(test::syntheticCorpus().training, f, test::smallBlockOptions("model1")));
-    }();
-    return m;
-}
+std::shared_ptr<const model::SpeakerModel> model1() { return test::syntheticModel1(); }
 
 std::vector<Eigen::VectorXd> meanParams(const model::SpeakerModel& m)
 {

@@ -2,6 +2,7 @@
 // steps. The pixel work is in compositor_warp.cpp and compositor_paste.cpp.
 #include "hierface/render/compositor.hpp"
 
+#include "colour_match.hpp"
 #include "compositor_kernels.hpp"
 #include "hierface/core/error.hpp"
 #include "hierface/shape/procrustes.hpp"
@@ -73,6 +74,11 @@ shape::Similarity fitFaceShape(const Landmarks& faceShape, const Landmarks& back
     return shape::procrustes(src, dst, withScale).transform;
 }
 
+double pasteScale(const Landmarks& faceShape, const Landmarks& background, const CompositorOptions& o)
+{
+    return o.scaleFit ? fitFaceShape(faceShape, background, o.fitPoints, true).scale : 1.0;
+}
+
 namespace {
 
 // One landmark index of a region item, or -1 when `text` is not all digits.
@@ -137,6 +143,8 @@ void checkOptions(const CompositorOptions& o)
         throw InvalidArgument("Compositor: fitPoints index " + std::to_string(p.front() < 0 ? p.front() : p.back()) +
                               " is not an iBUG-68 index.");
     if (!o.region.empty()) parseRegion(regionText(o.region));  // the same checks as the text form
+    if (!(o.colourSmoothing >= 0.0 && o.colourSmoothing < 1.0))
+        throw InvalidArgument("Compositor: colourSmoothing " + std::to_string(o.colourSmoothing) + " is not in [0, 1).");
 }
 
 // faceRgba with alpha zeroed outside the convex hull of `region`'s points
@@ -183,6 +191,26 @@ void Compositor::setOptions(const CompositorOptions& options)
 {
     checkOptions(options);
     opt_ = options;
+}
+
+void Compositor::matchColour(const cv::Mat& face, const Landmarks& faceShape, const shape::Similarity& faceToOut,
+                             const cv::Mat& out, ChannelOrder order)
+{
+    // Band and cells relative to the face's size (outer eye corners), so
+    // the fit sees the same skin at any render scale.
+    const double eyes = (faceShape.row(45) - faceShape.row(36)).norm();
+    const double band = std::max(4.0, 0.3 * eyes), cell = std::max(3.0, 0.12 * eyes);
+    const detail::ColourMap m = detail::fitColourMap(face, faceToOut, out, order, band, cell, matchMask_, matchDist_);
+    if (m.cells > 0) {
+        const double keep = colourValid_ ? opt_.colourSmoothing : 0.0;
+        colourGain_ = keep * colourGain_ + (1 - keep) * m.gain;
+        colourOffset_ = keep * colourOffset_ + (1 - keep) * m.offset;
+        colourValid_ = true;
+    }
+    // No estimate this frame: the last map, or none before the first.
+    detail::ColourMap use;
+    if (colourValid_) use.gain = colourGain_, use.offset = colourOffset_;
+    detail::applyColourMap(face, use, matchedFace_);
 }
 
 ComposeResult Compositor::compose(const cv::Mat& background, const Landmarks& backgroundLandmarks,
@@ -242,6 +270,12 @@ ComposeResult Compositor::compose(const cv::Mat& background, const Landmarks& ba
     if (!opt_.region.empty()) {
         cutToRegion(faceRgba, faceShape, opt_.region, regionMask_, regionAlpha_, regionFace_);
         face = &regionFace_;
+    }
+    if (opt_.matchColour) {
+        matchColour(*face, faceShape, r.transform, out, order);
+        r.colourGain = colourGain_;
+        r.colourOffset = colourOffset_;
+        face = &matchedFace_;
     }
     if (detail::prepareFace(*face, opt_.feather, alpha_, mask_, dist_, premultiplied_, view, origin)) {
         const cv::Rect pasted = detail::pasteFace(view, origin, r.transform, order, out);

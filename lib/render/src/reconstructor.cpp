@@ -1,5 +1,7 @@
 #include "hierface/render/reconstructor.hpp"
 
+#include "antialias.hpp"
+
 #include "hierface/core/error.hpp"
 #include "hierface/texture/yiq.hpp"
 
@@ -131,6 +133,28 @@ Reconstructor::Reconstructor(std::shared_ptr<const model::SpeakerModel> model, c
     ones_ = cv::Mat(root.frameSize, CV_8UC1, cv::Scalar(0));
     ones_.setTo(255, root.warp->mask());
     if (options.parentApproximation) buildParentProjection();
+}
+
+void Reconstructor::setRenderScale(double scale)
+{
+    if (!(scale >= 1.0 / 16 && scale <= 16.0))
+        throw InvalidArgument("the render scale " + std::to_string(scale) + " is not between 1/16 and 16.");
+    const cv::Size base = model_->nodes[0].frameSize + cv::Size(2 * options_.margin, 2 * options_.margin);
+    canvas_ = cv::Size(int(std::ceil(base.width * scale)), int(std::ceil(base.height * scale)));
+    scale_ = scale;
+}
+
+Landmarks Reconstructor::meanFaceShape() const
+{
+    const model::NodeModel& root = model_->nodes[0];
+    const shape::Shape2d mean = root.pdm.meanShape().rowwise() + offset_;
+    Landmarks out;
+    for (int p = 0; p < kNumLandmarks; ++p) {
+        const auto it = std::find(root.points.begin(), root.points.end(), p);
+        if (it == root.points.end()) throw InvalidArgument("the root node lacks landmark " + std::to_string(p) + ".");
+        out.row(p) = mean.row(it - root.points.begin());
+    }
+    return out;
 }
 
 void Reconstructor::buildParentProjection()
@@ -312,8 +336,10 @@ void Reconstructor::composeSynthesised(const std::vector<NodeColour>& colours, F
         const int k = owner_[r];
         if (k >= 0) finalShape.row(static_cast<Eigen::Index>(r)) += displacement[static_cast<size_t>(k)].row(ownerRow_[r]);
     }
-    out.extended = finalShape.rowwise() + offset_;
+    out.extended = (finalShape.rowwise() + offset_) * scale_;
     texture::yiqToBgr(merged_, bgr_);
+    if (const double sigma = detail::antialiasSigma(scale_); sigma > 0)
+        detail::lowPassInside(bgr_, root.warp->mask(), sigma, maskF_, bgrF_, blurredMask_);
     canvasBgr_.create(canvas_, CV_8UC3);
     canvasBgr_.setTo(cv::Scalar::all(0));
     canvasMask_.create(canvas_, CV_8UC1);

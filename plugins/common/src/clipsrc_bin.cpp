@@ -13,7 +13,11 @@
  *   ≈400 audio samples (docs/platform.md);
  * - buffer timestamps of each stream are checked for contiguity (next PTS
  *   = PTS + duration within half a buffer); the first jump of each stream
- *   posts a GST_ELEMENT_WARNING naming the file and both timestamps.
+ *   posts a GST_ELEMENT_WARNING naming the file and both timestamps;
+ * - video frames a decoder could not decode (a clip cut mid-GOP starts with
+ *   frames whose references are missing: libav shows them as mid grey, GRID
+ *   bbizzn 12 of them) are marked GST_BUFFER_FLAG_CORRUPTED, and one
+ *   GST_ELEMENT_WARNING gives their count (hierface/gst/concealed_frames.hpp).
  *
  * Further streams of a kind (a second audio track) are not exposed, and a
  * stream whose pad nobody links in pad-added (`clipsrc ! audioconvert ! …`
@@ -29,6 +33,7 @@
  * ]|
  */
 #include "hierface/gst/clipsrc.h"
+#include "hierface/gst/concealed_frames.hpp"
 
 #include <filesystem>
 #include <mutex>
@@ -61,13 +66,26 @@ struct StreamCheck {
     }
 };
 
+// The video stream's leading run of undecodable (concealment grey) frames.
+struct LeadingGrey {
+    GstClipSrc* owner;
+    bool done = false;    // a decodable frame was seen: nothing later is checked
+    guint64 marked = 0;   // frames marked corrupted in the run
+    void reset()
+    {
+        done = false;
+        marked = 0;
+    }
+};
+
 struct ClipSrcPrivate {
-    explicit ClipSrcPrivate(GstClipSrc* self) : videoCheck{self, "video"}, audioCheck{self, "audio"} {}
+    explicit ClipSrcPrivate(GstClipSrc* self) : videoCheck{self, "video"}, audioCheck{self, "audio"}, leading{self} {}
     std::mutex lock;  // guards every field below
     std::string location;
     GstPad* videoPad = nullptr;  // our ghost pads, owned by the element
     GstPad* audioPad = nullptr;
     StreamCheck videoCheck, audioCheck;
+    LeadingGrey leading;
     std::vector<GstElement*> discardSinks;  // fakesinks of unlinked streams, children of the bin
 };
 
@@ -161,6 +179,74 @@ static GstPadProbeReturn check_timestamps(GstPad*, GstPadProbeInfo* info, gpoint
     return GST_PAD_PROBE_OK;
 }
 
+static void warn_leading_grey(GstClipSrc* self, guint64 n)
+{
+    std::string location;
+    {
+        std::lock_guard<std::mutex> g(self->priv->lock);
+        location = self->priv->location;
+    }
+    GST_ELEMENT_WARNING(self, STREAM, DECODE,
+        ("The first %" G_GUINT64_FORMAT " video frames of \"%s\" cannot be decoded (grey: their reference "
+         "frames are missing); they are marked corrupted.", n, location.c_str()),
+        (nullptr));
+}
+
+// Marks the video stream's leading concealment-grey frames corrupted; the
+// first decodable frame (or EOS) ends the run and posts the count.
+static GstPadProbeReturn mark_leading_grey(GstPad* pad, GstPadProbeInfo* info, gpointer data)
+{
+    auto* run = static_cast<LeadingGrey*>(data);
+    ClipSrcPrivate* priv = run->owner->priv;
+    if (info->type & GST_PAD_PROBE_TYPE_EVENT_BOTH) {
+        const GstEventType t = GST_EVENT_TYPE(GST_PAD_PROBE_INFO_EVENT(info));
+        guint64 ended = 0;
+        {
+            std::lock_guard<std::mutex> g(priv->lock);
+            if (t == GST_EVENT_FLUSH_STOP) run->reset();  // a seek to the start meets the same frames again
+            if (t == GST_EVENT_EOS && !run->done) {
+                run->done = true;
+                ended = run->marked;
+            }
+        }
+        if (ended) warn_leading_grey(run->owner, ended);
+        return GST_PAD_PROBE_OK;
+    }
+    {
+        std::lock_guard<std::mutex> g(priv->lock);
+        if (run->done) return GST_PAD_PROBE_OK;
+    }
+    GstBuffer* buf = GST_PAD_PROBE_INFO_BUFFER(info);
+    GstCaps* caps = gst_pad_get_current_caps(pad);
+    GstVideoInfo vi;
+    bool grey = false;
+    if (caps && gst_video_info_from_caps(&vi, caps)) {
+        GstVideoFrame frame;
+        if (gst_video_frame_map(&frame, &vi, buf, GST_MAP_READ)) {
+            grey = hf::gst::concealedFraction(&frame) >= hf::gst::kConcealedFraction;
+            gst_video_frame_unmap(&frame);
+        }
+    }
+    if (caps) gst_caps_unref(caps);
+    if (grey) {
+        buf = gst_buffer_make_writable(buf);
+        GST_BUFFER_FLAG_SET(buf, GST_BUFFER_FLAG_CORRUPTED);
+        GST_PAD_PROBE_INFO_DATA(info) = buf;
+    }
+    guint64 ended = 0;
+    {
+        std::lock_guard<std::mutex> g(priv->lock);
+        if (grey) {
+            ++run->marked;
+        } else {
+            run->done = true;
+            ended = run->marked;
+        }
+    }
+    if (ended) warn_leading_grey(run->owner, ended);
+    return GST_PAD_PROBE_OK;
+}
+
 // A stream nobody linked in pad-added (gst-launch "clipsrc ! audioconvert"
 // leaves `video` unlinked) goes to an internal fakesink, so decodebin never
 // sees NOT_LINKED and the bin's EOS does not wait for a pad nobody reads.
@@ -211,7 +297,15 @@ static void on_pad_added(GstElement*, GstPad* pad, gpointer data)
         gst_object_unref(t);
         slot = ghost;
         check->reset();
+        if (video) priv->leading.reset();
     }
+    // Before the timestamp check: it only reads the buffer, this one may
+    // replace it by a writable copy.
+    if (video)
+        gst_pad_add_probe(pad,
+            GstPadProbeType(GST_PAD_PROBE_TYPE_BUFFER | GST_PAD_PROBE_TYPE_EVENT_DOWNSTREAM |
+                            GST_PAD_PROBE_TYPE_EVENT_FLUSH),
+            mark_leading_grey, &priv->leading, nullptr);
     gst_pad_add_probe(pad,
         GstPadProbeType(GST_PAD_PROBE_TYPE_BUFFER | GST_PAD_PROBE_TYPE_EVENT_DOWNSTREAM |
                         GST_PAD_PROBE_TYPE_EVENT_FLUSH),

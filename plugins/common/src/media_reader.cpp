@@ -351,6 +351,8 @@ struct VideoReader::Impl {
     double lastPts = -1.0;          // seconds; < 0 before the first frame
     std::vector<std::string> retimed;  // one note per re-timed frame (first few)
     long retimedCount = 0;
+    bool lastCorrupted = false;
+    long corrupted = 0;
 };
 
 VideoReader::VideoReader() : impl_(std::make_unique<Impl>()) {}
@@ -383,6 +385,8 @@ void VideoReader::open(const std::string& path)
     impl_->lastPts = -1.0;
     impl_->retimed.clear();
     impl_->retimedCount = 0;
+    impl_->lastCorrupted = false;
+    impl_->corrupted = 0;
     p->play();
     impl_->sink = sink;
     impl_->pipeline = std::move(p);
@@ -414,6 +418,8 @@ bool VideoReader::next(cv::Mat& bgr, double& ptsSeconds)
         GST_VIDEO_FRAME_PLANE_DATA(&frame, 0), GST_VIDEO_FRAME_PLANE_STRIDE(&frame, 0))
         .copyTo(bgr);
     gst_video_frame_unmap(&frame);
+    impl_->lastCorrupted = GST_BUFFER_FLAG_IS_SET(buf, GST_BUFFER_FLAG_CORRUPTED);
+    impl_->corrupted += impl_->lastCorrupted;
     const GstSegment* seg = gst_sample_get_segment(s);
     const GstClockTime pts = GST_BUFFER_PTS(buf);
     const GstClockTime st = seg && GST_CLOCK_TIME_IS_VALID(pts) ? gst_segment_to_stream_time(seg, GST_FORMAT_TIME, pts) : pts;
@@ -447,6 +453,18 @@ int VideoReader::height() const { return impl_->height; }
 double VideoReader::fps() const { return impl_->fps; }
 long VideoReader::frameCount() const { return impl_->frameCount; }
 long VideoReader::framesRead() const { return impl_->framesRead; }
+bool VideoReader::lastFrameCorrupted() const { return impl_->lastCorrupted; }
+long VideoReader::corruptedFrames() const { return impl_->corrupted; }
+
+long leadingCorruptedFrames(const std::string& path)
+{
+    VideoReader reader(path);
+    cv::Mat bgr;
+    double pts = 0;
+    long n = 0;
+    while (reader.next(bgr, pts) && reader.lastFrameCorrupted()) ++n;
+    return n;
+}
 std::vector<std::string> VideoReader::warnings() const
 {
     std::vector<std::string> w = impl_->pipeline ? impl_->pipeline->warnings() : std::vector<std::string>();

@@ -3,15 +3,22 @@
 // own 68 tracked landmarks.
 //
 // Per frame:
-//  1. Similarity fit (rotation + translation, optionally scale) of the face
-//     shape onto the background landmarks, on stableFitPoints() only, so an
-//     open synthetic mouth or a raised brow does not turn or shift the head.
+//  1. Similarity fit (rotation, translation and, by default, scale) of the
+//     face shape onto the background landmarks, on stableFitPoints() only,
+//     so an open synthetic mouth or a raised brow does not turn or shift the
+//     head. Footage at another size than the training clips needs the scale;
+//     render the face at pasteScale() first (Reconstructor::setRenderScale)
+//     so the paste itself resamples at about 1:1.
 //  2. Optional background warp from the background's own landmarks to the
 //     fitted face shape (piecewise affine over warpShape(): landmarks 0..59,
 //     the virtual forehead and a fixed ring), so the old brows, chin and lips
 //     cannot show through the feathered border. A frame whose warp would fold
 //     a triangle is not warped (and counted).
-//  3. The face, moved by the similarity, is blended over the result with a
+//  3. Colour match (optional, `matchColour`): the face's luminance gain and offset and
+//     its I/Q offsets are fitted to the footage's skin along the inside of
+//     the paste border (after the warp), so a face from the training light
+//     takes the footage's brightness, contrast and tint (colour_match.hpp).
+//  4. The face, moved by the similarity, is blended over the result with a
 //     linear feather: weight = alpha/255 · min(1, d/feather), d the Euclidean
 //     distance (face-image pixels) to the nearest pixel outside the mask
 //     (alpha = 0, or outside the face image).
@@ -86,13 +93,25 @@ bool warpFolds(const WarpShape& from, const WarpShape& to, const shape::Triangul
 shape::Similarity fitFaceShape(const Landmarks& faceShape, const Landmarks& background,
                                const std::vector<int>& points, bool withScale);
 
+struct CompositorOptions;
+
+// The scale the similarity fit gives `faceShape` onto `background` over
+// o.fitPoints (1 when o.scaleFit is off): the size to render a face at so
+// that it is pasted 1:1. Same requirements as fitFaceShape.
+double pasteScale(const Landmarks& faceShape, const Landmarks& background, const CompositorOptions& o);
+
 struct CompositorOptions {
     bool warpBackground = true;  // step 2 on/off
     int feather = 10;            // px (face image), >= 0; 0 = hard edge
-    bool scaleFit = false;       // also fit scale (footage at another zoom)
+    bool scaleFit = true;        // fit scale too (false: rotation + translation, the thesis's fit)
     std::vector<int> fitPoints = stableFitPoints();  // >= 2 distinct indices < 68
     double ringMargin = 0.25;    // warp ring margin (fraction of the face box), > 0
     std::vector<int> region;     // iBUG-68 indices pasted (convex hull), >= 3 distinct; empty = whole face mask
+    bool matchColour = false;    // step 3 on/off (off: the face keeps the LUT's colours exactly)
+    // Weight of the previous frames' colour map in this frame's (exponential
+    // smoothing, so the face's light does not flicker with the border's
+    // texture), in [0, 1); 0 = each frame on its own.
+    double colourSmoothing = 0.5;
 };
 
 // "48-67,31-35,4-12" (commas and/or spaces, ranges inclusive) → indices in
@@ -109,6 +128,10 @@ struct ComposeResult {
     bool warped = false;          // the background was warped
     bool folded = false;          // warp requested but skipped: it would fold
     cv::Rect touched;             // only pixels in here may differ from the background
+    // The colour map applied (step 3): Y' = colourGain·Y + colourOffset(0),
+    // I' = I + colourOffset(1), Q' = Q + colourOffset(2); identity when off.
+    double colourGain = 1.0;
+    Eigen::Vector3d colourOffset = Eigen::Vector3d::Zero();
 };
 
 class Compositor {
@@ -140,12 +163,21 @@ public:
     std::int64_t foldedFrames() const { return folded_; }
 
 private:
+    // Step 3: fits (and smooths) the colour map on `face` against `out`
+    // and writes the mapped face into matchedFace_.
+    void matchColour(const cv::Mat& face, const Landmarks& faceShape, const shape::Similarity& faceToOut,
+                     const cv::Mat& out, ChannelOrder order);
+
     CompositorOptions opt_;
     shape::Triangulation triangles_;
     std::int64_t frames_ = 0, folded_ = 0;
     // Scratch reused across frames (see compositor_kernels.hpp).
     cv::Mat alpha_, mask_, dist_, premultiplied_;
     cv::Mat regionFace_, regionMask_, regionAlpha_;  // region: the face with alpha cut to the hull
+    cv::Mat matchMask_, matchDist_, matchedFace_;    // colour match scratch and its result
+    bool colourValid_ = false;                       // colourGain_/colourOffset_ hold a smoothed map
+    double colourGain_ = 1.0;
+    Eigen::Vector3d colourOffset_ = Eigen::Vector3d::Zero();
 };
 
 }  // namespace hf::render

@@ -21,7 +21,10 @@
 //    project it away: the root's PCA has no room for it);
 //  5 warp from the root's mean shape to the merged shape on an RGBA canvas
 //    (alpha = mesh mask incl. the virtual forehead); optional unsharp mask
-//    (eq 9.7).
+//    (eq 9.7). The canvas is drawn at renderScale() times the model frame's
+//    size, so a face pasted into larger or smaller footage is warped from the
+//    shape-free texture once, at the size it is shown, instead of rendered
+//    at the training size and resampled again by the paste.
 // Nodes without input render their mean (c = 0).
 //
 // Speed: a node whose parameters (and colour) repeat from the last frame —
@@ -95,7 +98,19 @@ public:
     Reconstructor(std::shared_ptr<const model::SpeakerModel> model, const ReconstructOptions& options = {});
 
     const model::SpeakerModel& model() const { return *model_; }
+    // The canvas at the current render scale.
     cv::Size canvasSize() const { return canvas_; }
+
+    // Scale of the final warp (step 5): 1 draws the face at the training
+    // frames' size; 2 at twice it (e.g. for 720×576 footage of a 360×288
+    // model). Below 1 the texture is low-pass filtered first (no aliasing).
+    // Requires 1/16 <= scale <= 16 and finite (else hf::InvalidArgument).
+    void setRenderScale(double scale);
+    double renderScale() const { return scale_; }
+    // The root's mean 68 points on the canvas at scale 1: what the face's
+    // rigid points look like before any render scale, for fitting the scale
+    // a background needs (render::pasteScale) before rendering.
+    Landmarks meanFaceShape() const;
 
     // params[k] belongs to model().nodes[k]; an empty vector means c = 0.
     // Requires params.size() == nodes and each non-empty size == the node's
@@ -156,8 +171,9 @@ private:
     void addDetail();
     std::shared_ptr<const model::SpeakerModel> model_;
     ReconstructOptions options_;
-    cv::Size canvas_;
-    Eigen::RowVector2d offset_;             // root model frame → canvas
+    cv::Size canvas_;                       // at scale_
+    double scale_ = 1.0;                    // render scale of step 5
+    Eigen::RowVector2d offset_;             // root model frame → canvas at scale 1
     std::vector<int> order_;                // nodes, parents first
     std::vector<std::vector<int>> rootRow_; // per node: its points' rows in the root
     std::vector<int> owner_;                // per root point: node whose displacement it takes (-1 none)
@@ -176,6 +192,7 @@ private:
     // Parent approximation scratch: coefficients, d_S, the result.
     Eigen::VectorXf coefY_, coefI_, coefQ_, deltaY_, deltaI_, deltaQ_, texY_, texI_, texQ_, yiq_;
     cv::Mat merged_, patch_, bgr_, canvasBgr_, canvasMask_, ones_;
+    cv::Mat maskF_, bgrF_, blurredMask_;  // the low-pass filter before a render below scale 1
 };
 
 }  // namespace hf::render

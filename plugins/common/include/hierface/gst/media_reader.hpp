@@ -66,6 +66,13 @@ public:
     // unknown; frames actually read may differ.
     long frameCount() const;
     long framesRead() const;
+    // Whether the frame of the last next() could not be decoded: clipsrc's
+    // GST_BUFFER_FLAG_CORRUPTED, e.g. the grey frames before a clip's first
+    // key frame (hierface/gst/concealed_frames.hpp). Such a frame has no
+    // face: callers leave it out of training and never paste onto it.
+    bool lastFrameCorrupted() const;
+    // Frames marked so far.
+    long corruptedFrames() const;
     // Warnings posted while reading (e.g. a timestamp jump), one sentence each.
     std::vector<std::string> warnings() const;
 
@@ -73,6 +80,11 @@ private:
     struct Impl;
     std::unique_ptr<Impl> impl_;
 };
+
+// How many frames at the start of the clip cannot be decoded (the leading
+// run lastFrameCorrupted() reports); reads only those frames and one more.
+// Throws as VideoReader does.
+long leadingCorruptedFrames(const std::string& path);
 
 // The whole audio track as mono float samples in [-1, 1] at `sampleRate`
 // (downmixed by audioconvert, resampled by audioresample). Throws

@@ -1,0 +1,152 @@
+// Footage at another size and under other light than the training clips
+// (issue 12; docs/method.md §11, §12): a synthetic frame resynthesised from
+// its own analysed parameters, as `hierface resynth` does, once at its own
+// size and light and once changed. At 2× the face must be fitted with its
+// scale and drawn at the size it is pasted at (not drawn at the training size
+// and blown up by the paste); under ±15 % brightness and contrast the colour
+// match must bring the face to the footage's light.
+#include "hierface/core/landmark_playback.hpp"
+#include "hierface/eval/face_psnr.hpp"
+#include "hierface/eval/ssim.hpp"
+#include "hierface/render/compositor.hpp"
+#include "hierface/render/footage_scale.hpp"
+#include "hierface/render/reconstructor.hpp"
+#include "hierface/texture/yiq.hpp"
+
+#include "synthetic_frames.hpp"
+#include "test_support.hpp"
+
+#include <gtest/gtest.h>
+#include <opencv2/imgproc.hpp>
+
+#include <vector>
+
+namespace hf::render {
+namespace {
+
+std::shared_ptr<const model::SpeakerModel> model1() { return test::syntheticModel1(); }
+
+struct Resynthesis {
+    double psnr = 0, upperSsim = 0;
+    ComposeResult fit;
+    cv::Size canvas;
+};
+
+// One frame analysed at its landmarks and put back, as hierface resynth.
+Resynthesis resynthesise(const cv::Mat& footage, const Landmarks& at, const CompositorOptions& co)
+{
+    Reconstructor recon(model1());
+    const double scale = pasteScale(recon.meanFaceShape(), at, co);
+    cv::Mat analysed;
+    Landmarks points;
+    toModelScale(footage, at, scale, analysed, points);
+    const shape::Shape2d ext = model::extendedShape(points);
+    std::vector<Eigen::VectorXd> c(recon.model().nodes.size());
+    for (size_t n = 0; n < c.size(); ++n)
+        if (recon.model().nodes[n].animated) c[n] = recon.model().nodes[n].analyse(analysed, ext).c;
+    recon.setRenderScale(scale);
+    FaceRender face;
+    recon.render(c, face);
+    Compositor compositor(co);
+    cv::Mat out, alpha, mask;
+    Resynthesis r;
+    r.fit = compositor.compose(footage, at, face.rgba, face.shape, out);
+    r.canvas = face.rgba.size();
+    eval::replacedFaceMask(face.rgba, r.fit, footage.size(), alpha, mask);
+    r.psnr = eval::maskedPsnr(footage, out, mask);
+    r.upperSsim = eval::ssim(footage, out, eval::upperFaceBox(at, footage.size()));
+    return r;
+}
+
+struct Frame {
+    cv::Mat bgr;
+    Landmarks points;
+};
+
+Frame syntheticFrame(int clip, int k)
+{
+    const auto& corpus = test::syntheticCorpus();
+    const auto& c = corpus.clips[static_cast<size_t>(clip)];
+    Frame f;
+    corpus.speaker->renderFrame(c, k, f.bgr);
+    f.points = c.frames[static_cast<size_t>(k)].landmarks;
+    return f;
+}
+
+TEST(Footage, TwiceTheSizeKeepsTheFace)
+{
+    const Frame f = syntheticFrame(1, 40);
+    CompositorOptions co;
+    const Resynthesis native = resynthesise(f.bgr, f.points, co);
+    cv::Mat big;
+    cv::resize(f.bgr, big, f.bgr.size() * 2, 0, 0, cv::INTER_CUBIC);
+    const Landmarks bigPoints = rescaleLandmarks(f.points, f.bgr.cols, f.bgr.rows, big.cols, big.rows);
+    const Resynthesis twice = resynthesise(big, bigPoints, co);
+
+    EXPECT_GT(native.psnr, 25.0);
+    EXPECT_GE(twice.psnr, native.psnr - 2.0) << "native " << native.psnr;
+    EXPECT_GE(twice.upperSsim, 0.9);
+    // Drawn at the size it is pasted at: the paste itself is about 1:1 and
+    // the canvas twice the native one.
+    EXPECT_NEAR(twice.fit.transform.scale, 1.0, 0.03);
+    EXPECT_NEAR(double(twice.canvas.width) / native.canvas.width, 2.0 * native.fit.transform.scale, 0.05);
+
+    // The thesis's rigid fit at the training size misses the face badly:
+    // what this test guards against.
+    CompositorOptions rigid;
+    rigid.scaleFit = false;
+    EXPECT_LT(resynthesise(big, bigPoints, rigid).psnr, twice.psnr - 5.0);
+}
+
+TEST(Footage, ThreeQuartersSizeKeepsTheFace)
+{
+    const Frame f = syntheticFrame(2, 30);
+    const Resynthesis native = resynthesise(f.bgr, f.points, {});
+    cv::Mat small;
+    cv::resize(f.bgr, small, cv::Size(f.bgr.cols * 3 / 4, f.bgr.rows * 3 / 4), 0, 0, cv::INTER_AREA);
+    const Resynthesis r =
+        resynthesise(small, rescaleLandmarks(f.points, f.bgr.cols, f.bgr.rows, small.cols, small.rows), {});
+    EXPECT_GE(r.psnr, native.psnr - 2.0) << "native " << native.psnr;
+    EXPECT_GE(r.upperSsim, 0.9);
+    EXPECT_NEAR(r.fit.transform.scale, 1.0, 0.03);
+}
+
+// A global brightness/contrast change of the luminance, chroma kept (what
+// ffmpeg eq and videobalance do): Y' = 128 + gain (Y − 128) + shift.
+cv::Mat relit(const cv::Mat& bgr, double gain, double shift)
+{
+    cv::Mat yiq, out;
+    texture::bgrToYiq(bgr, yiq);
+    for (int y = 0; y < yiq.rows; ++y)
+        for (int x = 0; x < yiq.cols; ++x) {
+            float& v = yiq.at<cv::Vec3f>(y, x)[0];
+            v = float(128.0 + gain * (v - 128.0) + shift);
+        }
+    texture::yiqToBgr(yiq, out);
+    return out;
+}
+
+class FootageLight : public ::testing::TestWithParam<std::pair<double, double>> {};
+
+TEST_P(FootageLight, ColourMatchFollowsTheFootage)
+{
+    const auto [gain, shift] = GetParam();
+    const Frame f = syntheticFrame(1, 20);
+    CompositorOptions co;
+    co.matchColour = true;
+    const Resynthesis native = resynthesise(f.bgr, f.points, co);
+    const cv::Mat lit = relit(f.bgr, gain, shift);
+    const Resynthesis matched = resynthesise(lit, f.points, co);
+    EXPECT_GE(matched.psnr, native.psnr - 2.0) << "native " << native.psnr;
+    EXPECT_NEAR(matched.fit.colourGain / native.fit.colourGain, gain, 0.06);
+    // Without the match the face keeps the training light: clearly worse.
+    co.matchColour = false;
+    EXPECT_LT(resynthesise(lit, f.points, co).psnr, matched.psnr - 3.0);
+}
+
+INSTANTIATE_TEST_SUITE_P(PlusMinus15Percent, FootageLight,
+                         ::testing::Values(std::make_pair(1.15, 20.0), std::make_pair(0.85, -20.0),
+                                           std::make_pair(1.0, 38.0), std::make_pair(1.0, -38.0)));
+
+}  // namespace
+}  // namespace hf::render
