@@ -134,14 +134,16 @@ static gboolean gst_hier_recon_start(GstHierRecon* self)
         GST_ELEMENT_WARNING(self, RESOURCE, SETTINGS, ("%s", all.c_str()), (nullptr));
     }
     p->outSize = output_size(p->recon->canvasSize(), s.width, s.height);
-    // An output in the canvas's proportions is drawn at its size (one warp
-    // from the shape-free texture, as sharp as the texture allows) instead of
-    // drawn at the model's size and resized; other proportions are resized.
+    // An output of another size is drawn at its size (one warp from the
+    // shape-free texture, as sharp as the texture allows, its landmarks the
+    // canvas's rescaled pixel centre to pixel centre) instead of drawn at the
+    // model's size and resized; only sizes beyond the reconstructor's range
+    // of render scales are resized.
     {
         const cv::Size c = p->recon->canvasSize();
-        const double scale = double(p->outSize.width) / c.width;
-        if (std::abs(c.height * scale - p->outSize.height) <= 1.0 && scale >= 1.0 / 16 && scale <= 16.0)
-            p->recon->setRenderScale(scale);
+        const double sx = double(p->outSize.width) / c.width, sy = double(p->outSize.height) / c.height;
+        const auto inRange = [](double v) { return v >= 1.0 / 16 && v <= 16.0; };
+        if (p->outSize != c && inRange(sx) && inRange(sy)) p->recon->setRenderSize(p->outSize);
     }
     GstCaps* caps = gst_caps_new_simple("video/x-raw", "format", G_TYPE_STRING, "RGBA", "width", G_TYPE_INT,
                                         p->outSize.width, "height", G_TYPE_INT, p->outSize.height, "framerate",
@@ -287,8 +289,8 @@ static void gst_hier_recon_class_init(GstHierReconClass* klass)
             d.parentApproximation, flags));
     g_object_class_install_property(gobject, PROP_WIDTH,
         g_param_spec_int("width", "Width",
-            "Output width in pixels (0: the model's canvas width, or kept in proportion to height); in the "
-            "canvas's proportions the face is drawn at that size, not resized", 0, kMaxSize, 0,
+            "Output width in pixels (0: the model's canvas width, or kept in proportion to height); the face "
+            "is drawn at the output's size, not resized", 0, kMaxSize, 0,
             flags));
     g_object_class_install_property(gobject, PROP_HEIGHT,
         g_param_spec_int("height", "Height",

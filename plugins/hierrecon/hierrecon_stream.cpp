@@ -12,9 +12,6 @@
 
 #include <opencv2/imgproc.hpp>
 
-#include <algorithm>
-#include <cstdlib>
-
 #define GST_CAT_DEFAULT hier_recon_debug
 
 namespace {
@@ -156,23 +153,11 @@ static gboolean set_sink_caps(GstHierRecon* self, GstCaps* caps)
 
 // ---- rendering ----------------------------------------------------------
 
-// The canvas is the output (render scale 1) or was drawn at the output's
-// size and differs by at most the rounding of its size.
-static bool drawn_at_output_size(const HierReconPrivate* p)
-{
-    const cv::Size c = p->recon->canvasSize();
-    return std::abs(c.width - p->outSize.width) <= 1 && std::abs(c.height - p->outSize.height) <= 1;
-}
-
 static void add_landmarks(HierReconPrivate* p, GstBuffer* buf)
 {
-    // Drawn at the output's size (a render scale): the points are already
-    // output pixels; else the canvas was resized onto the output.
     const cv::Size canvas = p->recon->canvasSize();
-    const hf::Landmarks points = drawn_at_output_size(p)
-                                     ? p->face.shape
-                                     : hf::rescaleLandmarks(p->face.shape, canvas.width, canvas.height,
-                                                            p->outSize.width, p->outSize.height);
+    const hf::Landmarks points =
+        hf::rescaleLandmarks(p->face.shape, canvas.width, canvas.height, p->outSize.width, p->outSize.height);
     gfloat xy[2 * hf::kNumLandmarks];
     for (int i = 0; i < hf::kNumLandmarks; ++i) {
         xy[2 * i] = gfloat(points(i, 0));
@@ -193,14 +178,9 @@ static void render_frame(GstHierRecon* self)
         throw hf::DataError("Could not map an output buffer.");
     }
     cv::Mat dst = hf::gst::wrapFrame(&frame);
-    if (p->face.rgba.size() == dst.size()) {
+    if (p->face.rgba.size() == dst.size())
         p->face.rgba.copyTo(dst);
-    } else if (drawn_at_output_size(p)) {
-        // A pixel of rounding at the far edges: copy what overlaps, clear the rest.
-        dst.setTo(cv::Scalar::all(0));
-        const cv::Rect common(0, 0, std::min(dst.cols, p->face.rgba.cols), std::min(dst.rows, p->face.rgba.rows));
-        p->face.rgba(common).copyTo(dst(common));
-    } else
+    else
         cv::resize(p->face.rgba, dst, dst.size(), 0, 0,
                    dst.cols < p->face.rgba.cols ? cv::INTER_AREA : cv::INTER_LINEAR);
     gst_video_frame_unmap(&frame);

@@ -14,7 +14,15 @@ double antialiasSigma(double scale)
     return sigma >= kMinSigma ? sigma : 0.0;
 }
 
-void lowPassInside(cv::Mat& image, const cv::Mat& mask, double sigma, cv::Mat& maskF, cv::Mat& imageF,
+namespace {
+
+// An odd Gaussian kernel length covering ±4σ; 1 (no filtering) for σ = 0.
+// (OpenCV's own choice from a zero size would take σY = σX when σY is 0.)
+int kernelLength(double sigma) { return sigma > 0 ? 2 * int(std::ceil(4 * sigma)) + 1 : 1; }
+
+}  // namespace
+
+void lowPassInside(cv::Mat& image, const cv::Mat& mask, double sigmaX, double sigmaY, cv::Mat& maskF, cv::Mat& imageF,
                    cv::Mat& blurredMask)
 {
     mask.convertTo(maskF, CV_32F, 1.0 / 255.0);
@@ -23,9 +31,9 @@ void lowPassInside(cv::Mat& image, const cv::Mat& mask, double sigma, cv::Mat& m
     cv::Mat channels[3] = {maskF, maskF, maskF};
     cv::merge(channels, 3, weighted);
     imageF = imageF.mul(weighted);
-    const cv::Size k(0, 0);  // kernel size from sigma
-    cv::GaussianBlur(imageF, imageF, k, sigma, sigma, cv::BORDER_CONSTANT);
-    cv::GaussianBlur(maskF, blurredMask, k, sigma, sigma, cv::BORDER_CONSTANT);
+    const cv::Size k(kernelLength(sigmaX), kernelLength(sigmaY));
+    cv::GaussianBlur(imageF, imageF, k, sigmaX, sigmaY, cv::BORDER_CONSTANT);
+    cv::GaussianBlur(maskF, blurredMask, k, sigmaX, sigmaY, cv::BORDER_CONSTANT);
     for (int y = 0; y < image.rows; ++y) {
         const std::uint8_t* m = mask.ptr<std::uint8_t>(y);
         const float* w = blurredMask.ptr<float>(y);

@@ -14,12 +14,13 @@ namespace hf::render::detail {
 // narrow changes nothing visible, so scales just under 1 cost nothing).
 double antialiasSigma(double scale);
 
-// `image` (CV_8UC3) blurred with a Gaussian of `sigma` inside `mask`
-// (CV_8UC1, 255 inside) by normalised convolution: pixels outside the mask
-// carry no weight, so the black outside never darkens the face's border.
-// Pixels outside the mask are left as they were. `maskF`, `imageF` and
-// `blurredMask` are scratch. Requires sigma > 0 and equal sizes.
-void lowPassInside(cv::Mat& image, const cv::Mat& mask, double sigma, cv::Mat& maskF, cv::Mat& imageF,
+// `image` (CV_8UC3) blurred with a Gaussian of `sigmaX` × `sigmaY` inside
+// `mask` (CV_8UC1, 255 inside) by normalised convolution: pixels outside the
+// mask carry no weight, so the black outside never darkens the face's
+// border. A σ of 0 leaves that axis unfiltered. Pixels outside the mask are
+// left as they were. `maskF`, `imageF` and `blurredMask` are scratch.
+// Requires sigmaX, sigmaY >= 0 and equal sizes.
+void lowPassInside(cv::Mat& image, const cv::Mat& mask, double sigmaX, double sigmaY, cv::Mat& maskF, cv::Mat& imageF,
                    cv::Mat& blurredMask);
 
 }  // namespace hf::render::detail

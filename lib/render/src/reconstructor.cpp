@@ -135,13 +135,38 @@ Reconstructor::Reconstructor(std::shared_ptr<const model::SpeakerModel> model, c
     if (options.parentApproximation) buildParentProjection();
 }
 
+namespace {
+
+constexpr double kMinRenderScale = 1.0 / 16, kMaxRenderScale = 16.0;
+
+bool renderScaleOk(double s) { return s >= kMinRenderScale && s <= kMaxRenderScale; }  // false for NaN
+
+}  // namespace
+
+cv::Size Reconstructor::baseCanvas() const
+{
+    return model_->nodes[0].frameSize + cv::Size(2 * options_.margin, 2 * options_.margin);
+}
+
 void Reconstructor::setRenderScale(double scale)
 {
-    if (!(scale >= 1.0 / 16 && scale <= 16.0))
+    if (!renderScaleOk(scale))
         throw InvalidArgument("the render scale " + std::to_string(scale) + " is not between 1/16 and 16.");
-    const cv::Size base = model_->nodes[0].frameSize + cv::Size(2 * options_.margin, 2 * options_.margin);
+    const cv::Size base = baseCanvas();
     canvas_ = cv::Size(int(std::ceil(base.width * scale)), int(std::ceil(base.height * scale)));
-    scale_ = scale;
+    scale_ = Eigen::RowVector2d(scale, scale);
+}
+
+void Reconstructor::setRenderSize(cv::Size size)
+{
+    const cv::Size base = baseCanvas();
+    const Eigen::RowVector2d s(double(size.width) / base.width, double(size.height) / base.height);
+    if (!renderScaleOk(s.x()) || !renderScaleOk(s.y()))
+        throw InvalidArgument("a render size of " + std::to_string(size.width) + "x" + std::to_string(size.height) +
+                              " is not within 1/16 to 16 times the canvas of " + std::to_string(base.width) + "x" +
+                              std::to_string(base.height) + ".");
+    canvas_ = size;
+    scale_ = s;
 }
 
 Landmarks Reconstructor::meanFaceShape() const
@@ -336,10 +361,15 @@ void Reconstructor::composeSynthesised(const std::vector<NodeColour>& colours, F
         const int k = owner_[r];
         if (k >= 0) finalShape.row(static_cast<Eigen::Index>(r)) += displacement[static_cast<size_t>(k)].row(ownerRow_[r]);
     }
-    out.extended = (finalShape.rowwise() + offset_) * scale_;
+    // Scale-1 canvas → this canvas, pixel centre to pixel centre.
+    const Eigen::RowVector2d half(0.5, 0.5);
+    out.extended = finalShape.rowwise() + (offset_ + half);
+    out.extended.array().rowwise() *= scale_.array();
+    out.extended.rowwise() -= half;
     texture::yiqToBgr(merged_, bgr_);
-    if (const double sigma = detail::antialiasSigma(scale_); sigma > 0)
-        detail::lowPassInside(bgr_, root.warp->mask(), sigma, maskF_, bgrF_, blurredMask_);
+    const double sigmaX = detail::antialiasSigma(scale_.x()), sigmaY = detail::antialiasSigma(scale_.y());
+    if (sigmaX > 0 || sigmaY > 0)
+        detail::lowPassInside(bgr_, root.warp->mask(), sigmaX, sigmaY, maskF_, bgrF_, blurredMask_);
     canvasBgr_.create(canvas_, CV_8UC3);
     canvasBgr_.setTo(cv::Scalar::all(0));
     canvasMask_.create(canvas_, CV_8UC1);

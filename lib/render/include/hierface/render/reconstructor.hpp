@@ -21,7 +21,7 @@
 //    project it away: the root's PCA has no room for it);
 //  5 warp from the root's mean shape to the merged shape on an RGBA canvas
 //    (alpha = mesh mask incl. the virtual forehead); optional unsharp mask
-//    (eq 9.7). The canvas is drawn at renderScale() times the model frame's
+//    (eq 9.7). The canvas is drawn at the render scale times the model frame's
 //    size, so a face pasted into larger or smaller footage is warped from the
 //    shape-free texture once, at the size it is shown, instead of rendered
 //    at the training size and resampled again by the paste.
@@ -103,10 +103,17 @@ public:
 
     // Scale of the final warp (step 5): 1 draws the face at the training
     // frames' size; 2 at twice it (e.g. for 720×576 footage of a 360×288
-    // model). Below 1 the texture is low-pass filtered first (no aliasing).
-    // Requires 1/16 <= scale <= 16 and finite (else hf::InvalidArgument).
+    // model); the canvas is the scale-1 canvas times `scale`, rounded up.
+    // Below 1 the texture is low-pass filtered first (no aliasing). Points
+    // map pixel centre to pixel centre, as a resize of the scale-1 canvas
+    // would (x' = (x + ½)·scale − ½; rescaleLandmarks). Requires
+    // 1/16 <= scale <= 16 and finite (else hf::InvalidArgument).
     void setRenderScale(double scale);
-    double renderScale() const { return scale_; }
+    // The same with the canvas exactly `size` (scale-1 canvas → `size` per
+    // axis, so other proportions stretch the face): for an output of a
+    // given size whose landmarks must be the scale-1 ones rescaled to it.
+    // Requires both axis scales within [1/16, 16] (else hf::InvalidArgument).
+    void setRenderSize(cv::Size size);
     // The root's mean 68 points on the canvas at scale 1: what the face's
     // rigid points look like before any render scale, for fitting the scale
     // a background needs (render::pasteScale) before rendering.
@@ -169,10 +176,11 @@ private:
     void buildParentProjection();
     void approximateThroughParent();
     void addDetail();
+    cv::Size baseCanvas() const;  // the canvas at render scale 1
     std::shared_ptr<const model::SpeakerModel> model_;
     ReconstructOptions options_;
     cv::Size canvas_;                       // at scale_
-    double scale_ = 1.0;                    // render scale of step 5
+    Eigen::RowVector2d scale_{1.0, 1.0};    // render scale of step 5 (x, y)
     Eigen::RowVector2d offset_;             // root model frame → canvas at scale 1
     std::vector<int> order_;                // nodes, parents first
     std::vector<std::vector<int>> rootRow_; // per node: its points' rows in the root
