@@ -53,9 +53,9 @@ void printResult(const RedubJob& job, const RedubResult& r)
 {
     for (const auto& w : r.warnings) std::fprintf(stderr, "hierface redub: warning: %s\n", w.c_str());
     std::printf("redub: %s onto %s: %ld frames (%.2f s; speech %.2f s; %ld without a face; face fit %.2f x the "
-                "training residual) in %.1f s -> %s\n",
+                "training residual; face %.2f x the model's size) in %.1f s -> %s\n",
                 job.speech.c_str(), job.background.c_str(), r.frames, r.outSeconds, r.speechSeconds, r.passedThrough,
-                r.residualRatio, r.wallSeconds, job.out.c_str());
+                r.residualRatio, r.faceScale, r.wallSeconds, job.out.c_str());
 }
 
 }  // namespace
@@ -69,6 +69,9 @@ int runRedub(int argc, char** argv)
                 "speech-driven nodes is pasted (model 2: the mouth, jaw and nose base), so the footage keeps its own\n"
                 "eyes, blinks and brows; --region face replaces the whole face (animate its eyes with --keyframes\n"
                 "or --blink).\n"
+                "Footage of any size and light: the face is fitted with its scale and drawn at the size it is pasted\n"
+                "at (the median over the background's frames), and its light is fitted to the footage's skin along\n"
+                "the paste border (--no-scale-fit, --no-colour-match turn these off).\n"
                 "Lengths (--fit): hold (default) lasts as long as the speech, holding the background's last frame\n"
                 "when the speech is longer; loop lasts as long as the speech, starting the background again; trim\n"
                 "lasts as long as the shorter of the two (the sound is cut with it).\n"
@@ -94,7 +97,10 @@ int runRedub(int argc, char** argv)
     p.option("predictor", "FILE", "dlib 68-point shape predictor", track::kDefaultPredictorPath);
     p.option("quality", "Q", "x264 constant quantiser, 0-50, lower = better", std::to_string(kDefaultVideoQuantizer));
     p.option("feather", "N", "blend width at the pasted region's border, pixels", std::to_string(d.feather));
-    p.flag("scale-fit", "also fit the face's scale (footage at another zoom than the model's)");
+    p.flag("no-scale-fit", "fit the face by rotation and translation only, drawn at the model's size (the thesis's "
+                           "paste; footage at the model's size only)");
+    p.flag("no-colour-match", "keep the model's colours: do not fit the face's light to the footage's skin at the "
+                              "paste border");
     p.option("method", "M", "default (the model's), hmcm, sam, nn or mlp", d.method);
     p.option("search", "S", "default (the model's), thesis or viterbi", d.search);
     p.option("post-filter", "F", "default (the model's), on or off", d.postFilter);
@@ -120,7 +126,8 @@ int runRedub(int argc, char** argv)
     if (o.quality < 0 || o.quality > 50) throw UsageError("--quality must be between 0 and 50");
     o.feather = p.getInt("feather");
     if (o.feather < 0) throw UsageError("--feather must be >= 0");
-    o.scaleFit = p.has("scale-fit");
+    o.scaleFit = !p.has("no-scale-fit");
+    o.colourMatch = !p.has("no-colour-match");
     o.method = p.get("method");
     o.search = p.get("search");
     o.postFilter = p.get("post-filter");

@@ -3,7 +3,7 @@
 tool_sources = files('main.cpp', 'cli.cpp', 'audio_input.cpp', 'feature_output.cpp', 'landmark_cache.cpp', 'model_input.cpp', 'plot.cpp',
   'synth_training.cpp', 'eval_report.cpp', 'video_output.cpp', 'model_selection.cpp')
 # hierface redub: the model side, the pipeline, the plugin in-process.
-tool_sources += files('redub_model.cpp', 'redub_pipeline.cpp', 'hierface_elements.cpp')
+tool_sources += files('redub_model.cpp', 'redub_pipeline.cpp', 'redub_scale.cpp', 'hierface_elements.cpp')
 foreach c : ['features', 'speech', 'synthetic', 'track', 'build', 'inspect', 'modes', 'analyse',
           'judge', 'render', 'resynth', 'synth', 'select', 'eval', 'redub', 'detail']
   tool_sources += files('cmd_' + c + '.cpp')

@@ -42,6 +42,19 @@ struct RedubModel {
 // the library's sentence.
 RedubModel loadRedubModel(const std::string& path);
 
+// The paste scales redubFaceSize keeps the face drawn within, and the band
+// around 1 in which it is drawn at the model's canvas size.
+constexpr double kMinRedubFaceScale = 1.0 / 16, kMaxRedubFaceScale = 16.0, kRedubFaceScaleWithin = 0.1;
+
+// The size hierrecon should draw the face at for `background`'s landmarks
+// (one entry per frame, NaN without a face): the model's canvas times the
+// median paste scale (render::pasteScale) of the frames with a face, or 0×0
+// (the canvas as it is) when scaleFit is off, no frame has a face, or the
+// scale is within kRedubFaceScaleWithin of 1. *scaleOut (if given) receives
+// that median scale (1 when there is none).
+cv::Size redubFaceSize(const std::shared_ptr<const model::SpeakerModel>& appearance,
+                       const std::vector<Landmarks>& background, bool scaleFit, double* scaleOut = nullptr);
+
 // How the output length follows the inputs.
 enum class Fit {
     Hold,  // as long as the speech; a shorter background holds its last frame
@@ -59,7 +72,11 @@ struct RedubOptions {
     std::string predictor;
     int quality = 18;        // x264 constant quantiser
     int feather = 10;
-    bool scaleFit = false;   // bgcompose scale-fit: footage at another zoom than the model's
+    // bgcompose scale-fit (and the face drawn at the paste size, redubFaceSize):
+    // footage at another size than the model's.
+    bool scaleFit = true;
+    // bgcompose colour-match: the face's light fitted to the footage's skin.
+    bool colourMatch = true;
     // hmcmsynth properties, as gst-launch values ("default" = the model's)
     std::string method = "default", search = "default", postFilter = "default";
     double joinWeight = -1.0;
@@ -78,6 +95,7 @@ struct RedubResult {
     double outSeconds = 0.0;
     double wallSeconds = 0.0;
     double residualRatio = 0.0;         // backgroundResidualRatio (NaN: no face)
+    double faceScale = 1.0;             // median paste scale of the background (redubFaceSize)
     std::vector<std::string> warnings;  // one line each, naming the clip
 };
 

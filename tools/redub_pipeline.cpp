@@ -230,7 +230,7 @@ std::string describe(const RedubModel& m, int aacRate, const std::string& aac, F
 
 // Sets the elements' properties from the model and the options.
 void configure(GstElement* pipe, const RedubModel& m, bool mfccProperties, const RedubJob& job, const std::string& tmp,
-               const RedubOptions& o)
+               const RedubOptions& o, cv::Size faceSize)
 {
     const auto get = [pipe](const char* name) { return gst_bin_get_by_name(GST_BIN(pipe), name); };
     GstElement* e = get("speech");
@@ -255,11 +255,13 @@ void configure(GstElement* pipe, const RedubModel& m, bool mfccProperties, const
     gst_util_set_object_arg(G_OBJECT(e), "post-filter", o.postFilter.c_str());
     gst_object_unref(e);
     e = get("recon");
-    g_object_set(e, "model", m.path.c_str(), "blink", gboolean(o.blink), nullptr);
+    g_object_set(e, "model", m.path.c_str(), "blink", gboolean(o.blink), "width", faceSize.width, "height",
+                 faceSize.height, nullptr);
     if (!o.keyframes.empty()) g_object_set(e, "keyframes", o.keyframes.c_str(), nullptr);
     gst_object_unref(e);
     e = get("c");
-    g_object_set(e, "region", o.wholeFace ? "" : m.mouthRegion.c_str(), "scale-fit", gboolean(o.scaleFit), nullptr);
+    g_object_set(e, "region", o.wholeFace ? "" : m.mouthRegion.c_str(), "scale-fit", gboolean(o.scaleFit),
+                 "colour-match", gboolean(o.colourMatch), nullptr);
     gst_object_unref(e);
     e = get("out");
     g_object_set(e, "location", tmp.c_str(), nullptr);
@@ -338,7 +340,7 @@ RedubResult redub(const RedubModel& m, const RedubJob& job, const RedubOptions& 
         throw IoError(withPath(job.out, "the re-dub pipeline could not be built: " + sentence(msg)));
     }
     TempFile tmp(job.out);
-    configure(pipe, m, mfccProperties, job, tmp.path, o);
+    configure(pipe, m, mfccProperties, job, tmp.path, o, redubFaceSize(m.appearance, lm, o.scaleFit, &result.faceScale));
 
     // Frames: the face ends the output (face-eos=stop) for hold and loop; a
     // limit guards against a face that never ends.

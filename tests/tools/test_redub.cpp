@@ -4,18 +4,25 @@
 // rate and channel count, silent and clipped speech work; a background
 // without a face passes through with one warning; bad input fails with one
 // sentence and leaves no file; a pairs file with bad rows still does the
-// good ones and exits non-zero; another speaker's face is warned about.
+// good ones and exits non-zero; another speaker's face is warned about;
+// footage at twice the size and in brighter light gets the face at its size
+// and in its light.
 #include "hierface/core/landmark_file.hpp"
+#include "hierface/core/landmark_playback.hpp"
 #include "hierface/gst/media_reader.hpp"
+#include "hierface/gst/media_writer.hpp"
 #include "test_support.hpp"
 
 #include <gtest/gtest.h>
+#include <opencv2/imgproc.hpp>
 #include <sndfile.h>
 
 #include <algorithm>
 #include <cmath>
+#include <cstdlib>
 #include <filesystem>
 #include <fstream>
+#include <functional>
 #include <string>
 #include <vector>
 
@@ -267,4 +274,133 @@ TEST(Redub, AnotherSpeakersFaceIsWarnedAboutAndCheckSaysSo)
                 dir);
     EXPECT_EQ(r.status, 0) << r.out;
     EXPECT_EQ(r.out.find("poor"), std::string::npos) << r.out;
+}
+
+namespace {
+
+// `clip`'s frames changed by `change` (same frame count and rate), H.264 in
+// MP4 at near-lossless quality, and its truth landmarks rescaled to the new
+// size pixel centre to pixel centre.
+struct Changed {
+    std::string clip, landmarks;
+};
+
+Changed changedCopy(const std::string& clip, const std::string& dir, const std::string& name, double scale,
+                    const std::function<void(cv::Mat&)>& change)
+{
+    hf::gst::VideoReader r(clip);
+    Changed c{dir + "/" + name + ".mp4", dir + "/" + name + ".landmarks"};
+    hf::gst::MediaWriterOptions o;
+    o.width = int(std::lround(r.width() * scale));
+    o.height = int(std::lround(r.height() * scale));
+    o.channels = 0;
+    o.container = hf::gst::Container::Mp4;
+    o.quantizer = 8;
+    {
+        hf::gst::MediaWriter w(c.clip, o);
+        cv::Mat f, g;
+        double pts;
+        while (r.next(f, pts)) {
+            cv::resize(f, g, cv::Size(o.width, o.height), 0, 0, cv::INTER_CUBIC);
+            change(g);
+            w.writeVideo(g);
+        }
+        w.finish();
+    }
+    hf::LandmarkTrack t = hf::readLandmarkFile(fixture().truth(clip));
+    for (auto& fr : t.frames) fr.points = hf::rescaleLandmarks(fr.points, t.width, t.height, o.width, o.height);
+    t.width = o.width;
+    t.height = o.height;
+    t.clip = name + ".mp4";
+    hf::writeLandmarkFile(c.landmarks, t);
+    return c;
+}
+
+// Mean absolute difference (grey levels) of `video`'s frames, resized to
+// `reference`'s size, from `reference`'s over the mouth's box (landmarks
+// 48–67 of `landmarks`, at the reference's size, grown by half its size) of
+// every frame with landmarks.
+double mouthDifference(const std::string& video, const std::string& reference, const std::string& landmarks)
+{
+    const hf::LandmarkTrack t = hf::readLandmarkFile(landmarks);
+    hf::gst::VideoReader a(video), b(reference);
+    cv::Mat fa, fb, sized;
+    double pa, pb, sum = 0;
+    long n = 0;
+    for (size_t k = 0; k < t.frames.size() && a.next(fa, pa) && b.next(fb, pb); ++k) {
+        const hf::Landmarks& p = t.frames[k].points;
+        if (!t.frames[k].hasFace() || !p.allFinite()) continue;
+        cv::resize(fa, sized, fb.size(), 0, 0, cv::INTER_AREA);
+        const Eigen::Vector2d lo = p.middleRows(48, 20).colwise().minCoeff(), hi = p.middleRows(48, 20).colwise().maxCoeff();
+        const Eigen::Vector2d grow = 0.5 * (hi - lo);
+        const cv::Rect box = cv::Rect(cv::Point(int(lo.x() - grow.x()), int(lo.y() - grow.y())),
+                                      cv::Point(int(hi.x() + grow.x()), int(hi.y() + grow.y()))) &
+                             cv::Rect(0, 0, fb.cols, fb.rows);
+        sum += cv::norm(sized(box), fb(box), cv::NORM_L1) / double(box.area() * 3);
+        ++n;
+    }
+    return n ? sum / n : std::nan("");
+}
+
+// The 2.00 of "face 2.00 x the model's size" in the tool's summary line.
+double printedFaceScale(const std::string& out)
+{
+    const size_t at = out.find(" x the model's size");
+    const size_t from = at == std::string::npos ? std::string::npos : out.rfind(' ', at - 1);
+    return from == std::string::npos ? std::nan("") : std::atof(out.c_str() + from + 1);
+}
+
+}  // namespace
+
+// Users' footage is of any size: at twice the model's the face is fitted with
+// its scale and drawn at the size it is pasted at, by default, so the re-dub
+// brought back to the clip's size looks like the re-dub of the clip itself;
+// the thesis's rigid paste (--no-scale-fit) puts a half-size mouth into it.
+TEST(Redub, FootageAtTwiceTheSizeGetsTheFaceAtItsSize)
+{
+    REQUIRE_FIXTURE();
+    const std::string dir = hf::test::scratchDir("redub-twice");
+    const std::string clip = fixture().clips[0];
+    const Changed big = changedCopy(clip, dir, "twice", 2.0, [](cv::Mat&) {});
+    const auto run = [&](const std::string& name, const std::string& background, const std::string& landmarks,
+                         const std::string& more) {
+        const auto r = runTool("redub --model " + fixture().model + " --audio " + clip + " --background " + background +
+                                   " --landmarks " + landmarks + " -o " + dir + "/" + name + ".mp4 " + more,
+                               dir);
+        EXPECT_EQ(r.status, 0) << r.err;
+        return r.out;
+    };
+    const std::string native = run("native", clip, fixture().truth(clip), "");
+    const std::string scaled = run("scaled", big.clip, big.landmarks, "");
+    const std::string rigid = run("rigid", big.clip, big.landmarks, "--no-scale-fit");
+    EXPECT_NEAR(printedFaceScale(native), 1.0, 0.1) << native;
+    EXPECT_NEAR(printedFaceScale(scaled), 2.0, 0.1) << scaled;
+    EXPECT_EQ(printedFaceScale(rigid), 1.0) << rigid;
+    const std::string reference = dir + "/native.mp4", lm = fixture().truth(clip);
+    const double dScaled = mouthDifference(dir + "/scaled.mp4", reference, lm),
+                 dRigid = mouthDifference(dir + "/rigid.mp4", reference, lm);
+    EXPECT_LT(dScaled, 0.5 * dRigid) << "scaled " << dScaled << ", rigid " << dRigid;
+}
+
+// Users' footage is under any light: brighter footage gets the face's light
+// fitted to its skin by default; --no-colour-match keeps the model's colours,
+// a darker mouth region than the skin around it.
+TEST(Redub, BrighterFootageGetsTheFaceInItsLight)
+{
+    REQUIRE_FIXTURE();
+    const std::string dir = hf::test::scratchDir("redub-bright");
+    const std::string clip = fixture().clips[0];
+    const Changed bright = changedCopy(clip, dir, "bright", 1.0, [](cv::Mat& f) { f.convertTo(f, -1, 1.15, 25); });
+    const auto run = [&](const std::string& name, const std::string& more) {
+        const auto r = runTool("redub --model " + fixture().model + " --audio " + clip + " --background " +
+                                   bright.clip + " --landmarks " + bright.landmarks + " -o " + dir + "/" + name +
+                                   ".mp4 " + more,
+                               dir);
+        EXPECT_EQ(r.status, 0) << r.err;
+    };
+    run("matched", "");
+    run("model", "--no-colour-match");
+    const double dMatched = mouthDifference(dir + "/matched.mp4", bright.clip, bright.landmarks),
+                 dModel = mouthDifference(dir + "/model.mp4", bright.clip, bright.landmarks);
+    EXPECT_LT(dMatched, 0.7 * dModel) << "matched " << dMatched << ", model's colours " << dModel;
 }
