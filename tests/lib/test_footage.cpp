@@ -148,5 +148,35 @@ INSTANTIATE_TEST_SUITE_P(PlusMinus15Percent, FootageLight,
                          ::testing::Values(std::make_pair(1.15, 20.0), std::make_pair(0.85, -20.0),
                                            std::make_pair(1.0, 38.0), std::make_pair(1.0, -38.0)));
 
+// Bright skin under more contrast clips at 255 (a third of a GRID face at
+// +0.08 brightness, ×1.15 contrast): the match must fit the skin that kept
+// its values, not pull its gain down to the clipped ones, and the face must
+// come out as close to the footage as under unclipped light.
+TEST(FootageClippedLight, ClippedSkinDoesNotBiasTheMatch)
+{
+    const Frame f = syntheticFrame(1, 20);
+    CompositorOptions co;
+    co.matchColour = true;
+    const Resynthesis native = resynthesise(f.bgr, f.points, co);
+    // Strong enough that a good part of the face clips.
+    const double gain = 1.3, shift = 55.0;
+    const cv::Mat lit = relit(f.bgr, gain, shift);
+    cv::Mat face = cv::Mat::zeros(lit.size(), CV_8UC1);
+    std::vector<cv::Point> hull;
+    for (int p = 0; p < kNumLandmarks; ++p) hull.emplace_back(int(f.points(p, 0)), int(f.points(p, 1)));
+    cv::convexHull(std::vector<cv::Point>(hull), hull);
+    cv::fillConvexPoly(face, hull, 255);
+    cv::Mat maxChannel;
+    cv::Mat channels[3];
+    cv::split(lit, channels);
+    cv::max(channels[0], channels[1], maxChannel);
+    cv::max(maxChannel, channels[2], maxChannel);
+    const double clippedShare = double(cv::countNonZero((maxChannel >= 251) & face)) / cv::countNonZero(face);
+    ASSERT_GT(clippedShare, 0.15) << "the test needs clipped skin";
+    const Resynthesis matched = resynthesise(lit, f.points, co);
+    EXPECT_NEAR(matched.fit.colourGain / native.fit.colourGain, gain, 0.06);
+    EXPECT_GE(matched.psnr, native.psnr - 2.0) << "native " << native.psnr << ", clipped share " << clippedShare;
+}
+
 }  // namespace
 }  // namespace hf::render

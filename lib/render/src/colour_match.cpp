@@ -12,6 +12,11 @@ namespace hf::render::detail {
 
 namespace {
 
+// Footage values this close to 0 or 255 are taken as clipped (x264 and
+// the decoder's colour conversion leave clipped skin a level or two off).
+constexpr int kClipMargin = 4;
+inline bool clipped(uchar v) { return v <= kClipMargin || v >= 255 - kClipMargin; }
+
 struct Cell {
     double n = 0;
     Eigen::Vector3d face = Eigen::Vector3d::Zero(), footage = Eigen::Vector3d::Zero();
@@ -46,6 +51,13 @@ ColourMap fitColourMap(const cv::Mat& faceRgba, const shape::Similarity& faceToO
             const int qx = int(std::lround(q.x())), qy = int(std::lround(q.y()));
             if (qx < 0 || qy < 0 || qx >= out.cols || qy >= out.rows) continue;
             const uchar* o = out.ptr<uchar>(qy) + qx * cn;
+            // A clipped footage pixel says only that its light is at least
+            // (or at most) the limit: bright skin under +15 % contrast has R
+            // at 255 on a third of the face, and fitting those as they are
+            // pulls the gain and the I offset down. Left out, the map comes
+            // from the skin that kept its values, and applying it clips the
+            // face where the footage clipped.
+            if (clipped(o[order.r]) || clipped(o[order.g]) || clipped(o[order.b])) continue;
             Cell& c = cells[long(y / cell) * stride + long(x / cell)];
             c.n += 1;
             c.face += toYiq * Eigen::Vector3d(f[x][0], f[x][1], f[x][2]);

@@ -30,8 +30,9 @@ struct ColourMap {
 // The map from the face's colours to the footage's, fitted over the face's
 // border band: mask pixels (alpha > 0) within `band` px (face image) of the
 // mask's edge, in cells of `cell` px, each compared with the pixel of `out`
-// the similarity puts it on (nearest). Cells need a third of their area in
-// the band. Fewer than 6 cells: cells = 0 (no estimate). Too little spread of
+// the similarity puts it on (nearest); footage pixels with a channel within 4
+// of 0 or 255 are left out (clipped: their light is unknown). Cells need a
+// third of their area in the band, clipped pixels not counted. Fewer than 6 cells: cells = 0 (no estimate). Too little spread of
 // the cell luminances for a slope (< 3 grey levels s.d.): gain 1, offsets
 // only. The gain is kept within [0.6, 1.6]. `mask`, `dist` are scratch.
 ColourMap fitColourMap(const cv::Mat& faceRgba, const shape::Similarity& faceToOut, const cv::Mat& out,
