@@ -16,6 +16,7 @@ build=$1 model=$2 footage=$3 variant=$4 out=$5
 max=${6:-0}
 [ $# -ge 6 ] && shift 6 || shift 5
 tool=$build/tools/hierface
+export GST_PLUGIN_PATH="$build/plugins${GST_PLUGIN_PATH:+:$GST_PLUGIN_PATH}"
 [ -x "$tool" ] || { echo "footage_eval: $tool is not built." >&2; exit 1; }
 [ -f "$model" ] || { echo "footage_eval: no model $model." >&2; exit 1; }
 [ -d "$footage/$variant/video" ] || { echo "footage_eval: no variant $footage/$variant (bench/footage_variants.sh)." >&2; exit 1; }
