@@ -122,6 +122,8 @@ int runBuild(int argc, char** argv)
     p.option("max-modes", "N", "cap on the modes of each texture PCA while it is built (time, memory and file size)",
              std::to_string(model::BuildOptions{}.maxWorkingModes));
     p.flag("no-synth", "build the appearance model only: no /speech or /synth training (hierface synth does it later)");
+    p.option("cmn", "MODE", "cepstral mean normalisation of a /speech fitted now: none, utterance or running", "utterance");
+    p.option("cvn", "MODE", "cepstral variance normalisation of a /speech fitted now: none or the --cmn mode", "none");
     addSynthOptions(p);
     p.positionals(1, -1);
     if (!p.parse(argc, argv)) return 0;
@@ -138,6 +140,10 @@ int runBuild(int argc, char** argv)
     o.validate();
     const bool withSynth = !p.has("no-synth");
     const speech2face::SynthTrainingOptions synthOptions = synthOptionsFrom(p);  // fail before any work
+    SpeechNormalisation norm;
+    norm.cmn = audio::parseCmnMode(p.get("cmn"));
+    norm.cvn = audio::parseCvnMode(p.get("cvn"));
+    audio::checkCvnMode(norm.cmn, norm.cvn);
     const texture::Layout layout = texture::resolveLayout(o.layout);  // fail before any tracking
 
     const auto t0 = std::chrono::steady_clock::now();
@@ -191,7 +197,7 @@ int runBuild(int argc, char** argv)
                              "`hierface synth`\n", out.c_str());
     if (!withSynth) return 0;
     try {
-        trainSynthInto(out, m, clips, synthOptions);
+        trainSynthInto(out, m, clips, synthOptions, false, &norm);
     } catch (const std::exception& e) {
         throw DataError("the appearance model is written to " + out + ", but training its synthesis part failed: " +
                         e.what() + " (retry with `hierface synth` and other settings, or build with --no-synth)");

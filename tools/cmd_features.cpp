@@ -31,7 +31,8 @@ int runFeatures(int argc, char** argv)
     p.flag("deltas", "append delta coefficients");
     p.flag("delta-deltas", "append delta-delta coefficients too (implies --deltas)");
     p.option("cmn", "MODE", "cepstral mean normalisation: none, utterance or running", "utterance");
-    p.option("cmn-window", "FRAMES", "window of running CMN", "150");
+    p.option("cmn-window", "FRAMES", "window of running CMN and CVN", "150");
+    p.option("cvn", "MODE", "cepstral variance normalisation per coefficient: none, or the --cmn mode", "none");
     p.positionals(1, 1);
     if (!p.parse(argc, argv)) return 0;
     const std::string input = p.args()[0];
@@ -56,9 +57,11 @@ int runFeatures(int argc, char** argv)
         opt.deltas = p.has("deltas") || opt.deltaDeltas;
         opt.validate();
         const auto cmn = audio::parseCmnMode(p.get("cmn"));
+        const auto cvn = audio::parseCvnMode(p.get("cvn"));
+        audio::checkCvnMode(cmn, cvn);
         const int window = p.getInt("cmn-window");
         const auto samples = readSpeech(input, opt.sampleRate, "features");
-        features = audio::speechFeatures(samples, opt, cmn, window);
+        features = audio::speechFeatures(samples, opt, cmn, window, cvn);
         names = featureColumnNames(static_cast<int>(features.cols()), opt.numCeps, false);
         frameSeconds = opt.frameShiftMs / 1000.0;
     }

@@ -25,6 +25,8 @@ int runSpeech(int argc, char** argv)
     p.option("clips", "LIST", "id list selecting clips of a corpus folder (e.g. splits/train.txt)");
     p.option("energy", "FRACTION", "variance the PCA keeps", "0.98");
     p.option("cmn", "MODE", "cepstral mean normalisation: none, utterance or running", "utterance");
+    p.option("cmn-window", "FRAMES", "window of running CMN and CVN", std::to_string(audio::RunningCmn::kDefaultWindowFrames));
+    p.option("cvn", "MODE", "cepstral variance normalisation per coefficient: none, or the --cmn mode", "none");
     p.option("n-ceps", "N", "cepstra kept, c0 included", "13");
     p.flag("deltas", "append delta coefficients");
     p.flag("standardise", "divide each coefficient by its s.d. before the PCA (else c0, the log energy, dominates)");
@@ -38,6 +40,10 @@ int runSpeech(int argc, char** argv)
     opt.deltas = p.has("deltas");
     opt.validate();
     const auto cmn = audio::parseCmnMode(p.get("cmn"));
+    const auto cvn = audio::parseCvnMode(p.get("cvn"));
+    audio::checkCvnMode(cmn, cvn);
+    const int window = p.getInt("cmn-window");
+    if (window < 1) throw UsageError("--cmn-window must be at least 1");
     const double energy = p.getDouble("energy");
     if (!(energy > 0.0 && energy <= 1.0)) throw UsageError("--energy must be within (0, 1]");
 
@@ -47,21 +53,22 @@ int runSpeech(int argc, char** argv)
     ProgressBar bar("speech features", static_cast<long>(clips.size()), "clips");
     long frames = 0;
     for (size_t i = 0; i < clips.size(); ++i) {
-        features.push_back(audio::speechFeatures(readSpeech(clips[i].videoPath, opt.sampleRate, "speech"), opt, cmn));
+        features.push_back(audio::speechFeatures(readSpeech(clips[i].videoPath, opt.sampleRate, "speech"), opt, cmn,
+                                                 window, cvn));
         frames += features.back().rows();
         bar.update(static_cast<long>(i + 1), clips[i].id);
     }
     bar.finish(std::to_string(frames) + " frames");
 
-    const auto model = audio::SpeechModel::fit(features, opt, cmn, energy, audio::RunningCmn::kDefaultWindowFrames,
-                                               p.has("standardise"));
+    const auto model = audio::SpeechModel::fit(features, opt, cmn, energy, window, p.has("standardise"), cvn);
     const bool exists = std::filesystem::exists(out);
     auto writer = exists ? io::ModelWriter::update(out) : io::ModelWriter::create(out);
     model.save(writer);
     writer.commit();
-    std::printf("speech model: %zu clips, %ld frames, %d dims -> %d modes (%.1f%% of the variance) in %s (%s)\n",
-                clips.size(), frames, model.featureDims(), model.modes(), 100.0 * model.pca().keptEnergy(),
-                out.c_str(), exists ? "updated" : "created");
+    std::printf("speech model: %zu clips, %ld frames, cmn=%s cvn=%s, %d dims -> %d modes (%.1f%% of the variance) in %s "
+                "(%s)\n",
+                clips.size(), frames, audio::cmnModeName(cmn), audio::cvnModeName(cvn), model.featureDims(), model.modes(),
+                100.0 * model.pca().keptEnergy(), out.c_str(), exists ? "updated" : "created");
     return 0;
 }
 

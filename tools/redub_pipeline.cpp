@@ -243,6 +243,7 @@ void configure(GstElement* pipe, const RedubModel& m, bool mfccProperties, const
                      "pre-emphasis", f.preEmphasis, "deltas", gboolean(f.deltas), "delta-deltas", gboolean(f.deltaDeltas),
                      "cmn-window", m.speech.cmnWindowFrames(), nullptr);
         gst_util_set_object_arg(G_OBJECT(e), "cmn", audio::cmnModeName(m.speech.cmnMode()));
+        gst_util_set_object_arg(G_OBJECT(e), "cvn", audio::cvnModeName(m.speech.cvnMode()));
     } else {
         g_object_set(e, "model", m.path.c_str(), nullptr);  // kind speech-pca with every MFCC setting of the model
     }

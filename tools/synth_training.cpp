@@ -62,25 +62,33 @@ std::vector<speech2face::Utterance> trainingUtterances(const model::SpeakerModel
     return out;
 }
 
-audio::SpeechModel speechModelFor(const std::string& modelPath, const std::vector<ClipEntry>& clips, bool* fitted)
+audio::SpeechModel speechModelFor(const std::string& modelPath, const std::vector<ClipEntry>& clips, bool* fitted,
+                                  const SpeechNormalisation* norm)
 {
+    const SpeechNormalisation want = norm ? *norm : SpeechNormalisation{};
     {
         io::ModelReader r(modelPath);
         if (r.has(audio::kSpeechGroup)) {
             if (fitted) *fitted = false;
-            return audio::SpeechModel::load(r);
+            audio::SpeechModel kept = audio::SpeechModel::load(r);
+            if (norm && (kept.cmnMode() != want.cmn || kept.cvnMode() != want.cvn))
+                std::fprintf(stderr, "warning: %s keeps its /speech (cmn=%s, cvn=%s); --cmn/--cvn only apply to a /speech "
+                                     "fitted now: refit it with `hierface speech`\n", modelPath.c_str(),
+                             audio::cmnModeName(kept.cmnMode()), audio::cvnModeName(kept.cvnMode()));
+            return kept;
         }
     }
     audio::MfccOptions opt;
-    const auto cmn = audio::CmnMode::Utterance;
     std::vector<Eigen::MatrixXf> features;
     ProgressBar bar("speech model", static_cast<long>(clips.size()), "clips");
     for (size_t i = 0; i < clips.size(); ++i) {
-        features.push_back(audio::speechFeatures(readSpeech(clips[i].videoPath, opt.sampleRate, "speech"), opt, cmn));
+        features.push_back(audio::speechFeatures(readSpeech(clips[i].videoPath, opt.sampleRate, "speech"), opt, want.cmn,
+                                                 audio::RunningCmn::kDefaultWindowFrames, want.cvn));
         bar.update(static_cast<long>(i + 1), clips[i].id);
     }
     bar.finish("");
-    auto speech = audio::SpeechModel::fit(features, opt, cmn, 0.98, audio::RunningCmn::kDefaultWindowFrames, true);
+    auto speech = audio::SpeechModel::fit(features, opt, want.cmn, 0.98, audio::RunningCmn::kDefaultWindowFrames, true,
+                                          want.cvn);
     auto w = io::ModelWriter::update(modelPath);
     speech.save(w);
     w.commit();
@@ -159,7 +167,7 @@ speech2face::SynthModel trainSynthModelFor(const model::SpeakerModel& model, con
 }
 
 void trainSynthInto(const std::string& modelPath, const model::SpeakerModel& model, const std::vector<ClipEntry>& clips,
-                    const speech2face::SynthTrainingOptions& options, bool subset)
+                    const speech2face::SynthTrainingOptions& options, bool subset, const SpeechNormalisation* norm)
 {
     const auto t0 = std::chrono::steady_clock::now();
     std::vector<ClipEntry> training;
@@ -172,10 +180,11 @@ void trainSynthInto(const std::string& modelPath, const model::SpeakerModel& mod
         training = trainingClipsOf(model, clips);
     }
     bool fitted = false;
-    const audio::SpeechModel speech = speechModelFor(modelPath, training, &fitted);
+    const audio::SpeechModel speech = speechModelFor(modelPath, training, &fitted, norm);
     if (fitted)
-        std::fprintf(stderr, "synth: fitted /speech (standardised PCA: %d of %d dims, %.1f%% of the variance)\n",
-                     speech.modes(), speech.featureDims(), 100.0 * speech.pca().keptEnergy());
+        std::fprintf(stderr, "synth: fitted /speech (cmn=%s, cvn=%s, standardised PCA: %d of %d dims, %.1f%% of the variance)\n",
+                     audio::cmnModeName(speech.cmnMode()), audio::cvnModeName(speech.cvnMode()), speech.modes(),
+                     speech.featureDims(), 100.0 * speech.pca().keptEnergy());
     const speech2face::SynthModel synth = trainSynthModelFor(model, training, speech, options, "synth");
     const std::string names = synth.nodes.front();
     auto w = io::ModelWriter::update(modelPath);

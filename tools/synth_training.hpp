@@ -30,8 +30,17 @@ std::vector<speech2face::Utterance> trainingUtterances(const model::SpeakerModel
                                                        const audio::SpeechModel& speech, const std::string& command,
                                                        std::vector<Eigen::MatrixXf>* featuresOut = nullptr);
 
-// Fits /speech (standardised PCA) on the clips when the model has none.
-audio::SpeechModel speechModelFor(const std::string& modelPath, const std::vector<ClipEntry>& clips, bool* fitted);
+// The normalisation a /speech fitted by build uses (--cmn, --cvn).
+struct SpeechNormalisation {
+    audio::CmnMode cmn = audio::CmnMode::Utterance;
+    audio::CvnMode cvn = audio::CvnMode::None;
+};
+
+// Fits /speech (standardised PCA, normalised as `norm` says or by default)
+// on the clips when the model has none. With `norm` and an existing /speech
+// normalised otherwise, warns that the existing one is kept.
+audio::SpeechModel speechModelFor(const std::string& modelPath, const std::vector<ClipEntry>& clips, bool* fitted,
+                                  const SpeechNormalisation* norm = nullptr);
 
 // Options of the synthesis training shared by build and synth.
 void addSynthOptions(class ArgParser& p);
@@ -48,6 +57,7 @@ speech2face::SynthModel trainSynthModelFor(const model::SpeakerModel& model, con
 // `subset`, which trains on just those of `clips` that are training clips)
 // and writes it into the model file. Prints a summary line.
 void trainSynthInto(const std::string& modelPath, const model::SpeakerModel& model, const std::vector<ClipEntry>& clips,
-                    const speech2face::SynthTrainingOptions& options, bool subset = false);
+                    const speech2face::SynthTrainingOptions& options, bool subset = false,
+                    const SpeechNormalisation* norm = nullptr);
 
 }  // namespace hf::cli

@@ -34,6 +34,10 @@ static std::string caps_mismatch(const HmcmSynthPrivate* p, const hf::gst::Featu
         if (f.cmn != cmn)
             return "The features were normalised with cmn=" + f.cmn + ", but the model's speech PCA expects cmn=" + cmn +
                    ".";
+        const std::string cvn = hf::audio::cvnModeName(p->speech->cvnMode());
+        if (f.cvn != cvn)
+            return "The features were normalised with cvn=" + f.cvn + ", but the model's speech PCA expects cvn=" + cvn +
+                   ".";
     } else {
         if (f.dims != p->speech->modes())
             return "The speech-PCA features have " + std::to_string(f.dims) + " values per frame, but the model's "

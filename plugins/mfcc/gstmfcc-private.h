@@ -18,6 +18,7 @@
 struct Settings {
     hf::audio::MfccOptions mfcc;
     hf::audio::CmnMode cmn = hf::audio::CmnMode::Utterance;
+    hf::audio::CvnMode cvn = hf::audio::CvnMode::None;
     int cmnWindow = hf::audio::RunningCmn::kDefaultWindowFrames;
     std::string model;
 };

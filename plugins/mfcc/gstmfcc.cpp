@@ -4,10 +4,11 @@
  *
  * Computes speech features of mono F32 audio, one 20 ms frame per output
  * buffer (`application/x-hierface-features`, see features_caps.hpp): MFCC
- * (hf::audio::Mfcc; optional Δ/ΔΔ) followed by cepstral mean normalisation,
- * or, with `model`, the speech-PCA coefficients of that model
- * (kind=speech-pca, model-id from the file; the model's own MFCC and CMN
- * settings then replace the element's).
+ * (hf::audio::Mfcc; optional Δ/ΔΔ) followed by cepstral mean normalisation
+ * and, with `cvn`, variance normalisation (hf::audio::RunningCvn; the caps
+ * then say cvn=...), or, with `model`, the speech-PCA coefficients of that
+ * model (kind=speech-pca, model-id from the file; the model's own MFCC, CMN
+ * and CVN settings then replace the element's).
  *
  * 16 kHz is the default analysis rate and what speech models expect; other
  * rates (8–96 kHz) are analysed at their own rate with the same 20 ms
@@ -52,11 +53,12 @@ GST_DEBUG_CATEGORY(mfcc_debug);
 namespace {
 
 using hf::audio::CmnMode;
+using hf::audio::CvnMode;
 const Settings kDefaults;  // the property defaults (gstmfcc-private.h)
 
 enum {
     PROP_0, PROP_N_FILTERS, PROP_N_CEPS, PROP_LOW_FREQ, PROP_HIGH_FREQ, PROP_PRE_EMPHASIS,
-    PROP_DELTAS, PROP_DELTA_DELTAS, PROP_CMN, PROP_CMN_WINDOW, PROP_MODEL
+    PROP_DELTAS, PROP_DELTA_DELTAS, PROP_CMN, PROP_CMN_WINDOW, PROP_CVN, PROP_MODEL
 };
 
 GstStaticPadTemplate sink_template = GST_STATIC_PAD_TEMPLATE("sink", GST_PAD_SINK, GST_PAD_ALWAYS,
@@ -79,6 +81,18 @@ GType gst_mfcc_cmn_get_type(void)
         {int(CmnMode::Running), "Subtract the mean of the last cmn-window frames (live)", "running"},
         {0, nullptr, nullptr}};
     if (g_once_init_enter(&type)) g_once_init_leave(&type, g_enum_register_static("GstMfccCmn", values));
+    return type;
+}
+
+GType gst_mfcc_cvn_get_type(void)
+{
+    static gsize type = 0;
+    static const GEnumValue values[] = {
+        {int(CvnMode::None), "No variance normalisation", "none"},
+        {int(CvnMode::Utterance), "Divide by the s.d. of the whole stream (with cmn=utterance)", "utterance"},
+        {int(CvnMode::Running), "Divide by the s.d. of the last cmn-window speech frames (with cmn=running)", "running"},
+        {0, nullptr, nullptr}};
+    if (g_once_init_enter(&type)) g_once_init_leave(&type, g_enum_register_static("GstMfccCvn", values));
     return type;
 }
 
@@ -126,7 +140,7 @@ static gboolean set_caps(GstMfcc* self, GstCaps* caps)
     try {
         s.mfcc.sampleRate = rate;
         p->stream = model ? std::make_unique<hf::audio::FeatureStream>(model)
-                          : std::make_unique<hf::audio::FeatureStream>(s.mfcc, s.cmn, s.cmnWindow);
+                          : std::make_unique<hf::audio::FeatureStream>(s.mfcc, s.cmn, s.cmnWindow, s.cvn);
     } catch (const std::exception& e) {
         GST_ELEMENT_ERROR(self, LIBRARY, SETTINGS, ("Invalid mfcc settings: %s", e.what()), (nullptr));
         return FALSE;
@@ -138,6 +152,7 @@ static gboolean set_caps(GstMfcc* self, GstCaps* caps)
     fmt.dims = p->stream->dims();
     p->stream->frameRate(fmt.rateNum, fmt.rateDen);
     fmt.cmn = hf::audio::cmnModeName(p->stream->cmn());
+    fmt.cvn = hf::audio::cvnModeName(p->stream->cvn());
     if (model) fmt.modelId = p->model.modelId;
     GstCaps* out = hf::gst::makeFeaturesCaps(fmt);
     GST_DEBUG_OBJECT(self, "output caps %" GST_PTR_FORMAT, out);
@@ -334,6 +349,7 @@ static void gst_mfcc_set_property(GObject* object, guint id, const GValue* v, GP
     case PROP_DELTA_DELTAS: s.mfcc.deltaDeltas = g_value_get_boolean(v); break;
     case PROP_CMN: s.cmn = CmnMode(g_value_get_enum(v)); break;
     case PROP_CMN_WINDOW: s.cmnWindow = g_value_get_int(v); break;
+    case PROP_CVN: s.cvn = CvnMode(g_value_get_enum(v)); break;
     case PROP_MODEL: s.model = g_value_get_string(v) ? g_value_get_string(v) : ""; break;
     default: G_OBJECT_WARN_INVALID_PROPERTY_ID(object, id, pspec);
     }
@@ -354,6 +370,7 @@ static void gst_mfcc_get_property(GObject* object, guint id, GValue* v, GParamSp
     case PROP_DELTA_DELTAS: g_value_set_boolean(v, s.mfcc.deltaDeltas); break;
     case PROP_CMN: g_value_set_enum(v, int(s.cmn)); break;
     case PROP_CMN_WINDOW: g_value_set_int(v, s.cmnWindow); break;
+    case PROP_CVN: g_value_set_enum(v, int(s.cvn)); break;
     case PROP_MODEL: g_value_set_string(v, s.model.empty() ? nullptr : s.model.c_str()); break;
     default: G_OBJECT_WARN_INVALID_PROPERTY_ID(object, id, pspec);
     }
@@ -408,11 +425,14 @@ static void gst_mfcc_class_init(GstMfccClass* klass)
         "Also append delta-deltas (needs deltas; delays output by 4 frames)", kDefaults.mfcc.deltaDeltas, flags));
     add(PROP_CMN, g_param_spec_enum("cmn", "CMN", "Cepstral mean normalisation (utterance holds all frames until EOS)",
         GST_TYPE_MFCC_CMN, int(kDefaults.cmn), flags));
-    add(PROP_CMN_WINDOW, g_param_spec_int("cmn-window", "CMN window", "Frames averaged by cmn=running", 1, G_MAXINT,
-        kDefaults.cmnWindow, flags));
+    add(PROP_CMN_WINDOW, g_param_spec_int("cmn-window", "CMN window", "Frames averaged by cmn=running (and cvn=running)",
+        1, G_MAXINT, kDefaults.cmnWindow, flags));
+    add(PROP_CVN, g_param_spec_enum("cvn", "CVN",
+        "Cepstral variance normalisation per coefficient after the CMN (none, or the cmn mode)", GST_TYPE_MFCC_CVN,
+        int(kDefaults.cvn), flags));
     add(PROP_MODEL, g_param_spec_string("model", "Speech model",
         "Path of a .hface model: output its speech-PCA coefficients (kind=speech-pca) computed with the model's "
-        "MFCC and CMN settings, which replace the properties above", nullptr, flags));
+        "MFCC, CMN and CVN settings, which replace the properties above", nullptr, flags));
 
     auto* ec = GST_ELEMENT_CLASS(klass);
     ec->change_state = GST_DEBUG_FUNCPTR(gst_mfcc_change_state);
@@ -421,4 +441,5 @@ static void gst_mfcc_class_init(GstMfccClass* klass)
     gst_element_class_set_static_metadata(ec, "hierface speech features", "Filter/Analyzer/Audio",
         "Computes 50 Hz MFCC or speech-PCA features of mono audio", "hierface project");
     gst_type_mark_as_plugin_api(GST_TYPE_MFCC_CMN, GstPluginAPIFlags(0));
+    gst_type_mark_as_plugin_api(GST_TYPE_MFCC_CVN, GstPluginAPIFlags(0));
 }

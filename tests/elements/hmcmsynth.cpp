@@ -86,6 +86,7 @@ hf::gst::FeaturesFormat mfccFormat()
     f.kind = hf::gst::FeatureKind::Mfcc;
     f.dims = model().speech->featureDims();
     f.cmn = hf::audio::cmnModeName(model().speech->cmnMode());
+    f.cvn = hf::audio::cvnModeName(model().speech->cvnMode());
     return f;
 }
 
@@ -247,12 +248,15 @@ TEST(HmcmSynth, RefusesFeaturesThatDoNotSuitTheModelNamingBothValues)
     dims.dims += 1;
     auto cmn = mfccFormat();
     cmn.cmn = cmn.cmn == "none" ? "running" : "none";
+    auto cvn = mfccFormat();
+    cvn.cvn = cvn.cvn == "none" ? "utterance" : "none";
     auto id = pcaFormat();
     id.modelId = "someone-else";
     auto modes = pcaFormat();
     modes.dims += 2;
     const std::string d = std::to_string(model().speech->featureDims()), k = std::to_string(model().speech->modes());
     for (const Case& c : {Case{dims, {std::to_string(dims.dims), d}}, Case{cmn, {"cmn=" + cmn.cmn, "cmn=" + mfccFormat().cmn}},
+                          Case{cvn, {"cvn=" + cvn.cvn, "cvn=" + mfccFormat().cvn}},
                           Case{id, {"someone-else", model().id}}, Case{modes, {std::to_string(modes.dims), k}}}) {
         Synth t("");
         ASSERT_TRUE(t.playing);

@@ -1,5 +1,5 @@
 // The mfcc element under GstHarness: caps, framing for any buffer size,
-// timestamps, equality with hf::audio::Mfcc::computeAll, CMN modes, NaN
+// timestamps, equality with hf::audio::Mfcc::computeAll, CMN and CVN modes, NaN
 // input, flush/discont, speech-model output and model errors.
 #include "hierface/audio/mfcc.hpp"
 #include "hierface/audio/speech_pca.hpp"
@@ -320,6 +320,40 @@ TEST(Mfcc, UnsupportedCapsAreRefusedWithAWarningSayingWhy)
         EXPECT_NE(warning.find(c.why), std::string::npos) << c.caps << ": " << warning;
         EXPECT_EQ(messageText(t, GST_MESSAGE_WARNING), "") << "one warning per refused caps";
     }
+}
+
+// cvn: the library's normalisation (applyNormalisation), announced in the caps.
+TEST(Mfcc, VarianceNormalisationMatchesLibrary)
+{
+    const std::vector<float> x = signal(32000);
+    for (const char* mode : {"utterance", "running"}) {
+        const std::string launch = std::string("mfcc cmn=") + mode + " cvn=" + mode + " cmn-window=20";
+        Harness t(launch.c_str());
+        ASSERT_EQ(t.push(x, 640), GST_FLOW_OK);
+        t.eos();
+        EXPECT_EQ(t.format().cvn, mode);
+        std::vector<GstBuffer*> bufs = t.pullAll();
+        const auto cmn = hf::audio::parseCmnMode(mode);
+        const auto cvn = hf::audio::parseCvnMode(mode);
+        const Eigen::MatrixXf ref = hf::audio::speechFeatures(x, hf::audio::MfccOptions{}, cmn, 20, cvn);
+        const Eigen::MatrixXf got = toMatrix(bufs, 13);
+        expectMatrixNear(got, ref, 1e-4f);
+        Eigen::MatrixXf meanOnly = hf::audio::speechFeatures(x, hf::audio::MfccOptions{}, cmn, 20);
+        EXPECT_GT((got - meanOnly).cwiseAbs().maxCoeff(), 0.1f) << mode << ": the variance was not normalised";
+    }
+    Harness plain("mfcc");
+    ASSERT_EQ(plain.push(x, 640), GST_FLOW_OK);
+    plain.eos();
+    EXPECT_EQ(plain.format().cvn, "none");
+}
+
+TEST(Mfcc, VarianceNormalisationNeedsTheSameCmnMode)
+{
+    Harness t("mfcc cmn=utterance cvn=running");
+    const std::vector<float> x(640, 0.1f);
+    EXPECT_NE(t.push(x, 640), GST_FLOW_OK);
+    const std::string error = messageText(t, GST_MESSAGE_ERROR);
+    EXPECT_NE(error.find("cvn=running"), std::string::npos) << error;
 }
 
 TEST(Mfcc, EmptyStreamGivesEosAndNoFrames)

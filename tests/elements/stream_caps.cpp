@@ -127,6 +127,16 @@ TEST(FeaturesCaps, RoundTrip)
     hf::gst::FeaturesFormat g;
     EXPECT_TRUE(hf::gst::parseFeaturesCaps(caps, g));
     EXPECT_TRUE(g == f);
+    EXPECT_EQ(g.cvn, "none");
+    EXPECT_FALSE(gst_structure_has_field(gst_caps_get_structure(caps, 0), "cvn")) << "cvn=none is the absent field";
+    gst_caps_unref(caps);
+    f.cvn = "running";
+    caps = hf::gst::makeFeaturesCaps(f);
+    hf::gst::FeaturesFormat h;
+    EXPECT_TRUE(hf::gst::parseFeaturesCaps(caps, h));
+    EXPECT_EQ(h.cvn, "running");
+    EXPECT_TRUE(h == f);
+    EXPECT_FALSE(h == g);
     gst_caps_unref(caps);
 }
 
@@ -140,6 +150,8 @@ TEST(FeaturesCaps, RefusedCapsSayWhichFieldAndValue)
         {"kind=(string)mfcc, dims=(int)0, rate=(fraction)50/1, cmn=(string)none", "dims 0 is not at least 1"},
         {"kind=(string)mfcc, dims=(int)13, cmn=(string)none", "the fraction field rate is missing"},
         {"kind=(string)mfcc, dims=(int)13, rate=(fraction)0/1, cmn=(string)none", "rate 0/1 is not positive"},
+        {"kind=(string)mfcc, dims=(int)13, rate=(fraction)50/1, cmn=(string)none, cvn=(string)global",
+         "cvn \"global\" is neither none, utterance nor running"},
     };
     hf::gst::FeaturesFormat f;
     f.dims = 3;

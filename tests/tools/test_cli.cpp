@@ -91,6 +91,39 @@ TEST(Cli, FeaturesGiveOneRowPerTwentyMilliseconds)
     EXPECT_EQ(npy.size(), headerLen + 51u * 26u * 4u);
 }
 
+// --cvn beside --cmn: unit s.d. per coefficient; a mismatched pair is one sentence.
+TEST(Cli, FeaturesWithVarianceNormalisation)
+{
+    const auto dir = hf::test::scratchDir("cli_cvn");
+    writeWav(dir + "/a.wav", 16000, 32000, 150);
+    const auto r = run("features " + dir + "/a.wav -o " + dir + "/a.csv --cvn utterance", dir);
+    ASSERT_EQ(r.status, 0) << r.err;
+    std::istringstream csv(hf::readTextFile(dir + "/a.csv"));
+    std::string line;
+    std::getline(csv, line);  // header
+    std::vector<double> sum(14, 0.0), sumSq(14, 0.0);
+    int rows = 0;
+    while (std::getline(csv, line)) {
+        std::istringstream cells(line);
+        std::string cell;
+        for (int c = 0; std::getline(cells, cell, ','); ++c) {
+            const double v = std::stod(cell);
+            sum[size_t(c)] += v;
+            sumSq[size_t(c)] += v * v;
+        }
+        ++rows;
+    }
+    ASSERT_EQ(rows, 100);
+    for (int c = 1; c < 14; ++c) {  // column 0 is the time
+        const double mean = sum[size_t(c)] / rows, var = sumSq[size_t(c)] / rows - mean * mean;
+        EXPECT_NEAR(var, 1.0, 1e-2) << "c" << c - 1;
+    }
+    const auto bad = run("features " + dir + "/a.wav --cvn running", dir);
+    EXPECT_EQ(bad.status, 1);
+    EXPECT_EQ(countLines(bad.err), 1) << bad.err;
+    EXPECT_NE(bad.err.find("cmn=running"), std::string::npos) << bad.err;
+}
+
 TEST(Cli, FeaturesOfAResampledFileMatchTheDuration)
 {
     const auto dir = hf::test::scratchDir("cli_resampled");
@@ -153,6 +186,18 @@ TEST(Cli, SpeechModelIsFittedAndApplied)
     ASSERT_EQ(again.status, 0) << again.err;
     EXPECT_NE(again.out.find("updated"), std::string::npos);
     EXPECT_EQ(hf::io::ModelReader(dir + "/m.hface").modelId(), id);
+
+    // --cvn is stored, and the model's features are computed with it.
+    const auto cvn = run("speech " + dir + "/a.wav " + dir + "/b.wav -o " + dir + "/v.hface --cmn running --cvn running "
+                         "--cmn-window 60 --standardise", dir);
+    ASSERT_EQ(cvn.status, 0) << cvn.err;
+    EXPECT_NE(cvn.out.find("cmn=running cvn=running"), std::string::npos) << cvn.out;
+    hf::io::ModelReader v(dir + "/v.hface");
+    EXPECT_EQ(v.stringAttribute("/speech", "cvn"), "running");
+    EXPECT_EQ(v.intAttribute("/speech", "cmnWindowFrames"), 60);
+    const auto bad = run("speech " + dir + "/a.wav -o " + dir + "/w.hface --cvn utterance --cmn none", dir);
+    EXPECT_EQ(bad.status, 1);
+    EXPECT_EQ(countLines(bad.err), 1) << bad.err;
 }
 
 TEST(Cli, GridClipGivesCeilSamplesOver320Frames)

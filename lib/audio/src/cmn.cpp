@@ -115,12 +115,35 @@ void applyCmn(Eigen::MatrixXf& features, CmnMode mode, int windowFrames)
     }
 }
 
+void applyNormalisation(Eigen::MatrixXf& features, CmnMode cmn, CvnMode cvn, int windowFrames, int numFilters)
+{
+    checkCvnMode(cmn, cvn);
+    if (cvn == CvnMode::None) {
+        applyCmn(features, cmn, windowFrames);
+    } else if (cvn == CvnMode::Utterance) {
+        applyUtteranceCmn(features);
+        applyUtteranceCvn(features);
+    } else {
+        const int d = static_cast<int>(features.cols());
+        RunningCmn mean(d, windowFrames);
+        RunningCvn variance(d, windowFrames, numFilters);
+        Eigen::VectorXf row(d);
+        for (Eigen::Index r = 0; r < features.rows(); ++r) {
+            row = features.row(r).transpose();
+            variance.update(row.data());
+            mean.apply(row.data());
+            variance.apply(row.data());
+            features.row(r) = row.transpose();
+        }
+    }
+}
+
 Eigen::MatrixXf speechFeatures(const std::vector<float>& samples, const MfccOptions& options, CmnMode cmn,
-                               int cmnWindowFrames)
+                               int cmnWindowFrames, CvnMode cvn)
 {
     Mfcc mfcc(options);
     Eigen::MatrixXf f = mfcc.computeAll(samples);
-    applyCmn(f, cmn, cmnWindowFrames);
+    applyNormalisation(f, cmn, cvn, cmnWindowFrames, options.numFilters);
     return f;
 }
 

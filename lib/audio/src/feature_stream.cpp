@@ -34,21 +34,25 @@ void FeatureStream::frameRate(int& num, int& den) const
 }
 
 FeatureStream::FeatureStream(std::shared_ptr<const SpeechModel> model)
-    : FeatureStream(model->mfccOptions(), model->cmnMode(), model->cmnWindowFrames())
+    : FeatureStream(model->mfccOptions(), model->cmnMode(), model->cmnWindowFrames(), model->cvnMode())
 {
     model_ = std::move(model);
 }
 
-FeatureStream::FeatureStream(const MfccOptions& options, CmnMode cmn, int cmnWindow)
+FeatureStream::FeatureStream(const MfccOptions& options, CmnMode cmn, int cmnWindow, CvnMode cvn)
     : options_(options),
       mfcc_(options),
       cmn_(cmn),
+      cvn_(cvn),
       lookahead_(options.deltas ? (options.deltaDeltas ? 4 : 2) : 0)
 {
     if (cmnWindow < 1)
         throw InvalidArgument("cmn-window must be at least 1 frame, not " + std::to_string(cmnWindow) + ".");
+    checkCvnMode(cmn_, cvn_);
     if (cmn_ == CmnMode::Running)
         runningCmn_ = std::make_unique<RunningCmn>(options_.outputDims(), cmnWindow);
+    if (cvn_ == CvnMode::Running)
+        runningCvn_ = std::make_unique<RunningCvn>(options_.outputDims(), cmnWindow, options_.numFilters);
 }
 
 bool FeatureStream::push(const float* window, std::vector<FeatureFrame>& out)
@@ -93,7 +97,10 @@ void FeatureStream::deliver(FeatureFrame&& f, std::vector<FeatureFrame>& out)
         held_.push_back(std::move(f));
         return;
     }
+    // The order of applyNormalisation: the variance sees the raw frame.
+    if (runningCvn_) runningCvn_->update(f.values.data());
     if (runningCmn_) runningCmn_->apply(f.values.data());
+    if (runningCvn_) runningCvn_->apply(f.values.data());
     finalize(f);
     out.push_back(std::move(f));
 }
@@ -118,6 +125,7 @@ void FeatureStream::finish(std::vector<FeatureFrame>& out)
     for (size_t r = 0; r < held_.size(); ++r)
         all.row(long(r)) = Eigen::Map<const RowMajor>(held_[r].values.data(), 1, d);
     audio::applyUtteranceCmn(all);
+    if (cvn_ == CvnMode::Utterance) audio::applyUtteranceCvn(all);
     for (size_t r = 0; r < held_.size(); ++r) {
         FeatureFrame& f = held_[r];
         Eigen::Map<RowMajor>(f.values.data(), 1, d) = all.row(long(r));
@@ -131,6 +139,7 @@ void FeatureStream::reset()
 {
     mfcc_.reset();
     if (runningCmn_) runningCmn_->reset();
+    if (runningCvn_) runningCvn_->reset();
     statics_.clear();
     held_.clear();
     firstStatic_ = pushed_ = emitted_ = 0;

@@ -31,9 +31,16 @@ SpeechModel::SpeechModel(const MfccOptions& mfcc, CmnMode cmn, int cmnWindowFram
 
 SpeechModel::SpeechModel(const MfccOptions& mfcc, CmnMode cmn, int cmnWindowFrames, Eigen::VectorXd scale,
                          stats::PcaModel pca)
-    : mfcc_(mfcc), cmn_(cmn), cmnWindowFrames_(cmnWindowFrames), scale_(std::move(scale)), pca_(std::move(pca))
+    : SpeechModel(mfcc, cmn, CvnMode::None, cmnWindowFrames, std::move(scale), std::move(pca))
+{
+}
+
+SpeechModel::SpeechModel(const MfccOptions& mfcc, CmnMode cmn, CvnMode cvn, int cmnWindowFrames, Eigen::VectorXd scale,
+                         stats::PcaModel pca)
+    : mfcc_(mfcc), cmn_(cmn), cvn_(cvn), cmnWindowFrames_(cmnWindowFrames), scale_(std::move(scale)), pca_(std::move(pca))
 {
     mfcc_.validate();
+    checkCvnMode(cmn_, cvn_);
     if (cmnWindowFrames < 1)
         throw InvalidArgument("CMN window of " + std::to_string(cmnWindowFrames) +
                               " frames must be at least 1.");
@@ -45,9 +52,10 @@ SpeechModel::SpeechModel(const MfccOptions& mfcc, CmnMode cmn, int cmnWindowFram
 
 SpeechModel SpeechModel::fit(const std::vector<Eigen::MatrixXf>& features,
                              const MfccOptions& mfcc, CmnMode cmn, double energy,
-                             int cmnWindowFrames, bool standardise)
+                             int cmnWindowFrames, bool standardise, CvnMode cvn)
 {
     mfcc.validate();
+    checkCvnMode(cmn, cvn);
     const int d = mfcc.outputDims();
     Eigen::Index rows = 0;
     for (size_t i = 0; i < features.size(); ++i) {
@@ -78,12 +86,12 @@ SpeechModel SpeechModel::fit(const std::vector<Eigen::MatrixXf>& features,
     }
     stats::PcaOptions options;
     options.energy = energy;
-    return SpeechModel(mfcc, cmn, cmnWindowFrames, std::move(scale), stats::fitPca(data, options));
+    return SpeechModel(mfcc, cmn, cvn, cmnWindowFrames, std::move(scale), stats::fitPca(data, options));
 }
 
 Eigen::MatrixXf SpeechModel::features(const std::vector<float>& samples) const
 {
-    return speechFeatures(samples, mfcc_, cmn_, cmnWindowFrames_);
+    return speechFeatures(samples, mfcc_, cmn_, cmnWindowFrames_, cvn_);
 }
 
 Eigen::MatrixXd SpeechModel::apply(const Eigen::MatrixXf& features) const
@@ -126,6 +134,7 @@ void SpeechModel::save(io::ModelWriter& w) const
     w.setAttribute(g, "totalVariance", pca_.totalVariance());
     w.setAttribute(g, "count", std::int64_t(pca_.count()));
     w.setAttribute(g, "cmn", std::string(cmnModeName(cmn_)));
+    w.setAttribute(g, "cvn", std::string(cvnModeName(cvn_)));
     w.setAttribute(g, "cmnWindowFrames", std::int64_t(cmnWindowFrames_));
     w.setAttribute(g, "sampleRate", std::int64_t(mfcc_.sampleRate));
     w.setAttribute(g, "frameLengthMs", mfcc_.frameLengthMs);
@@ -175,8 +184,8 @@ SpeechModel SpeechModel::load(const io::ModelReader& r)
     };
 
     const std::int64_t version = integer("version");
-    // Version 1 had no per-coefficient scale (all ones).
-    if (version != 1 && version != kSpeechModelVersion)
+    // Version 1 had no per-coefficient scale (all ones), version 2 no CVN.
+    if (version < 1 || version > kSpeechModelVersion)
         throw fail("unknown speech model version " + std::to_string(version) + " (this build reads 1 to " +
                    std::to_string(kSpeechModelVersion) + ").");
 
@@ -204,6 +213,16 @@ SpeechModel SpeechModel::load(const io::ModelReader& r)
     } catch (const InvalidArgument& e) {
         throw fail(e.what());
     }
+    CvnMode cvn = CvnMode::None;
+    if (version >= 3) {
+        need("cvn");
+        try {
+            cvn = parseCvnMode(r.stringAttribute(g, "cvn"));
+            checkCvnMode(cmn, cvn);
+        } catch (const InvalidArgument& e) {
+            throw fail(e.what());
+        }
+    }
     const int window = smallInt("cmnWindowFrames");
     if (window < 1)
         throw fail("attribute 'cmnWindowFrames' must be at least 1.");
@@ -230,7 +249,7 @@ SpeechModel SpeechModel::load(const io::ModelReader& r)
         if (!scale.allFinite() || (scale.array() <= 0.0).any())
             throw fail("dataset 'scale' holds values that are not positive and finite.");
     }
-    return SpeechModel(m, cmn, window, std::move(scale),
+    return SpeechModel(m, cmn, cvn, window, std::move(scale),
                        stats::PcaModel(std::move(mean), std::move(basis), std::move(eig), total,
                                        count));
 }

@@ -65,6 +65,9 @@ double speechFingerprint(const audio::SpeechModel& speech)
     for (Eigen::Index i = 0; i < p.basis().size(); ++i) f += (1.0 + 1e-3 * double(i)) * p.basis().data()[i];
     for (Eigen::Index i = 0; i < p.mean().size(); ++i) f += (2.0 + 1e-3 * double(i)) * p.mean()(i);
     for (Eigen::Index i = 0; i < speech.scale().size(); ++i) f += (3.0 + 1e-3 * double(i)) * speech.scale()(i);
+    // The same PCA on differently normalised features is another model; 0
+    // for cvn=none keeps the fingerprints of older files.
+    f += 1e5 * double(static_cast<int>(speech.cvnMode()));
     return f;
 }
 

@@ -7,7 +7,7 @@ namespace hf::gst {
 bool FeaturesFormat::operator==(const FeaturesFormat& o) const
 {
     return kind == o.kind && dims == o.dims && rateNum * o.rateDen == o.rateNum * rateDen &&
-           cmn == o.cmn && modelId == o.modelId;
+           cmn == o.cmn && cvn == o.cvn && modelId == o.modelId;
 }
 
 const char* featureKindName(FeatureKind kind)
@@ -23,6 +23,7 @@ GstCaps* makeFeaturesCaps(const FeaturesFormat& format)
         "dims", G_TYPE_INT, format.dims,                         //
         "rate", GST_TYPE_FRACTION, format.rateNum, format.rateDen,
         "cmn", G_TYPE_STRING, format.cmn.c_str(), nullptr);
+    if (format.cvn != "none") gst_caps_set_simple(caps, "cvn", G_TYPE_STRING, format.cvn.c_str(), nullptr);
     if (!format.modelId.empty())
         gst_caps_set_simple(caps, "model-id", G_TYPE_STRING, format.modelId.c_str(), nullptr);
     return caps;
@@ -64,6 +65,13 @@ bool parseFeaturesCaps(const GstCaps* caps, FeaturesFormat& format, std::string*
         return refuse(why, "the fraction field rate is missing");
     if (f.rateNum <= 0 || f.rateDen <= 0)
         return refuse(why, "rate " + std::to_string(f.rateNum) + "/" + std::to_string(f.rateDen) + " is not positive");
+    if (gst_structure_has_field(s, "cvn")) {
+        const char* cvn = gst_structure_get_string(s, "cvn");
+        if (!cvn) return refuse(why, "the field cvn is not a string");
+        if (std::strcmp(cvn, "none") && std::strcmp(cvn, "utterance") && std::strcmp(cvn, "running"))
+            return refuse(why, "cvn \"" + std::string(cvn) + "\" is neither none, utterance nor running");
+        f.cvn = cvn;
+    }
     if (const char* id = gst_structure_get_string(s, "model-id")) f.modelId = id;
     format = f;
     return true;

@@ -1,12 +1,12 @@
 // Frame-by-frame feature pipeline behind the `mfcc` element: static MFCC
 // of each analysis window, Δ/ΔΔ with a lookahead of 2 (4) frames, then
-// CMN (none, running, or utterance = held until finish()), then optionally
+// CMN and CVN (none, running, or utterance = held until finish()), then optionally
 // the speech PCA of a model (b_m per frame). Plain C++ (no
 // GStreamer) so that the element stays a thin adapter; all maths is the
-// library's (hf::Mfcc, appendDeltas, RunningCmn, applyUtteranceCmn).
+// library's (hf::Mfcc, appendDeltas, RunningCmn/RunningCvn, applyUtteranceCmn/Cvn).
 //
 // Contract: feeding consecutive windows one hop apart and then finish()
-// yields exactly the rows of Mfcc::computeAll (+ CMN) on the same samples,
+// yields exactly the rows of Mfcc::computeAll (+ applyNormalisation) on the same samples,
 // or of model.apply(model.features(samples)) with a model.
 //
 // Thread safety: one object per stream; not thread-safe.
@@ -40,9 +40,10 @@ SpeechModelFile loadSpeechModel(const std::string& path);
 
 class FeatureStream {
 public:
-    // Throws hf::InvalidArgument for bad options or cmnWindow < 1.
-    FeatureStream(const MfccOptions& options, CmnMode cmn, int cmnWindow);
-    // Speech-PCA output: options, CMN and window are the model's.
+    // Throws hf::InvalidArgument for bad options, cmnWindow < 1 (the window
+    // of running CMN and CVN) or a CVN mode checkCvnMode refuses.
+    FeatureStream(const MfccOptions& options, CmnMode cmn, int cmnWindow, CvnMode cvn = CvnMode::None);
+    // Speech-PCA output: options, CMN, CVN and window are the model's.
     explicit FeatureStream(std::shared_ptr<const SpeechModel> model);
 
     bool speechPca() const { return model_ != nullptr; }
@@ -53,6 +54,7 @@ public:
     int dims() const { return model_ ? model_->modes() : options_.outputDims(); }
     const MfccOptions& options() const { return options_; }
     CmnMode cmn() const { return cmn_; }
+    CvnMode cvn() const { return cvn_; }
     int frameLength() const { return options_.frameLength(); }
     int frameShift() const { return options_.frameShift(); }
     // Frames a window waits for before it is emitted (Δ lookahead);
@@ -77,7 +79,9 @@ private:
     MfccOptions options_;
     Mfcc mfcc_;
     CmnMode cmn_;
+    CvnMode cvn_;
     std::unique_ptr<RunningCmn> runningCmn_;
+    std::unique_ptr<RunningCvn> runningCvn_;
     int lookahead_;                       // 0, 2 (Δ) or 4 (Δ+ΔΔ)
     std::deque<Eigen::VectorXf> statics_;  // static cepstra of frames [firstStatic_, pushed_)
     long firstStatic_ = 0;

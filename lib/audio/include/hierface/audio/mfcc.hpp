@@ -16,6 +16,8 @@
 // Thread safety: an Mfcc object keeps scratch buffers; use one per thread.
 #pragma once
 
+#include "hierface/audio/cvn.hpp"
+
 #include <Eigen/Core>
 #include <deque>
 #include <memory>
@@ -128,7 +130,7 @@ private:
     Eigen::VectorXd sum_;
 };
 
-enum class CmnMode { None, Utterance, Running };
+// (CmnMode is declared in cvn.hpp beside CvnMode.)
 // "none" | "utterance" | "running"; anything else throws hf::InvalidArgument.
 CmnMode parseCmnMode(const std::string& name);
 const char* cmnModeName(CmnMode mode);
@@ -138,8 +140,15 @@ const char* cmnModeName(CmnMode mode);
 // `windowFrames` fed row by row (what a live stream would see).
 void applyCmn(Eigen::MatrixXf& features, CmnMode mode, int windowFrames = RunningCmn::kDefaultWindowFrames);
 
-// The features of a whole signal: MFCC (+Δ/ΔΔ) followed by `cmn`.
+// applyCmn followed by `cvn` (checkCvnMode: none or the CMN's mode) with the
+// same window: utterance = applyUtteranceCvn, running = a RunningCvn updated
+// with each raw row before the RunningCmn removes its mean. `numFilters`
+// (of the MFCC options) gives running CVN the level of c0. Exactly what
+// FeatureStream does frame by frame.
+void applyNormalisation(Eigen::MatrixXf& features, CmnMode cmn, CvnMode cvn, int windowFrames, int numFilters);
+
+// The features of a whole signal: MFCC (+Δ/ΔΔ) followed by `cmn` and `cvn`.
 Eigen::MatrixXf speechFeatures(const std::vector<float>& samples, const MfccOptions& options, CmnMode cmn,
-                               int cmnWindowFrames = RunningCmn::kDefaultWindowFrames);
+                               int cmnWindowFrames = RunningCmn::kDefaultWindowFrames, CvnMode cvn = CvnMode::None);
 
 }  // namespace hf::audio

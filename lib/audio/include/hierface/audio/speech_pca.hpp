@@ -11,8 +11,10 @@
 //   datasets  mean (D), basis (D × k), eigenvalues (k), scale (D, version 2:
 //             the per-coefficient factor applied before the PCA; version 1
 //             files have none and mean 1)
-//   attributes version (2), totalVariance, count, cmn ("none" | "utterance"
-//              | "running"), cmnWindowFrames, and one per MfccOptions field
+//   attributes version (3), totalVariance, count, cmn ("none" | "utterance"
+//              | "running"), cvn (version 3: the same names, cvn.hpp; older
+//              files have none and read as "none"), cmnWindowFrames (the
+//              window of running CMN and CVN), and one per MfccOptions field
 //              (sampleRate, frameLengthMs, frameShiftMs, numFilters,
 //              numCeps, lowFreq, highFreq, preEmphasis, deltas,
 //              deltaDeltas, energyFloor), booleans as 0/1 integers.
@@ -36,7 +38,7 @@ class ModelReader;
 namespace hf::audio {
 
 constexpr const char* kSpeechGroup = "/speech";
-constexpr int kSpeechModelVersion = 2;
+constexpr int kSpeechModelVersion = 3;
 
 class SpeechModel {
 public:
@@ -48,18 +50,23 @@ public:
     // positive finite values, else hf::InvalidArgument).
     SpeechModel(const MfccOptions& mfcc, CmnMode cmn, int cmnWindowFrames, Eigen::VectorXd scale,
                 stats::PcaModel pca);
+    // The same with variance normalisation `cvn` (checkCvnMode).
+    SpeechModel(const MfccOptions& mfcc, CmnMode cmn, CvnMode cvn, int cmnWindowFrames, Eigen::VectorXd scale,
+                stats::PcaModel pca);
 
     // PCA of the finite rows of all `features` (each frames × D, computed
-    // with `mfcc` and `cmn`, e.g. by features()), keeping `energy` of the
+    // with `mfcc`, `cmn` and `cvn`, e.g. by features()), keeping `energy` of the
     // variance; `standardise` divides each coefficient by its s.d. over
     // those rows first. Throws hf::InvalidArgument on a column-count
     // mismatch and hf::DataError when fewer than two finite frames are given.
     static SpeechModel fit(const std::vector<Eigen::MatrixXf>& features, const MfccOptions& mfcc,
                            CmnMode cmn, double energy = 0.98,
-                           int cmnWindowFrames = RunningCmn::kDefaultWindowFrames, bool standardise = false);
+                           int cmnWindowFrames = RunningCmn::kDefaultWindowFrames, bool standardise = false,
+                           CvnMode cvn = CvnMode::None);
 
     const MfccOptions& mfccOptions() const { return mfcc_; }
     CmnMode cmnMode() const { return cmn_; }
+    CvnMode cvnMode() const { return cvn_; }
     int cmnWindowFrames() const { return cmnWindowFrames_; }
     const stats::PcaModel& pca() const { return pca_; }
     // Factor per coefficient before the PCA (ones unless standardised).
@@ -69,7 +76,7 @@ public:
     int modes() const { return pca_.modes(); }       // k
 
     // Features of a whole signal at mfccOptions().sampleRate: MFCC (+Δ) then
-    // the model's CMN (utterance mean, or a RunningCmn fed frame by frame).
+    // the model's CMN and CVN (utterance, or running fed frame by frame).
     Eigen::MatrixXf features(const std::vector<float>& samples) const;
 
     // b_m = Mᵀ (s ∘ c - m̄) per row (s = scale()): frames × D → frames × k. Rows with
@@ -89,6 +96,7 @@ public:
 private:
     MfccOptions mfcc_;
     CmnMode cmn_ = CmnMode::Utterance;
+    CvnMode cvn_ = CvnMode::None;
     int cmnWindowFrames_ = RunningCmn::kDefaultWindowFrames;
     Eigen::VectorXd scale_;  // D
     stats::PcaModel pca_;

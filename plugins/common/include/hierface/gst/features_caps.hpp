@@ -2,7 +2,7 @@
 // features (MFCC or speech-PCA coefficients) flowing from `mfcc` to the
 // synthesis elements.
 //
-// Caps fields (all required except model-id):
+// Caps fields (all required except cvn and model-id):
 //   kind      (string)   "mfcc" or "speech-pca"
 //   dims      (int)      values per frame, >= 1
 //   rate      (fraction) frames per second; 50/1 for the 20 ms hop at the
@@ -10,6 +10,9 @@
 //                        220-sample hop says 11025/220)
 //   cmn       (string)   cepstral mean normalisation applied upstream:
 //                        "none", "utterance" or "running"
+//   cvn       (string)   cepstral variance normalisation applied upstream:
+//                        "utterance" or "running"; absent = "none" (so the
+//                        caps of features without CVN read as before)
 //   model-id  (string)   id of the .hface model whose speech PCA produced
 //                        the features (kind=speech-pca only)
 //
@@ -44,6 +47,7 @@ struct FeaturesFormat {
     int rateNum = 50;  // frames per second as a fraction
     int rateDen = 1;
     std::string cmn = "none";
+    std::string cvn = "none";  // "none": no cvn field in the caps
     std::string modelId;  // empty: no model-id field
 
     double frameRate() const { return double(rateNum) / rateDen; }
