@@ -105,8 +105,8 @@ int runBuild(int argc, char** argv)
                 "up-to-date landmark files of `hierface track` (in the user cache, or beside the clip), else dlib\n"
                 "tracks the clip now and writes the result into the user cache (beside the clip with\n"
                 "--beside-clips). Then the speech-driven synthesis models (SAM, HMCM) are trained from the same\n"
-                "clips, as `hierface synth` does (with a standardised speech PCA fitted first when the file has\n"
-                "no /speech), unless --no-synth. An existing model file keeps its /speech and /tracker groups;\n"
+                "clips, as `hierface synth` does (with a standardised speech PCA, normalised as --cmn/--cvn say,\n"
+                "fitted first when the file has no /speech), unless --no-synth. An existing model file keeps its /speech and /tracker groups;\n"
                 "its /synth is retrained (or kept untouched with --no-synth). Synthesis options: see below.");
     p.option("out", "MODEL", "model file to write (.hface)");
     p.option("layout", "L", "node layout: model1, model2 or a layout file", "model2");

@@ -30,7 +30,10 @@ std::vector<speech2face::Utterance> trainingUtterances(const model::SpeakerModel
                                                        const audio::SpeechModel& speech, const std::string& command,
                                                        std::vector<Eigen::MatrixXf>* featuresOut = nullptr);
 
-// The normalisation a /speech fitted by build uses (--cmn, --cvn).
+// The normalisation a /speech fitted by build, synth or eval uses (build's
+// --cmn, --cvn). CVN stays off by default: the mfcc element's defaults
+// (cvn=none) must match the default model in `mfcc ! hmcmsynth` pipelines
+// (docs/method.md §7).
 struct SpeechNormalisation {
     audio::CmnMode cmn = audio::CmnMode::Utterance;
     audio::CvnMode cvn = audio::CvnMode::None;

@@ -17,7 +17,8 @@
 // energy, in dB) is within kGateDb of a peak that follows the loudest recent
 // frame and decays by kPeakDecayDb per frame, so a pause neither enters the
 // estimate nor changes it, yet a speaker who gets quieter is followed within
-// seconds. The all-frames floor bounds the start of a stream, when few
+// seconds (only a drop of more than kGateDb is followed slowly, at
+// kPeakDecayDb). The all-frames floor bounds the start of a stream, when few
 // speech frames are known: the output never exceeds what half the plain
 // window s.d. would give.
 //
@@ -50,7 +51,9 @@ void applyUtteranceCvn(Eigen::MatrixXf& features);
 class RunningCvn {
 public:
     static constexpr double kGateDb = 30.0;       // speech: within 30 dB of the peak
-    static constexpr double kPeakDecayDb = 0.05;  // per frame: 2.5 dB/s at 50 Hz
+    // Per frame: 1 dB/s at 50 Hz. 0.05 let a pause 32 dB below the median
+    // speech in after ~3 s (LJ001-0001 with 8 s of its own background).
+    static constexpr double kPeakDecayDb = 0.02;
     static constexpr double kFloorFraction = 0.5;  // of the all-frames s.d.
     static constexpr double kMinSd = 1e-4;         // below: a constant column
 
