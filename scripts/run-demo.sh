@@ -48,9 +48,9 @@ stage install "installing Debian packages (scripts/install-deps.sh)"
 bash scripts/install-deps.sh
 stage build "building"
 BUILD=$(realpath -m "${BUILD:-build}")
-# Without debug info (-O2 as the default build, no -g): on a fresh 2-core machine -g is about a
-# quarter of the compile time (lib/stats pca.cpp: 112 s CPU with it, 80 s without), and the demo
-# needs no debugger. A build folder set up earlier keeps its own options.
+# Without debug info (-O2 as the default build, no -g): on a fresh 2-core machine -g is 27 % of
+# the compile (these targets: 1998 s CPU with it, 1467 s without), and the demo needs no
+# debugger. A build folder set up earlier keeps its own options.
 [ -f "$BUILD/build.ninja" ] || meson setup "$BUILD" . -Ddebug=false
 # Only what the demo runs (the tool, the plugin, the HDF5 module): the tests
 # and benchmarks are a quarter of a fresh build's compiles (scripts/test.sh builds them).
