@@ -48,6 +48,26 @@ private:
     std::unique_ptr<gst::VideoReader> reader_;
 };
 
+// Frames at the start of a clip that cannot be decoded (grey before the
+// first key frame, GRID bbizzn) are no training frames, whatever a landmark
+// file says about them: their landmarks are cleared and the clip named.
+void leaveOutUndecodable(const std::vector<ClipEntry>& clips, std::vector<model::TrainingClip>& tracks)
+{
+    for (size_t i = 0; i < clips.size(); ++i) {
+        const long n = gst::leadingCorruptedFrames(clips[i].videoPath);
+        if (n == 0) continue;
+        auto& frames = tracks[i].track.frames;
+        for (long k = 0; k < n && k < static_cast<long>(frames.size()); ++k) {
+            const LandmarkFrame blank;
+            frames[static_cast<size_t>(k)].method = blank.method;
+            frames[static_cast<size_t>(k)].confidence = 0.0;
+            frames[static_cast<size_t>(k)].points = blank.points;
+        }
+        std::fprintf(stderr, "build: %s: the first %ld frames cannot be decoded (grey before the first key frame); "
+                             "left out of training\n", clips[i].id.c_str(), n);
+    }
+}
+
 // Landmarks of every clip: --landmarks DIR, else an up-to-date file of
 // `hierface track` (any method; the user cache, then beside the clip), else
 // dlib now, written to `place` for next time.
@@ -73,6 +93,7 @@ std::vector<model::TrainingClip> landmarksFor(const std::vector<ClipEntry>& clip
         }
     }
     tracked = static_cast<int>(todo.size());
+    leaveOutUndecodable(clips, out);
     if (todo.empty()) return out;
     track::TrackerOptions opt;
     opt.dlib.predictorPath = predictor;
@@ -105,8 +126,8 @@ int runBuild(int argc, char** argv)
                 "up-to-date landmark files of `hierface track` (in the user cache, or beside the clip), else dlib\n"
                 "tracks the clip now and writes the result into the user cache (beside the clip with\n"
                 "--beside-clips). Then the speech-driven synthesis models (SAM, HMCM) are trained from the same\n"
-                "clips, as `hierface synth` does (with a standardised speech PCA fitted first when the file has\n"
-                "no /speech), unless --no-synth. An existing model file keeps its /speech and /tracker groups;\n"
+                "clips, as `hierface synth` does (with a standardised speech PCA, normalised as --cmn/--cvn say,\n"
+                "fitted first when the file has no /speech), unless --no-synth. An existing model file keeps its /speech and /tracker groups;\n"
                 "its /synth is retrained (or kept untouched with --no-synth). Synthesis options: see below.");
     p.option("out", "MODEL", "model file to write (.hface)");
     p.option("layout", "L", "node layout: model1, model2 or a layout file", "model2");
@@ -122,6 +143,8 @@ int runBuild(int argc, char** argv)
     p.option("max-modes", "N", "cap on the modes of each texture PCA while it is built (time, memory and file size)",
              std::to_string(model::BuildOptions{}.maxWorkingModes));
     p.flag("no-synth", "build the appearance model only: no /speech or /synth training (hierface synth does it later)");
+    p.option("cmn", "MODE", "cepstral mean normalisation of a /speech fitted now: none, utterance or running", "utterance");
+    p.option("cvn", "MODE", "cepstral variance normalisation of a /speech fitted now: none or the --cmn mode", "none");
     addSynthOptions(p);
     p.positionals(1, -1);
     if (!p.parse(argc, argv)) return 0;
@@ -138,6 +161,10 @@ int runBuild(int argc, char** argv)
     o.validate();
     const bool withSynth = !p.has("no-synth");
     const speech2face::SynthTrainingOptions synthOptions = synthOptionsFrom(p);  // fail before any work
+    SpeechNormalisation norm;
+    norm.cmn = audio::parseCmnMode(p.get("cmn"));
+    norm.cvn = audio::parseCvnMode(p.get("cvn"));
+    audio::checkCvnMode(norm.cmn, norm.cvn);
     const texture::Layout layout = texture::resolveLayout(o.layout);  // fail before any tracking
 
     const auto t0 = std::chrono::steady_clock::now();
@@ -191,7 +218,7 @@ int runBuild(int argc, char** argv)
                              "`hierface synth`\n", out.c_str());
     if (!withSynth) return 0;
     try {
-        trainSynthInto(out, m, clips, synthOptions);
+        trainSynthInto(out, m, clips, synthOptions, false, &norm);
     } catch (const std::exception& e) {
         throw DataError("the appearance model is written to " + out + ", but training its synthesis part failed: " +
                         e.what() + " (retry with `hierface synth` and other settings, or build with --no-synth)");
