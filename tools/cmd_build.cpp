@@ -144,7 +144,8 @@ int runBuild(int argc, char** argv)
              std::to_string(model::BuildOptions{}.maxWorkingModes));
     p.flag("no-synth", "build the appearance model only: no /speech or /synth training (hierface synth does it later)");
     p.option("cmn", "MODE", "cepstral mean normalisation of a /speech fitted now: none, utterance or running", "utterance");
-    p.option("cvn", "MODE", "cepstral variance normalisation of a /speech fitted now: none or the --cmn mode", "none");
+    p.option("cvn", "MODE", "variance normalisation of a /speech fitted now: auto (the kind of --cmn), none, utterance, running",
+             "auto");
     addSynthOptions(p);
     p.positionals(1, -1);
     if (!p.parse(argc, argv)) return 0;
@@ -163,8 +164,7 @@ int runBuild(int argc, char** argv)
     const speech2face::SynthTrainingOptions synthOptions = synthOptionsFrom(p);  // fail before any work
     SpeechNormalisation norm;
     norm.cmn = audio::parseCmnMode(p.get("cmn"));
-    norm.cvn = audio::parseCvnMode(p.get("cvn"));
-    audio::checkCvnMode(norm.cmn, norm.cvn);
+    norm.cvn = audio::resolveCvnMode(p.get("cvn"), norm.cmn);
     const texture::Layout layout = texture::resolveLayout(o.layout);  // fail before any tracking
 
     const auto t0 = std::chrono::steady_clock::now();

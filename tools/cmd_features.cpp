@@ -32,7 +32,8 @@ int runFeatures(int argc, char** argv)
     p.flag("delta-deltas", "append delta-delta coefficients too (implies --deltas)");
     p.option("cmn", "MODE", "cepstral mean normalisation: none, utterance or running", "utterance");
     p.option("cmn-window", "FRAMES", "window of running CMN and CVN", "150");
-    p.option("cvn", "MODE", "cepstral variance normalisation per coefficient: none, or the --cmn mode", "none");
+    p.option("cvn", "MODE", "variance normalisation per coefficient: auto (the kind of --cmn), none, utterance or running",
+             "auto");
     p.positionals(1, 1);
     if (!p.parse(argc, argv)) return 0;
     const std::string input = p.args()[0];
@@ -57,8 +58,7 @@ int runFeatures(int argc, char** argv)
         opt.deltas = p.has("deltas") || opt.deltaDeltas;
         opt.validate();
         const auto cmn = audio::parseCmnMode(p.get("cmn"));
-        const auto cvn = audio::parseCvnMode(p.get("cvn"));
-        audio::checkCvnMode(cmn, cvn);
+        const auto cvn = audio::resolveCvnMode(p.get("cvn"), cmn);
         const int window = p.getInt("cmn-window");
         const auto samples = readSpeech(input, opt.sampleRate, "features");
         features = audio::speechFeatures(samples, opt, cmn, window, cvn);

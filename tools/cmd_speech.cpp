@@ -26,7 +26,8 @@ int runSpeech(int argc, char** argv)
     p.option("energy", "FRACTION", "variance the PCA keeps", "0.98");
     p.option("cmn", "MODE", "cepstral mean normalisation: none, utterance or running", "utterance");
     p.option("cmn-window", "FRAMES", "window of running CMN and CVN", std::to_string(audio::RunningCmn::kDefaultWindowFrames));
-    p.option("cvn", "MODE", "cepstral variance normalisation per coefficient: none, or the --cmn mode", "none");
+    p.option("cvn", "MODE", "variance normalisation per coefficient: auto (the kind of --cmn), none, utterance or running",
+             "auto");
     p.option("n-ceps", "N", "cepstra kept, c0 included", "13");
     p.flag("deltas", "append delta coefficients");
     p.flag("standardise", "divide each coefficient by its s.d. before the PCA (else c0, the log energy, dominates)");
@@ -40,8 +41,7 @@ int runSpeech(int argc, char** argv)
     opt.deltas = p.has("deltas");
     opt.validate();
     const auto cmn = audio::parseCmnMode(p.get("cmn"));
-    const auto cvn = audio::parseCvnMode(p.get("cvn"));
-    audio::checkCvnMode(cmn, cvn);
+    const auto cvn = audio::resolveCvnMode(p.get("cvn"), cmn);
     const int window = p.getInt("cmn-window");
     if (window < 1) throw UsageError("--cmn-window must be at least 1");
     const double energy = p.getDouble("energy");

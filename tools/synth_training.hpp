@@ -31,12 +31,12 @@ std::vector<speech2face::Utterance> trainingUtterances(const model::SpeakerModel
                                                        std::vector<Eigen::MatrixXf>* featuresOut = nullptr);
 
 // The normalisation a /speech fitted by build, synth or eval uses (build's
-// --cmn, --cvn). CVN stays off by default: the mfcc element's defaults
-// (cvn=none) must match the default model in `mfcc ! hmcmsynth` pipelines
-// (docs/method.md §7).
+// --cmn, --cvn). By default the variance is normalised like the mean (the
+// measured choice, docs/method.md §7), as the mfcc element's cvn=auto does,
+// so `mfcc ! hmcmsynth model=...` matches a default model.
 struct SpeechNormalisation {
     audio::CmnMode cmn = audio::CmnMode::Utterance;
-    audio::CvnMode cvn = audio::CvnMode::None;
+    audio::CvnMode cvn = audio::CvnMode::Utterance;
 };
 
 // Fits /speech (standardised PCA, normalised as `norm` says or by default)

@@ -12,13 +12,17 @@
 #include <string>
 #include <vector>
 
+// The cvn property's extra value: the CVN of the cmn's kind (the default,
+// as for the models `hierface build` makes; hf::audio::cvnLike).
+constexpr int kCvnAuto = 3;
+
 // The element's properties; their defaults (the GParamSpec defaults too)
 // are these: MfccOptions' and RunningCmn's, and utterance CMN as for
 // offline training.
 struct Settings {
     hf::audio::MfccOptions mfcc;
     hf::audio::CmnMode cmn = hf::audio::CmnMode::Utterance;
-    hf::audio::CvnMode cvn = hf::audio::CvnMode::None;
+    int cvn = kCvnAuto;  // a hf::audio::CvnMode, or kCvnAuto
     int cmnWindow = hf::audio::RunningCmn::kDefaultWindowFrames;
     std::string model;
 };

@@ -5,10 +5,11 @@
  * Computes speech features of mono F32 audio, one 20 ms frame per output
  * buffer (`application/x-hierface-features`, see features_caps.hpp): MFCC
  * (hf::audio::Mfcc; optional Δ/ΔΔ) followed by cepstral mean normalisation
- * and, with `cvn`, variance normalisation (hf::audio::RunningCvn; the caps
- * then say cvn=...), or, with `model`, the speech-PCA coefficients of that
- * model (kind=speech-pca, model-id from the file; the model's own MFCC, CMN
- * and CVN settings then replace the element's).
+ * and variance normalisation (`cvn`; auto, the default, takes the CMN's
+ * kind, as in the models `hierface build` makes; the caps then say
+ * cvn=...), or, with `model`, the speech-PCA coefficients of that model
+ * (kind=speech-pca, model-id from the file; the model's own MFCC, CMN and
+ * CVN settings then replace the element's).
  *
  * 16 kHz is the default analysis rate and what speech models expect; other
  * rates (8–96 kHz) are analysed at their own rate with the same 20 ms
@@ -91,6 +92,8 @@ GType gst_mfcc_cvn_get_type(void)
         {int(CvnMode::None), "No variance normalisation", "none"},
         {int(CvnMode::Utterance), "Divide by the s.d. of the whole stream (with cmn=utterance)", "utterance"},
         {int(CvnMode::Running), "Divide by the s.d. of the last cmn-window speech frames (with cmn=running)", "running"},
+        {kCvnAuto, "The kind of the cmn: utterance with cmn=utterance, running with cmn=running, none with cmn=none",
+         "auto"},
         {0, nullptr, nullptr}};
     if (g_once_init_enter(&type)) g_once_init_leave(&type, g_enum_register_static("GstMfccCvn", values));
     return type;
@@ -140,7 +143,8 @@ static gboolean set_caps(GstMfcc* self, GstCaps* caps)
     try {
         s.mfcc.sampleRate = rate;
         p->stream = model ? std::make_unique<hf::audio::FeatureStream>(model)
-                          : std::make_unique<hf::audio::FeatureStream>(s.mfcc, s.cmn, s.cmnWindow, s.cvn);
+                          : std::make_unique<hf::audio::FeatureStream>(
+                                s.mfcc, s.cmn, s.cmnWindow, s.cvn == kCvnAuto ? hf::audio::cvnLike(s.cmn) : CvnMode(s.cvn));
     } catch (const std::exception& e) {
         GST_ELEMENT_ERROR(self, LIBRARY, SETTINGS, ("Invalid mfcc settings: %s", e.what()), (nullptr));
         return FALSE;
@@ -349,7 +353,7 @@ static void gst_mfcc_set_property(GObject* object, guint id, const GValue* v, GP
     case PROP_DELTA_DELTAS: s.mfcc.deltaDeltas = g_value_get_boolean(v); break;
     case PROP_CMN: s.cmn = CmnMode(g_value_get_enum(v)); break;
     case PROP_CMN_WINDOW: s.cmnWindow = g_value_get_int(v); break;
-    case PROP_CVN: s.cvn = CvnMode(g_value_get_enum(v)); break;
+    case PROP_CVN: s.cvn = g_value_get_enum(v); break;
     case PROP_MODEL: s.model = g_value_get_string(v) ? g_value_get_string(v) : ""; break;
     default: G_OBJECT_WARN_INVALID_PROPERTY_ID(object, id, pspec);
     }
@@ -370,7 +374,7 @@ static void gst_mfcc_get_property(GObject* object, guint id, GValue* v, GParamSp
     case PROP_DELTA_DELTAS: g_value_set_boolean(v, s.mfcc.deltaDeltas); break;
     case PROP_CMN: g_value_set_enum(v, int(s.cmn)); break;
     case PROP_CMN_WINDOW: g_value_set_int(v, s.cmnWindow); break;
-    case PROP_CVN: g_value_set_enum(v, int(s.cvn)); break;
+    case PROP_CVN: g_value_set_enum(v, s.cvn); break;
     case PROP_MODEL: g_value_set_string(v, s.model.empty() ? nullptr : s.model.c_str()); break;
     default: G_OBJECT_WARN_INVALID_PROPERTY_ID(object, id, pspec);
     }
@@ -428,8 +432,8 @@ static void gst_mfcc_class_init(GstMfccClass* klass)
     add(PROP_CMN_WINDOW, g_param_spec_int("cmn-window", "CMN window", "Frames averaged by cmn=running (and cvn=running)",
         1, G_MAXINT, kDefaults.cmnWindow, flags));
     add(PROP_CVN, g_param_spec_enum("cvn", "CVN",
-        "Cepstral variance normalisation per coefficient after the CMN (none, or the cmn mode)", GST_TYPE_MFCC_CVN,
-        int(kDefaults.cvn), flags));
+        "Cepstral variance normalisation per coefficient after the CMN (none, or the cmn's kind; auto: the cmn's "
+        "kind, as in the models hierface build makes)", GST_TYPE_MFCC_CVN, kDefaults.cvn, flags));
     add(PROP_MODEL, g_param_spec_string("model", "Speech model",
         "Path of a .hface model: output its speech-PCA coefficients (kind=speech-pca) computed with the model's "
         "MFCC, CMN and CVN settings, which replace the properties above", nullptr, flags));

@@ -227,7 +227,7 @@ TEST(Mfcc, OtherRatesUseTheSame20msWindow)
 TEST(Mfcc, UtteranceCmnHoldsUntilEosAndCentres)
 {
     const std::vector<float> x = signal(16000);
-    Harness t("mfcc");  // cmn=utterance is the default
+    Harness t("mfcc cvn=none");  // cmn=utterance is the default; the variance stays
     ASSERT_EQ(t.push(x, 512), GST_FLOW_OK);
     EXPECT_EQ(gst_harness_buffers_in_queue(t.h), 0u) << "utterance CMN must hold frames until EOS";
     t.eos();
@@ -245,7 +245,7 @@ TEST(Mfcc, UtteranceCmnHoldsUntilEosAndCentres)
 TEST(Mfcc, RunningCmnMatchesLibrary)
 {
     const std::vector<float> x = signal(32000);
-    Harness t("mfcc cmn=running cmn-window=20");
+    Harness t("mfcc cmn=running cmn-window=20 cvn=none");
     ASSERT_EQ(t.push(x, 640), GST_FLOW_OK);
     EXPECT_EQ(gst_harness_buffers_in_queue(t.h), 100u) << "running CMN is not delayed";
     t.eos();
@@ -341,10 +341,37 @@ TEST(Mfcc, VarianceNormalisationMatchesLibrary)
         Eigen::MatrixXf meanOnly = hf::audio::speechFeatures(x, hf::audio::MfccOptions{}, cmn, 20);
         EXPECT_GT((got - meanOnly).cwiseAbs().maxCoeff(), 0.1f) << mode << ": the variance was not normalised";
     }
-    Harness plain("mfcc");
+    Harness plain("mfcc cvn=none");
     ASSERT_EQ(plain.push(x, 640), GST_FLOW_OK);
     plain.eos();
     EXPECT_EQ(plain.format().cvn, "none");
+}
+
+// cvn=auto (the default) normalises the variance like the mean, as the
+// models hierface build makes expect: the same frames as cvn=<the cmn>.
+TEST(Mfcc, DefaultVarianceNormalisationFollowsTheCmn)
+{
+    const std::vector<float> x = signal(32000);
+    for (const char* mode : {"utterance", "running", "none"}) {
+        Harness byDefault((std::string("mfcc cmn-window=20 cmn=") + mode).c_str());
+        ASSERT_EQ(byDefault.push(x, 640), GST_FLOW_OK);
+        byDefault.eos();
+        EXPECT_EQ(byDefault.format().cvn, mode);
+        std::vector<GstBuffer*> bufs = byDefault.pullAll();
+        const Eigen::MatrixXf got = toMatrix(bufs, 13);
+        const Eigen::MatrixXf ref = hf::audio::speechFeatures(x, hf::audio::MfccOptions{}, hf::audio::parseCmnMode(mode),
+                                                              20, hf::audio::cvnLike(hf::audio::parseCmnMode(mode)));
+        ASSERT_EQ(got.rows(), ref.rows()) << mode;
+        expectMatrixNear(got, ref, 1e-4f);
+    }
+    GstElement* e = gst_element_factory_make("mfcc", nullptr);
+    ASSERT_NE(e, nullptr);
+    GParamSpec* spec = g_object_class_find_property(G_OBJECT_GET_CLASS(e), "cvn");
+    ASSERT_NE(spec, nullptr);
+    GEnumValue* def = g_enum_get_value(G_PARAM_SPEC_ENUM(spec)->enum_class, G_PARAM_SPEC_ENUM(spec)->default_value);
+    ASSERT_NE(def, nullptr);
+    EXPECT_STREQ(def->value_nick, "auto");
+    gst_object_unref(e);
 }
 
 TEST(Mfcc, VarianceNormalisationNeedsTheSameCmnMode)
@@ -372,7 +399,7 @@ TEST(Mfcc, EmptyStreamGivesEosAndNoFrames)
 TEST(Mfcc, FlushDropsHeldDataAndRestartsNumbering)
 {
     const std::vector<float> a = signal(1000, 16000, 1), b = signal(16123, 16000, 2);
-    Harness t("mfcc cmn=utterance");
+    Harness t("mfcc cmn=utterance cvn=none");
     ASSERT_EQ(t.push(a, 100, 3 * GST_SECOND), GST_FLOW_OK);
     ASSERT_TRUE(gst_harness_push_event(t.h, gst_event_new_flush_start()));
     ASSERT_TRUE(gst_harness_push_event(t.h, gst_event_new_flush_stop(TRUE)));

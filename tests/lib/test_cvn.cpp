@@ -68,6 +68,13 @@ TEST(Cvn, ModeNamesAndCombinations)
     EXPECT_NO_THROW(checkCvnMode(CmnMode::Running, CvnMode::Running));
     EXPECT_THROW(checkCvnMode(CmnMode::None, CvnMode::Utterance), hf::InvalidArgument);
     EXPECT_THROW(checkCvnMode(CmnMode::Utterance, CvnMode::Running), hf::InvalidArgument);
+    // "auto" (the command line's default) takes the CMN's kind; the rest is checked as above.
+    EXPECT_EQ(resolveCvnMode("auto", CmnMode::Utterance), CvnMode::Utterance);
+    EXPECT_EQ(resolveCvnMode("auto", CmnMode::Running), CvnMode::Running);
+    EXPECT_EQ(resolveCvnMode("auto", CmnMode::None), CvnMode::None);
+    EXPECT_EQ(resolveCvnMode("none", CmnMode::Running), CvnMode::None);
+    EXPECT_THROW(resolveCvnMode("running", CmnMode::Utterance), hf::InvalidArgument);
+    EXPECT_THROW(resolveCvnMode("Auto", CmnMode::Utterance), hf::InvalidArgument);
     EXPECT_THROW(checkCvnMode(CmnMode::Running, CvnMode::Utterance), hf::InvalidArgument);
     EXPECT_THROW(RunningCvn(0, 5, 26), hf::InvalidArgument);
     EXPECT_THROW(RunningCvn(3, 0, 26), hf::InvalidArgument);

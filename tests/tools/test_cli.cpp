@@ -187,6 +187,10 @@ TEST(Cli, SpeechModelIsFittedAndApplied)
     EXPECT_NE(again.out.find("updated"), std::string::npos);
     EXPECT_EQ(hf::io::ModelReader(dir + "/m.hface").modelId(), id);
 
+    // By default the variance is normalised like the mean (--cvn auto).
+    EXPECT_NE(fit.out.find("cmn=utterance cvn=utterance"), std::string::npos) << fit.out;
+    EXPECT_EQ(model.stringAttribute("/speech", "cvn"), "utterance");
+
     // --cvn is stored, and the model's features are computed with it.
     const auto cvn = run("speech " + dir + "/a.wav " + dir + "/b.wav -o " + dir + "/v.hface --cmn running --cvn running "
                          "--cmn-window 60 --standardise", dir);

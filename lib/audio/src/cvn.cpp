@@ -38,6 +38,25 @@ void checkCvnMode(CmnMode cmn, CvnMode cvn)
                               cmnModeName(cmn) + ".");
 }
 
+CvnMode cvnLike(CmnMode cmn)
+{
+    switch (cmn) {
+    case CmnMode::None: return CvnMode::None;
+    case CmnMode::Utterance: return CvnMode::Utterance;
+    case CmnMode::Running: return CvnMode::Running;
+    }
+    return CvnMode::None;
+}
+
+CvnMode resolveCvnMode(const std::string& name, CmnMode cmn)
+{
+    if (name != "auto" && name != "none" && name != "utterance" && name != "running")
+        throw InvalidArgument("Unknown CVN mode '" + name + "'; expected auto, none, utterance or running.");
+    const CvnMode cvn = name == "auto" ? cvnLike(cmn) : parseCvnMode(name);
+    checkCvnMode(cmn, cvn);
+    return cvn;
+}
+
 void applyUtteranceCvn(Eigen::MatrixXf& features)
 {
     const Eigen::Index d = features.cols();

@@ -43,6 +43,15 @@ const char* cvnModeName(CvnMode mode);
 // must be none or the CMN's mode (hf::InvalidArgument naming both else).
 void checkCvnMode(CmnMode cmn, CvnMode cvn);
 
+// The CVN of the same kind as `cmn` (none for none): the default, because
+// the measured choice is "normalise the variance wherever the mean is"
+// (docs/method.md §7: no loss for the training speaker, closer for another).
+CvnMode cvnLike(CmnMode cmn);
+
+// parseCvnMode, plus "auto" = cvnLike(cmn); the result is checked against
+// `cmn` (checkCvnMode). What the command line's --cvn takes.
+CvnMode resolveCvnMode(const std::string& name, CmnMode cmn);
+
 // Divides each column by its s.d. over the finite rows (features already
 // mean-normalised, e.g. by applyUtteranceCmn). A column whose s.d. is below
 // kMinSd (digital silence: a constant column) is left as it is.
