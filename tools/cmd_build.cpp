@@ -142,6 +142,8 @@ int runBuild(int argc, char** argv)
     p.option("min-confidence", "C", "skip frames tracked with less confidence", "0");
     p.option("max-modes", "N", "cap on the modes of each texture PCA while it is built (time, memory and file size)",
              std::to_string(model::BuildOptions{}.maxWorkingModes));
+    p.option("lut", "PRECISION", "colour look-up tables stored as float16 (half the bytes, no measured loss) or float32",
+             "float16");
     p.flag("no-synth", "build the appearance model only: no /speech or /synth training (hierface synth does it later)");
     p.option("cmn", "MODE", "cepstral mean normalisation of a /speech fitted now: none, utterance or running", "utterance");
     p.option("cvn", "MODE", "variance normalisation of a /speech fitted now: auto (the kind of --cmn), none, utterance, running",
@@ -160,6 +162,8 @@ int runBuild(int argc, char** argv)
     o.maxWorkingModes = p.getInt("max-modes");
     o.workingEnergy = std::max(o.workingEnergy, o.energy);
     o.validate();
+    const std::string lut = p.get("lut");
+    if (lut != "float32" && lut != "float16") throw UsageError("--lut must be float32 or float16, not '" + lut + "'");
     const bool withSynth = !p.has("no-synth");
     const speech2face::SynthTrainingOptions synthOptions = synthOptionsFrom(p);  // fail before any work
     SpeechNormalisation norm;
@@ -187,8 +191,13 @@ int runBuild(int argc, char** argv)
         bar->update(done);
     };
     model::BuildReport report;
-    const model::SpeakerModel m = model::buildSpeakerModel(training, frames, o, progress, &report);
+    model::SpeakerModel m = model::buildSpeakerModel(training, frames, o, progress, &report);
     if (bar) bar->finish();
+    // float16 tables: GRID model 2 261 -> 185 MB, face PSNR of the test
+    // split's resynthesis unchanged to 0.005 dB (docs/architecture.md).
+    if (lut == "float16")
+        for (auto& n : m.nodes)
+            if (!n.lut.empty()) n.lut.setPrecision(model::LutPrecision::Float16);
 
     const bool exists = fsys::exists(out);
     bool staleSynth = false;

@@ -57,6 +57,7 @@ TEST_F(BuildTool, WritesAModelThatInspectAndH5pyRead)
                          "assert b.shape[0] == n['grey/mean'].shape[0], b.shape\n"
                          "assert n['triangles'].shape[0] % 3 == 0\n"
                          "assert n['lut/y'].shape[0] == 225, n['lut/y'].shape\n"
+                         "assert n['lut/y'].dtype == 'float16', n['lut/y'].dtype  # the default --lut\n"
                          "assert n['training_params'].shape == (225, n['appearance/eigenvalues'].shape[0])\n"
                          "print('ok', f.attrs['magic'].decode())\n";
     HF_REQUIRE_PYTHON_MODULE("h5py");
@@ -156,11 +157,13 @@ TEST_F(BuildTool, KeepsTheOtherGroupsOfAnExistingModel)
     auto r = runTool("speech " + dir_ + "/corpus -o " + model, dir_);
     ASSERT_EQ(r.status, 0) << r.err;
     const std::string id = hf::io::ModelReader(model).modelId();
-    r = runTool("build " + dir_ + "/corpus --no-synth --landmarks " + dir_ + "/corpus/truth --layout model1 -o " + model, dir_);
+    r = runTool("build " + dir_ + "/corpus --no-synth --landmarks " + dir_ + "/corpus/truth --layout model1 --lut float32 -o " +
+                    model, dir_);
     ASSERT_EQ(r.status, 0) << r.err;
     const hf::io::ModelReader reader(model);
     EXPECT_TRUE(reader.has("/speech"));
     EXPECT_TRUE(reader.has("/nodes/eye_l"));
+    EXPECT_FALSE(reader.isFloat16("/nodes/eye_l/lut/y")) << "--lut float32";
     EXPECT_EQ(reader.modelId(), id);
 }
 
@@ -176,6 +179,7 @@ TEST_F(BuildTool, BadInputFailsWithOneSentenceAndNoFile)
         {"build " + dir_ + "/corpus --landmarks " + dir_ + "/nowhere -o " + model, "landmark file"},
         {"build " + dir_ + "/nowhere -o " + model, "nowhere"},
         {"build " + dir_ + "/corpus --landmarks " + dir_ + "/corpus/truth --energy 2 -o " + model, "energy"},
+        {"build " + dir_ + "/corpus --landmarks " + dir_ + "/corpus/truth --lut float64 -o " + model, "float64"},
         {"build " + dir_ + "/corpus --landmarks " + dir_ + "/corpus/truth --states 0 -o " + model, "states"},
         {"build " + dir_ + "/corpus --landmarks " + dir_ + "/corpus/truth --default-method nosuch -o " + model, "nosuch"},
         {"inspect " + dir_ + "/nothing.hface", "nothing.hface"},
