@@ -67,7 +67,7 @@ int main(int argc, char** argv)
                 if (k % every || !t.frames[k].hasFace()) continue;
                 try {
                     const hf::shape::Shape2d ext = hf::model::extendedShape(t.frames[k].points);
-                    const hf::model::NodeAnalysis a = node.analyse(bgr, ext);
+                    const hf::model::NodeAnalysis a = node.analyse(bgr, ext, m.sampling);
                     const hf::model::NodeSynthesis s = node.synthesise(a.c);
                     const hf::shape::Shape2d truth = hf::model::selectPoints(ext, node.points);
                     shapeSq += (a.pose.apply(s.shape) - truth).squaredNorm();

@@ -144,6 +144,10 @@ int runBuild(int argc, char** argv)
              std::to_string(model::BuildOptions{}.maxWorkingModes));
     p.option("lut", "PRECISION", "colour look-up tables stored as float16 (half the bytes, no measured loss) or float32",
              "float16");
+    p.option("sampling", "KIND",
+             "how training frames are read into the shape-free frames: cubic (keeps the fine detail) or bilinear "
+             "(models before issue 12)",
+             "cubic");
     p.flag("no-synth", "build the appearance model only: no /speech or /synth training (hierface synth does it later)");
     p.option("cmn", "MODE", "cepstral mean normalisation of a /speech fitted now: none, utterance or running", "utterance");
     p.option("cvn", "MODE", "variance normalisation of a /speech fitted now: auto (the kind of --cmn), none, utterance, running",
@@ -161,6 +165,8 @@ int runBuild(int argc, char** argv)
     o.minConfidence = p.getDouble("min-confidence");
     o.maxWorkingModes = p.getInt("max-modes");
     o.workingEnergy = std::max(o.workingEnergy, o.energy);
+    if (!shape::parseInterpolation(p.get("sampling"), o.sampling))
+        throw UsageError("--sampling must be cubic or bilinear, not '" + p.get("sampling") + "'");
     o.validate();
     const std::string lut = p.get("lut");
     if (lut != "float32" && lut != "float16") throw UsageError("--lut must be float32 or float16, not '" + lut + "'");

@@ -30,7 +30,7 @@ namespace hf::cli {
 
 int runDetail(int argc, char** argv)
 {
-    ArgParser p("detail", "MODEL CORPUS -o OUT.hface [--landmarks DIR] [--nodes mouth] [--stride 4]",
+    ArgParser p("detail", "MODEL CORPUS -o OUT.hface [--landmarks DIR] [--nodes mouth,face:8:1] [--stride 4]",
                 "Adds a sample-based detail layer to nodes of a built model: every stride-th training frame is\n"
                 "decoded again from CORPUS (the clips the model was built from, found by the ids in its /corpus)\n"
                 "at its landmarks, and the high-passed residual between its shape-free luminance and its own\n"
@@ -40,7 +40,7 @@ int runDetail(int argc, char** argv)
     p.option("landmarks", "DIR", "landmarks from DIR/<id>.landmarks (default: the track cache, else dlib)");
     p.option("predictor", "FILE", "dlib 68-point shape predictor for a clip without landmarks", track::kDefaultPredictorPath);
     p.option("nodes", "LIST", "comma list of nodes to give detail, each NAME[:STRIDE[:GAIN]] (its own stride and render strength)",
-             "mouth");
+             "mouth,face:8:1");
     p.option("stride", "N", "keep every N-th training frame", std::to_string(model::DetailOptions{}.stride));
     p.option("sigma", "PX", "high-pass: the residual minus its Gaussian blur of this sigma (shape-free px)",
              shortNumber(model::DetailOptions{}.highPassSigma));

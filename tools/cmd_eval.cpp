@@ -40,8 +40,10 @@ namespace hf::cli {
 
 namespace {
 
-// The real frames of a test clip analysed by the model's node.
-std::vector<eval::TruthFrame> analyseClip(const ClipEntry& clip, const model::NodeModel& node, const LandmarkTrack& lm)
+// The real frames of a test clip analysed by the model's node, read as the
+// model's training frames were (`sampling`).
+std::vector<eval::TruthFrame> analyseClip(const ClipEntry& clip, const model::NodeModel& node,
+                                          shape::Interpolation sampling, const LandmarkTrack& lm)
 {
     std::vector<eval::TruthFrame> out;
     gst::VideoReader reader(clip.videoPath);
@@ -53,7 +55,7 @@ std::vector<eval::TruthFrame> analyseClip(const ClipEntry& clip, const model::No
         if (k < lm.frames.size() && lm.frames[k].hasFace() && lm.frames[k].points.allFinite()) {
             f.landmarks = lm.frames[k].points;
             try {
-                f.analysis = node.analyse(bgr, model::extendedShape(f.landmarks));
+                f.analysis = node.analyse(bgr, model::extendedShape(f.landmarks), sampling);
                 f.valid = true;
             } catch (const DataError&) {
                 f.valid = false;  // the frame does not resemble the model: not scored
@@ -170,7 +172,7 @@ EvalResult evaluateSentences(const EvalInputs& in)
         s.clip = clip;
         s.features = featuresOfClip(clip, speech, "eval");
         s.speech = speech.apply(s.features);
-        s.truth = analyseClip(clip, node, landmarksOf(clip, in.landmarks));
+        s.truth = analyseClip(clip, node, model->sampling, landmarksOf(clip, in.landmarks));
         // Still stretches: GRID `sil`, 2 frames in from each edge.
         if (!clip.alignPath.empty())
             s.stillFrames = eval::stillFrames(readWordAlignment(clip.alignPath), model->corpus.fps,

@@ -142,12 +142,17 @@ int runResynth(int argc, char** argv)
              "(the frame's own alpha, beta from the analysis)",
              "lut");
     p.flag("no-parent", "skip the parent approximation (docs/method.md section 11)");
+    p.option("parent-detail", "SIGMA",
+             "keep the fine luminance the parent approximation drops (its high-pass of this sigma, px), away from the "
+             "children's borders; 0 = the thesis's plain projection",
+             shortNumber(render::ReconstructOptions{}.parentDetailSigma));
     p.flag("no-filter", "do not smooth the colour trajectories");
     p.flag("no-colour-match", "keep the LUT's colour: do not fit the face's light to the footage's skin at the border");
     p.flag("no-scale-fit", "fit the face by rotation and translation only (the thesis's fit), at the model's size");
     p.flag("unsharp", "apply the unsharp mask of thesis eq 9.7");
     p.flag("no-detail", "leave out the model's detail layers (hierface detail)");
     p.flag("bilinear", "warp the textures bilinearly (before issue 12) instead of with cubic interpolation");
+    p.flag("bilinear-paste", "paste the face into the frame with a bilinear read (before issue 12) instead of a cubic one");
     const render::ReconstructOptions defaults;
     p.option("detail-gain", "G", "scale of every detail layer's own gain", shortNumber(defaults.detailGain));
     p.option("detail-near", "D", "c distance (RMS, s.d.) up to which detail has full weight", shortNumber(defaults.detailNear));
@@ -181,6 +186,8 @@ int runResynth(int argc, char** argv)
     const auto model = loadAppearanceModel(p.get("model"));
     render::ReconstructOptions ro;
     ro.parentApproximation = !p.has("no-parent");
+    ro.parentDetailSigma = p.getDouble("parent-detail");
+    if (!(ro.parentDetailSigma >= 0)) throw UsageError("--parent-detail must be >= 0");
     ro.unsharp = p.has("unsharp");
     ro.detail = !p.has("no-detail");
     ro.interpolation = p.has("bilinear") ? shape::Interpolation::Bilinear : shape::Interpolation::Cubic;
@@ -201,6 +208,7 @@ int runResynth(int argc, char** argv)
     co.feather = feather;
     co.scaleFit = !p.has("no-scale-fit");
     co.matchColour = !p.has("no-colour-match");
+    co.interpolation = p.has("bilinear-paste") ? shape::Interpolation::Bilinear : shape::Interpolation::Cubic;
     // The face's size in the footage over the model's (1 without scale fit):
     // footage at another size is analysed at the model's scale and the face
     // rendered at the footage's (docs/method.md §11, §12).
@@ -231,7 +239,7 @@ int runResynth(int argc, char** argv)
                     const shape::Shape2d ext = model::extendedShape(analysedPoints);
                     f.c.resize(nodes);
                     for (size_t k = 0; k < nodes; ++k) {
-                        const model::NodeAnalysis a = model->nodes[k].analyse(analysed, ext);
+                        const model::NodeAnalysis a = model->nodes[k].analyse(analysed, ext, model->sampling);
                         f.c[k] = p.has("mean-face") ? Eigen::VectorXd() : a.c;
                         ownAlpha[k] = a.alpha;
                         ownBeta[k] = a.beta;

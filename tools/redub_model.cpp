@@ -67,7 +67,7 @@ double backgroundResidualRatio(const RedubModel& m, const std::string& video, co
         if (i != pick[next]) continue;
         ++next;
         try {
-            const model::NodeAnalysis a = node.analyse(bgr, model::extendedShape(lm[i]));
+            const model::NodeAnalysis a = node.analyse(bgr, model::extendedShape(lm[i]), m.appearance->sampling);
             const Eigen::VectorXd g = texture::normaliseSample(a.y.cast<double>(), node.greyReference).g;
             const Eigen::VectorXd r = g - node.grey.reconstruct(a.bg.cast<float>()).cast<double>();
             ratios.push_back(r.squaredNorm() / training);

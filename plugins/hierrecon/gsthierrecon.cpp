@@ -47,7 +47,7 @@ GST_DEBUG_CATEGORY(hier_recon_debug);
 namespace {
 
 enum { PROP_0, PROP_MODEL, PROP_KEYFRAMES, PROP_BLINK, PROP_SEED, PROP_UNSHARP, PROP_PARENT_APPROXIMATION,
-       PROP_WIDTH, PROP_HEIGHT, PROP_NON_FINITE, PROP_CLAMPED };
+       PROP_PARENT_DETAIL, PROP_WIDTH, PROP_HEIGHT, PROP_NON_FINITE, PROP_CLAMPED };
 
 constexpr int kMaxSize = 16384;
 
@@ -202,6 +202,7 @@ static void gst_hier_recon_set_property(GObject* object, guint id, const GValue*
     case PROP_SEED: s.seed = g_value_get_int64(v); break;
     case PROP_UNSHARP: s.recon.unsharp = g_value_get_boolean(v); break;
     case PROP_PARENT_APPROXIMATION: s.recon.parentApproximation = g_value_get_boolean(v); break;
+    case PROP_PARENT_DETAIL: s.recon.parentDetailSigma = g_value_get_double(v); break;
     case PROP_WIDTH: s.width = g_value_get_int(v); break;
     case PROP_HEIGHT: s.height = g_value_get_int(v); break;
     default: G_OBJECT_WARN_INVALID_PROPERTY_ID(object, id, pspec); break;
@@ -220,6 +221,7 @@ static void gst_hier_recon_get_property(GObject* object, guint id, GValue* v, GP
     case PROP_SEED: g_value_set_int64(v, s.seed); break;
     case PROP_UNSHARP: g_value_set_boolean(v, s.recon.unsharp); break;
     case PROP_PARENT_APPROXIMATION: g_value_set_boolean(v, s.recon.parentApproximation); break;
+    case PROP_PARENT_DETAIL: g_value_set_double(v, s.recon.parentDetailSigma); break;
     case PROP_WIDTH: g_value_set_int(v, s.width); break;
     case PROP_HEIGHT: g_value_set_int(v, s.height); break;
     case PROP_NON_FINITE: g_value_set_uint64(v, p->nonFinite.load()); break;
@@ -287,6 +289,11 @@ static void gst_hier_recon_class_init(GstHierReconClass* klass)
         g_param_spec_boolean("parent-approximation", "Parent approximation",
             "Project the merged texture through the root's colour models (removes seams between regions)",
             d.parentApproximation, flags));
+    g_object_class_install_property(gobject, PROP_PARENT_DETAIL,
+        g_param_spec_double("parent-detail", "Parent detail",
+            "Sigma (px of the root's frame) of the high-pass that keeps the fine luminance the parent approximation "
+            "drops, away from the regions' borders; 0 = the thesis's plain projection",
+            0.0, 16.0, d.parentDetailSigma, flags));
     g_object_class_install_property(gobject, PROP_WIDTH,
         g_param_spec_int("width", "Width",
             "Output width in pixels (0: the model's canvas width, or kept in proportion to height); the face "

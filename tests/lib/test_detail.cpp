@@ -17,6 +17,7 @@
 #include <opencv2/imgproc.hpp>
 
 #include <cmath>
+#include <cstdio>
 #include <random>
 
 namespace hf::model {
@@ -195,7 +196,7 @@ TEST(DetailRender, AStoredTrainingFrameComesBackCloserWithItsDetail)
     ASSERT_GT(layer.rows(), 10);
     const auto& corpus = test::syntheticCorpus();
     const auto& tables = d.model->corpus;
-    double with = 0, without = 0;
+    double with = 0, without = 0, projected = 0;
     int tried = 0;
     for (int row : {2, layer.rows() / 2, layer.rows() - 3}) {
         const int j = layer.frames()[static_cast<size_t>(row)];
@@ -207,12 +208,14 @@ TEST(DetailRender, AStoredTrainingFrameComesBackCloserWithItsDetail)
         std::vector<Eigen::VectorXd> params(d.model->nodes.size());
         for (size_t k = 0; k < params.size(); ++k)
             if (d.model->nodes[k].animated) params[k] = d.model->nodes[k].trainingParams().row(j).transpose().cast<double>();
-        render::ReconstructOptions on, off;
+        render::ReconstructOptions on, off, thesis;
         off.detail = false;
-        render::Reconstructor a(d.model, on), b(d.model, off);
-        render::FaceRender ra, rb;
+        thesis.parentDetailSigma = 0;  // the parent approximation projects the child's own fine texture away
+        render::Reconstructor a(d.model, on), b(d.model, off), c(d.model, thesis);
+        render::FaceRender ra, rb, rc;
         a.render(params, ra);
         b.render(params, rb);
+        c.render(params, rc);
         const render::DetailUse& use = a.detailUse()[static_cast<size_t>(d.mouth)];
         EXPECT_EQ(use.trainingFrame, j);
         EXPECT_NEAR(use.distance, 0.0, 1e-4);
@@ -220,8 +223,15 @@ TEST(DetailRender, AStoredTrainingFrameComesBackCloserWithItsDetail)
         EXPECT_EQ(b.detailUse()[static_cast<size_t>(d.mouth)].trainingFrame, -1);
         with += mouthDetailRms(*d.model, d.mouth, ra, bgr, ext);
         without += mouthDetailRms(*d.model, d.mouth, rb, bgr, ext);
+        projected += mouthDetailRms(*d.model, d.mouth, rc, bgr, ext);
         ++tried;
     }
+    std::printf("mouth high-pass RMS against the frame: with detail %.3f, without %.3f, with detail through the "
+                "thesis's parent approximation %.3f\n",
+                with / tried, without / tried, projected / tried);
+    // The residual is what the render of these very frames missed beside
+    // the child's own fine texture, which the parent approximation must keep.
+    EXPECT_LT(with, 0.8 * projected);
     // The residual is the fine part the render of these very frames missed.
     EXPECT_LT(with, 0.7 * without) << "with " << with / tried << " without " << without / tried;
 }

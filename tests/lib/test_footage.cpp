@@ -19,6 +19,7 @@
 #include <gtest/gtest.h>
 #include <opencv2/imgproc.hpp>
 
+#include <cstdio>
 #include <vector>
 
 namespace hf::render {
@@ -174,6 +175,8 @@ TEST(FootageClippedLight, ClippedSkinDoesNotBiasTheMatch)
     const double clippedShare = double(cv::countNonZero((maxChannel >= 251) & face)) / cv::countNonZero(face);
     ASSERT_GT(clippedShare, 0.15) << "the test needs clipped skin";
     const Resynthesis matched = resynthesise(lit, f.points, co);
+    std::printf("clipped share %.2f: fitted gain %.3f of %.2f, face PSNR %.2f dB (native %.2f)\n", clippedShare,
+                matched.fit.colourGain / native.fit.colourGain, gain, matched.psnr, native.psnr);
     EXPECT_NEAR(matched.fit.colourGain / native.fit.colourGain, gain, 0.06);
     EXPECT_GE(matched.psnr, native.psnr - 2.0) << "native " << native.psnr << ", clipped share " << clippedShare;
 }

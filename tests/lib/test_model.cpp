@@ -213,6 +213,16 @@ TEST(ModelFile, RoundTripGivesIdenticalOutputs)
     EXPECT_EQ(l1.node("mouth").triangles, model2().node("mouth").triangles);
     EXPECT_EQ(l2.corpus.frameIndex, model2().corpus.frameIndex);
     EXPECT_EQ(l2.node("mouth").meanings.size(), model2().node("mouth").meanings.size());
+    // How the frames were sampled is kept (a default build reads them with
+    // cubic interpolation); a file without the attribute reads as bilinear.
+    EXPECT_EQ(model2().sampling, shape::Interpolation::Cubic);
+    EXPECT_EQ(l2.sampling, shape::Interpolation::Cubic);
+    {
+        io::ModelWriter w = io::ModelWriter::update(p2);
+        w.setAttribute("/nodes", "sampling", std::string("lanczos"));
+        w.commit();
+    }
+    EXPECT_THROW(SpeakerModel::load(p2), FormatError);
 }
 
 TEST(ModelFile, DamagedFilesGiveClearErrors)

@@ -60,7 +60,7 @@ TEST(Reconstruct, AnalysedFrameComesBackCloseToTheOriginal)
     const shape::Shape2d ext = model::extendedShape(clip.frames[k].landmarks);
     std::vector<Eigen::VectorXd> params(r.model().nodes.size());
     for (size_t n = 0; n < params.size(); ++n)
-        if (r.model().nodes[n].animated) params[n] = r.model().nodes[n].analyse(bgr, ext).c;
+        if (r.model().nodes[n].animated) params[n] = r.model().nodes[n].analyse(bgr, ext, r.model().sampling).c;
     FaceRender out;
     r.render(params, out);
     // Shape: the merged shape matches the true landmarks up to a similarity.
@@ -121,7 +121,7 @@ std::vector<Eigen::VectorXd> analysedParams(const model::SpeakerModel& m, int cl
     const shape::Shape2d ext = model::extendedShape(c.frames[static_cast<size_t>(frame)].landmarks);
     std::vector<Eigen::VectorXd> params(m.nodes.size());
     for (size_t n = 0; n < params.size(); ++n)
-        if (m.nodes[n].animated) params[n] = m.nodes[n].analyse(bgr, ext).c;
+        if (m.nodes[n].animated) params[n] = m.nodes[n].analyse(bgr, ext, m.sampling).c;
     if (bgrOut) *bgrOut = bgr;
     if (extOut) *extOut = ext;
     return params;
@@ -158,6 +158,19 @@ TEST(Reconstruct, ReusingTheLastFrameChangesNothing)
     EXPECT_GT(cv::mean(c1[1], c1[3])[0], cv::mean(c0[1], c0[3])[0] + 5.0);
 }
 
+// Where node k's render lands in the root's shape-free frame (255 there).
+cv::Mat childFootprint(const model::SpeakerModel& m, size_t k)
+{
+    const model::NodeModel& root = m.nodes[0];
+    const model::NodeModel& n = m.nodes[k];
+    std::vector<int> rows;
+    for (int p : n.points)
+        rows.push_back(static_cast<int>(std::find(root.points.begin(), root.points.end(), p) - root.points.begin()));
+    cv::Mat painted(root.frameSize, CV_8UC1, cv::Scalar(0));
+    n.warp->render(cv::Mat(n.frameSize, CV_8UC1, cv::Scalar(255)), model::selectPoints(root.reference, rows), painted);
+    return painted;
+}
+
 // Seam error: how far the render's gradients are from the true frame's
 // along the borders where children are pasted onto their parents, both
 // sampled into the root's shape-free frame. Plain merging leaves steps
@@ -169,12 +182,7 @@ double seamError(const Reconstructor& r, const FaceRender& render, const cv::Mat
     const model::NodeModel& root = m.nodes[0];
     cv::Mat band(root.frameSize, CV_8UC1, cv::Scalar(0));
     for (size_t k = 1; k < m.nodes.size(); ++k) {
-        const model::NodeModel& n = m.nodes[k];
-        std::vector<int> rows;
-        for (int p : n.points)
-            rows.push_back(static_cast<int>(std::find(root.points.begin(), root.points.end(), p) - root.points.begin()));
-        cv::Mat painted(root.frameSize, CV_8UC1, cv::Scalar(0));
-        n.warp->render(cv::Mat(n.frameSize, CV_8UC1, cv::Scalar(255)), model::selectPoints(root.reference, rows), painted);
+        const cv::Mat painted = childFootprint(m, k);
         cv::Mat in, out;
         cv::erode(painted, in, cv::Mat());
         cv::dilate(painted, out, cv::Mat());
@@ -222,6 +230,71 @@ TEST(Reconstruct, ParentApproximationReducesSeams)
     std::printf("seam error (mean |grad render - grad truth| on child borders): parent approximation %.2f, plain %.2f\n",
                 sumParent / frames, sumPlain / frames);
     EXPECT_LT(sumParent, 0.9 * sumPlain);
+}
+
+// The fine part (grey, high-passed at σ 2 px) of a render inside the
+// children's regions, at least 8 px from any child's border, sampled into
+// the root's frame: RMS of that texture detail.
+double innerFineRms(const Reconstructor& r, const FaceRender& render)
+{
+    const model::SpeakerModel& m = r.model();
+    const model::NodeModel& root = m.nodes[0];
+    cv::Mat painted(root.frameSize, CV_8UC1, cv::Scalar(0));
+    for (size_t k = 1; k < m.nodes.size(); ++k) painted |= childFootprint(m, k);
+    cv::Mat inner;
+    cv::erode(painted & root.warp->mask(), inner, cv::Mat(), cv::Point(-1, -1), 8);
+    cv::Mat bgr, g;
+    cv::cvtColor(render.rgba, bgr, cv::COLOR_RGBA2BGR);
+    cv::cvtColor(root.warp->sample(bgr, render.extended, shape::Interpolation::Cubic), g, cv::COLOR_BGR2GRAY);
+    g.convertTo(g, CV_32F);
+    cv::Mat blur;
+    cv::GaussianBlur(g, blur, cv::Size(0, 0), 2.0);
+    const cv::Mat fine = g - blur;
+    return std::sqrt(cv::mean(fine.mul(fine), inner)[0]);
+}
+
+// The thesis's parent approximation projects the children's texture
+// through the root's PCA, which may have no room for their fine detail
+// (a detail layer, measured against the child's own render, then restores
+// only part of it: DetailRender.AStoredTrainingFrameComesBackCloserWithItsDetail).
+// The high-pass it drops is added back away from the seams: inside the
+// children the fine texture is the merged one's again, while the seams stay
+// as much better than plain merging as before. (The synthetic root's PCA
+// holds most of its children's fine texture, so the projection removes
+// only a little of it here.)
+TEST(Reconstruct, ParentDetailKeepsTheChildrensFineTextureNotTheirSeams)
+{
+    const auto m = model1();
+    ReconstructOptions thesis, plainOptions;
+    thesis.parentDetailSigma = 0;
+    plainOptions.parentApproximation = false;
+    Reconstructor kept(m), projected(m, thesis), plain(m, plainOptions);
+    ASSERT_GT(ReconstructOptions{}.parentDetailSigma, 0);
+    double fineKept = 0, fineProjected = 0, finePlain = 0, seamKept = 0, seamPlain = 0;
+    for (int clip = 0; clip < 4; ++clip)
+        for (int frame : {12, 40, 63}) {
+            cv::Mat truth;
+            shape::Shape2d truthShape;
+            const auto params = analysedParams(*m, clip, frame, &truth, &truthShape);
+            FaceRender a, b, c;
+            kept.render(params, a);
+            projected.render(params, b);
+            plain.render(params, c);
+            fineKept += innerFineRms(kept, a);
+            fineProjected += innerFineRms(projected, b);
+            finePlain += innerFineRms(plain, c);
+            seamKept += seamError(kept, a, truth, truthShape);
+            seamPlain += seamError(plain, c, truth, truthShape);
+        }
+    std::printf("fine texture RMS inside the children: plain merge %.3f, detail kept %.3f, projected %.3f; "
+                "seams: kept %.2f, plain %.2f\n",
+                finePlain / 12, fineKept / 12, fineProjected / 12, seamKept / 12, seamPlain / 12);
+    EXPECT_NEAR(fineKept / finePlain, 1.0, 0.02);
+    EXPECT_GT(fineKept, fineProjected);
+    EXPECT_LT(seamKept, 0.9 * seamPlain);
+    ReconstructOptions bad;
+    bad.parentDetailSigma = -1;
+    EXPECT_THROW(Reconstructor(m, bad), InvalidArgument);
 }
 
 TEST(Reconstruct, RefusesWrongParameterCounts)

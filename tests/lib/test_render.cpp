@@ -185,6 +185,47 @@ TEST(Compositor, FeatherRampsLinearly)
     }
 }
 
+// Fine detail through a paste off the pixel grid: a face of vertical
+// stripes (a sinusoid of 4 px period) moved half a pixel. Reading between
+// pixels attenuates it by the interpolator's response at a quarter of the
+// sampling rate: bilinear |½ + ½e^{-iπ/2}| = 0.707, Catmull-Rom
+// 2·0.7071·(0.5625 + 0.0625) = 0.884. The RMS of a 4 px sinusoid over whole
+// periods does not depend on the phase, so the RMS ratio is that response.
+TEST(Compositor, CubicPasteKeepsFineDetailBilinearSoftens)
+{
+    const Landmarks s = faceShape();
+    cv::Mat face(288, 360, CV_8UC4, cv::Scalar(0, 0, 0, 0));
+    const cv::Rect box(60, 40, 220, 200);
+    for (int y = box.y; y < box.y + box.height; ++y)
+        for (int x = box.x; x < box.x + box.width; ++x) {
+            const uchar g = cv::saturate_cast<uchar>(128.0 + 80.0 * std::sin(kPi / 2.0 * x + 0.3));
+            face.at<cv::Vec4b>(y, x) = cv::Vec4b(g, g, g, 255);
+        }
+    const Landmarks moved = transformed(s, 0.0, {0.5, 0.0});
+    const cv::Mat bg(288, 360, CV_8UC3, cv::Scalar(128, 128, 128));
+    auto rmsRatio = [&](hf::shape::Interpolation interpolation) {
+        CompositorOptions o;
+        o.warpBackground = false;
+        o.scaleFit = false;
+        o.interpolation = interpolation;
+        cv::Mat out;
+        const ComposeResult r = Compositor(o).compose(bg, moved, face, s, out);
+        EXPECT_NEAR(r.transform.translation.x(), 0.5, 1e-9);
+        double in = 0.0, got = 0.0;
+        int n = 0;
+        for (int y = box.y + 20; y < box.y + box.height - 20; ++y)
+            for (int x = box.x + 20; x < box.x + 20 + 160; ++x, ++n) {  // 40 whole periods
+                in += std::pow(face.at<cv::Vec4b>(y, x)[1] - 128.0, 2);
+                got += std::pow(out.at<cv::Vec3b>(y, x)[1] - 128.0, 2);
+            }
+        return std::sqrt(got / in);
+    };
+    const double bilinear = rmsRatio(hf::shape::Interpolation::Bilinear);
+    const double cubic = rmsRatio(hf::shape::Interpolation::Cubic);
+    EXPECT_NEAR(bilinear, 0.707, 0.02);
+    EXPECT_NEAR(cubic, 0.884, 0.02);
+}
+
 // Brows drawn on the background; the face (fully transparent, so only the
 // warp shows) has its brows 6 px lower.
 struct BrowScene {

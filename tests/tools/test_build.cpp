@@ -42,6 +42,7 @@ TEST_F(BuildTool, WritesAModelThatInspectAndH5pyRead)
     const hf::model::SpeakerModel m = hf::model::SpeakerModel::load(model);
     EXPECT_EQ(m.nodes.size(), 2u);
     EXPECT_EQ(m.corpus.clipIds.size(), 3u);
+    EXPECT_EQ(m.sampling, hf::shape::Interpolation::Cubic);  // the default --sampling
 
     const auto in = runTool("inspect " + model, dir_);
     ASSERT_EQ(in.status, 0) << in.err;
@@ -157,13 +158,14 @@ TEST_F(BuildTool, KeepsTheOtherGroupsOfAnExistingModel)
     auto r = runTool("speech " + dir_ + "/corpus -o " + model, dir_);
     ASSERT_EQ(r.status, 0) << r.err;
     const std::string id = hf::io::ModelReader(model).modelId();
-    r = runTool("build " + dir_ + "/corpus --no-synth --landmarks " + dir_ + "/corpus/truth --layout model1 --lut float32 -o " +
+    r = runTool("build " + dir_ + "/corpus --no-synth --landmarks " + dir_ + "/corpus/truth --layout model1 --lut float32 --sampling bilinear -o " +
                     model, dir_);
     ASSERT_EQ(r.status, 0) << r.err;
     const hf::io::ModelReader reader(model);
     EXPECT_TRUE(reader.has("/speech"));
     EXPECT_TRUE(reader.has("/nodes/eye_l"));
     EXPECT_FALSE(reader.isFloat16("/nodes/eye_l/lut/y")) << "--lut float32";
+    EXPECT_EQ(reader.stringAttribute("/nodes", "sampling"), "bilinear");
     EXPECT_EQ(reader.modelId(), id);
 }
 
@@ -180,6 +182,7 @@ TEST_F(BuildTool, BadInputFailsWithOneSentenceAndNoFile)
         {"build " + dir_ + "/nowhere -o " + model, "nowhere"},
         {"build " + dir_ + "/corpus --landmarks " + dir_ + "/corpus/truth --energy 2 -o " + model, "energy"},
         {"build " + dir_ + "/corpus --landmarks " + dir_ + "/corpus/truth --lut float64 -o " + model, "float64"},
+        {"build " + dir_ + "/corpus --landmarks " + dir_ + "/corpus/truth --sampling nearest -o " + model, "nearest"},
         {"build " + dir_ + "/corpus --landmarks " + dir_ + "/corpus/truth --states 0 -o " + model, "states"},
         {"build " + dir_ + "/corpus --landmarks " + dir_ + "/corpus/truth --default-method nosuch -o " + model, "nosuch"},
         {"inspect " + dir_ + "/nothing.hface", "nothing.hface"},

@@ -114,12 +114,13 @@ std::vector<NodeWork> prepareMeshes(const texture::Layout& layout, const std::ve
                                     const shape::PdmOptions& pdm, const std::string& scratchDir);
 
 // 3: decodes every clip once and spills each node's shape-free BGR patch of
-// every row (zeros for rows the video did not deliver). Returns per row
-// whether it was sampled; records clip ids and frame counts in `corpus` and
-// unreadable or mismatched clips as warnings.
+// every row (zeros for rows the video did not deliver), read with
+// `sampling`. Returns per row whether it was sampled; records clip ids and
+// frame counts in `corpus` and unreadable or mismatched clips as warnings.
 std::vector<char> spillTextures(const std::vector<TrainingClip>& clips, FrameSource& frames,
                                 const std::vector<ShapeRow>& rows, std::vector<NodeWork>& work,
-                                const Progress& progress, CorpusSummary& corpus, BuildReport& report);
+                                shape::Interpolation sampling, const Progress& progress, CorpusSummary& corpus,
+                                BuildReport& report);
 
 // 4: per node, ḡ (greyReference) and every valid row's α, β (luminance
 // mean β, α = (g − β)·ḡ), streaming the spill `chunk` rows at a time.

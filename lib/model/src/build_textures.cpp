@@ -32,7 +32,8 @@ void packMasked(const cv::Mat& patch, const cv::Mat& mask, std::uint8_t* out)
 
 std::vector<char> spillTextures(const std::vector<TrainingClip>& clips, FrameSource& frames,
                                 const std::vector<ShapeRow>& rows, std::vector<NodeWork>& work,
-                                const Progress& progress, CorpusSummary& corpus, BuildReport& report)
+                                shape::Interpolation sampling, const Progress& progress, CorpusSummary& corpus,
+                                BuildReport& report)
 {
     std::vector<char> valid(rows.size(), 0);
     StageProgress sp(progress, "textures", static_cast<long>(rows.size()));
@@ -54,7 +55,8 @@ std::vector<char> spillTextures(const std::vector<TrainingClip>& clips, FrameSou
                 if (frameNo++ != rows[next].frame) continue;
                 if (bgr.type() != CV_8UC3) throw DataError("frames must be 8-bit BGR");
                 for (size_t k = 0; k < work.size(); ++k) {
-                    work[k].model.warp->sample(bgr, selectPoints(rows[next].ext, work[k].model.points), patch[k]);
+                    work[k].model.warp->sample(bgr, selectPoints(rows[next].ext, work[k].model.points), patch[k],
+                                               sampling);
                     packMasked(patch[k], work[k].model.warp->mask(), record[k].data());
                     work[k].spill->append(record[k].data());
                 }

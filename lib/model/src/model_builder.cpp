@@ -75,6 +75,7 @@ SpeakerModel buildSpeakerModel(const std::vector<TrainingClip>& clips, FrameSour
     const int threads = clampThreads(options.threads);
     SpeakerModel model;
     model.energy = options.energy;
+    model.sampling = options.sampling;
     model.layout = texture::resolveLayout(options.layout);
     model.layoutText = layoutText(options.layout);
     shape::PdmOptions pdmOpt;
@@ -89,7 +90,7 @@ SpeakerModel buildSpeakerModel(const std::vector<TrainingClip>& clips, FrameSour
     report.stages.push_back({"meshes", since(t0)});
 
     t0 = Clock::now();
-    std::vector<char> valid = spillTextures(clips, frames, rows, work, progress, model.corpus, report);
+    std::vector<char> valid = spillTextures(clips, frames, rows, work, options.sampling, progress, model.corpus, report);
     report.stages.push_back({"textures", since(t0)});
 
     t0 = Clock::now();

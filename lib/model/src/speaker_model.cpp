@@ -66,6 +66,7 @@ void SpeakerModel::save(io::ModelWriter& w) const
     w.resetGroup("/nodes");
     w.setAttribute("/nodes", "format_version", static_cast<std::int64_t>(kAppearanceFormatVersion));
     w.setAttribute("/nodes", "energy", energy);
+    w.setAttribute("/nodes", "sampling", std::string(interpolationName(sampling)));
     std::vector<std::string> order;
     for (const auto& n : nodes) order.push_back(n.name);
     w.setAttribute("/nodes", "order", joinLines(order));
@@ -97,6 +98,11 @@ SpeakerModel SpeakerModel::load(const io::ModelReader& r)
     }
     m.layout.source = r.stringAttribute("/layout", "source");
     m.energy = r.doubleAttribute("/nodes", "energy");
+    if (r.hasAttribute("/nodes", "sampling")) {
+        const std::string sampling = r.stringAttribute("/nodes", "sampling");
+        if (!parseInterpolation(sampling, m.sampling))
+            throw bad("/nodes has an unknown sampling '" + sampling + "' (bilinear or cubic).");
+    }
 
     r.require("/corpus");
     m.corpus.clipIds = splitLines(r.stringAttribute("/corpus", "clip_ids"));

@@ -278,7 +278,7 @@ ComposeResult Compositor::compose(const cv::Mat& background, const Landmarks& ba
         face = &matchedFace_;
     }
     if (detail::prepareFace(*face, opt_.feather, alpha_, mask_, dist_, premultiplied_, view, origin)) {
-        const cv::Rect pasted = detail::pasteFace(view, origin, r.transform, order, out);
+        const cv::Rect pasted = detail::pasteFace(view, origin, r.transform, order, opt_.interpolation, out);
         r.touched = r.touched.empty() ? pasted : (pasted.empty() ? r.touched : (r.touched | pasted));
     }
     return r;

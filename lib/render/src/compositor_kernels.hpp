@@ -4,6 +4,7 @@
 #pragma once
 
 #include "hierface/render/compositor.hpp"
+#include "hierface/shape/piecewise_affine.hpp"
 
 #include <opencv2/core.hpp>
 
@@ -27,9 +28,10 @@ bool prepareFace(const cv::Mat& faceRgba, int feather, cv::Mat& alpha, cv::Mat& 
                  cv::Mat& premultiplied, cv::Mat& view, cv::Point& origin);
 
 // Blends the prepared face over out: out = P + (1 − w)·out at the face
-// position T⁻¹(p) of every pixel p of out. Returns the rectangle of out that
-// was visited.
+// position T⁻¹(p) of every pixel p of out, P and w read bilinearly or with
+// Catmull-Rom (4 × 4 taps, bilinear within two pixels of the image edge).
+// Returns the rectangle of out that was visited.
 cv::Rect pasteFace(const cv::Mat& premultiplied, cv::Point origin, const shape::Similarity& faceToOut,
-                   ChannelOrder order, cv::Mat& out);
+                   ChannelOrder order, shape::Interpolation interpolation, cv::Mat& out);
 
 }  // namespace hf::render::detail

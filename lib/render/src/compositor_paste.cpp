@@ -1,7 +1,10 @@
 // The feathered face paste. The face is premultiplied by its feathered
-// weight once per frame, so the per-pixel blend is one bilinear fetch of four
-// floats and colours do not darken where the mask fades out.
+// weight once per frame, so the per-pixel blend is one fetch of four floats
+// (bilinear, or Catmull-Rom where all 4 x 4 taps lie in the image) and
+// colours do not darken where the mask fades out.
 #include "compositor_kernels.hpp"
+
+#include "hierface/shape/catmull_rom.hpp"
 
 #include <opencv2/imgproc.hpp>
 
@@ -54,7 +57,44 @@ bool prepareFace(const cv::Mat& faceRgba, int feather, cv::Mat& alpha, cv::Mat& 
 
 namespace {
 
-template <int CN>
+// The blended pixel: weight w and premultiplied colour s of the face at
+// (iu + a, iv + b). Cubic reads its 16 taps when they all lie inside the
+// image; otherwise (the one-pixel zero border, where w is ~0 anyway) and for
+// bilinear it reads the 2 x 2 cell. Cubic can overshoot: w is clamped to
+// [0, 1], the colour saturates when stored.
+template <bool CUBIC>
+inline float blendAt(const cv::Mat& pm, size_t rowStep, int iu, int iv, float a, float b, float s[3])
+{
+    if (CUBIC && iu >= 1 && iv >= 1 && iu + 2 < pm.cols && iv + 2 < pm.rows) {
+        float wx[4], wy[4];
+        shape::catmullRomWeights(a, wx);
+        shape::catmullRomWeights(b, wy);
+        const float* r0 = pm.ptr<float>(iv - 1) + 4 * (iu - 1);
+        float acc[4] = {0.0f, 0.0f, 0.0f, 0.0f};
+        for (int j = 0; j < 4; ++j) {
+            const float* r = r0 + j * rowStep;
+            for (int c = 0; c < 4; ++c) {
+                const float h = wx[0] * r[c] + wx[1] * r[c + 4] + wx[2] * r[c + 8] + wx[3] * r[c + 12];
+                acc[c] += wy[j] * h;
+            }
+        }
+        s[0] = acc[0], s[1] = acc[1], s[2] = acc[2];
+        return std::min(1.0f, acc[3]);
+    }
+    const float* p = pm.ptr<float>(iv) + 4 * iu;
+    const float* q = p + rowStep;
+    const float wt = p[3] + a * (p[7] - p[3]), wb = q[3] + a * (q[7] - q[3]);
+    const float w = wt + b * (wb - wt);
+    if (w <= 1e-6f) return w;  // most pixels of the box are outside the mask
+    for (int c = 0; c < 3; ++c) {
+        const float top = p[c] + a * (p[c + 4] - p[c]);
+        const float bot = q[c] + a * (q[c + 4] - q[c]);
+        s[c] = top + b * (bot - top);
+    }
+    return w;
+}
+
+template <int CN, bool CUBIC>
 cv::Rect pasteImpl(const cv::Mat& pm, cv::Point origin, const shape::Similarity& faceToOut, ChannelOrder order,
                    cv::Mat& out)
 {
@@ -92,18 +132,9 @@ cv::Rect pasteImpl(const cv::Mat& pm, cv::Point origin, const shape::Similarity&
             if (b > 1.0f - kSnap) b = 0.0f, ++iv;
             else if (b < kSnap) b = 0.0f;
             if (iu >= pm.cols - 1 || iv >= pm.rows - 1) continue;
-            const float* p = pm.ptr<float>(iv) + 4 * iu;
-            const float* q = p + rowStep;
-            // The weight first: most pixels of the box are outside the mask.
-            const float wt = p[3] + a * (p[7] - p[3]), wb = q[3] + a * (q[7] - q[3]);
-            const float w = wt + b * (wb - wt);
-            if (w <= 1e-6f) continue;
             float s[3];
-            for (int c = 0; c < 3; ++c) {
-                const float top = p[c] + a * (p[c + 4] - p[c]);
-                const float bot = q[c] + a * (q[c + 4] - q[c]);
-                s[c] = top + b * (bot - top);
-            }
+            const float w = blendAt<CUBIC>(pm, rowStep, iu, iv, a, b, s);
+            if (w <= 1e-6f) continue;
             const float keep = 1.0f - w;
             o[order.r] = cv::saturate_cast<uchar>(s[0] + keep * o[order.r]);
             o[order.g] = cv::saturate_cast<uchar>(s[1] + keep * o[order.g]);
@@ -116,10 +147,14 @@ cv::Rect pasteImpl(const cv::Mat& pm, cv::Point origin, const shape::Similarity&
 }  // namespace
 
 cv::Rect pasteFace(const cv::Mat& premultiplied, cv::Point origin, const shape::Similarity& faceToOut,
-                   ChannelOrder order, cv::Mat& out)
+                   ChannelOrder order, shape::Interpolation interpolation, cv::Mat& out)
 {
-    return out.channels() == 3 ? pasteImpl<3>(premultiplied, origin, faceToOut, order, out)
-                               : pasteImpl<4>(premultiplied, origin, faceToOut, order, out);
+    const bool cubic = interpolation == shape::Interpolation::Cubic;
+    if (out.channels() == 3)
+        return cubic ? pasteImpl<3, true>(premultiplied, origin, faceToOut, order, out)
+                     : pasteImpl<3, false>(premultiplied, origin, faceToOut, order, out);
+    return cubic ? pasteImpl<4, true>(premultiplied, origin, faceToOut, order, out)
+                 : pasteImpl<4, false>(premultiplied, origin, faceToOut, order, out);
 }
 
 }  // namespace hf::render::detail

@@ -45,8 +45,9 @@ Reconstructor::Reconstructor(std::shared_ptr<const model::SpeakerModel> model, c
     if (!model_ || model_->nodes.empty()) throw InvalidArgument("the reconstructor needs a model with nodes.");
     const model::NodeModel& root = model_->nodes[0];
     if (!root.warp) throw InvalidArgument("the model's nodes have no warps (load the model with SpeakerModel::load).");
-    if (options.margin < 0 || !(options.parentClampSd > 0))
-        throw InvalidArgument("reconstruction options: margin must be >= 0 and the parent clamp > 0.");
+    if (options.margin < 0 || !(options.parentClampSd > 0) || !(options.parentDetailSigma >= 0))
+        throw InvalidArgument("reconstruction options: margin must be >= 0, the parent clamp > 0 and the parent detail "
+                              "sigma >= 0.");
     canvas_ = cv::Size(root.frameSize.width + 2 * options.margin, root.frameSize.height + 2 * options.margin);
     offset_ = root.reference.colwise().mean() - root.pdm.meanShape().colwise().mean();
     offset_.array() += options.margin;
@@ -215,6 +216,46 @@ void Reconstructor::buildParentProjection()
     parent_.y = rows(root.y.basis());
     parent_.i = rows(root.i.basis());
     parent_.q = rows(root.q.basis());
+
+    const double sigma = options_.parentDetailSigma;
+    if (!(sigma > 0)) return;
+    // Distance of every root pixel to the nearest pixel across a child's
+    // border (inside a child: to the root's own pixels; outside: to the
+    // children's). A high-pass of σ sees a seam up to about 3σ away.
+    const cv::Mat child = (painted > 0.5f) & mask;
+    cv::Mat inside, outside;
+    cv::distanceTransform(child, inside, cv::DIST_L2, cv::DIST_MASK_PRECISE);
+    cv::distanceTransform(~child, outside, cv::DIST_L2, cv::DIST_MASK_PRECISE);
+    parent_.seamWeight.resize(root.pixels());
+    parent_.maskWhere.clear();
+    for (int y = 0, j = 0; y < mask.rows; ++y)
+        for (int x = 0; x < mask.cols; ++x) {
+            if (!mask.at<std::uint8_t>(y, x)) continue;
+            const double d = child.at<std::uint8_t>(y, x) ? inside.at<float>(y, x) : outside.at<float>(y, x);
+            parent_.seamWeight(j++) = static_cast<float>(std::clamp((d - sigma) / (2.0 * sigma), 0.0, 1.0));
+            parent_.maskWhere.emplace_back(x, y);
+        }
+    cv::Mat maskF;
+    mask.convertTo(maskF, CV_32F, 1.0 / 255.0);
+    cv::GaussianBlur(maskF, parent_.blurredMask, cv::Size(0, 0), sigma, sigma, cv::BORDER_CONSTANT);
+    parent_.blurredMask = cv::max(parent_.blurredMask, 1e-6);
+    parent_.dropped = cv::Mat(root.frameSize, CV_32FC1, cv::Scalar(0));
+}
+
+void Reconstructor::keepDroppedDetail()
+{
+    // dropped = merged Y − projected Y (texY_) on the mask (0 off it); its high-pass
+    // by normalised convolution, so the frame's edge adds no false detail.
+    const std::vector<cv::Point>& where = parent_.maskWhere;
+    for (size_t j = 0; j < where.size(); ++j)
+        parent_.dropped.at<float>(where[j]) = merged_.at<cv::Vec3f>(where[j])[0] - texY_(static_cast<Eigen::Index>(j));
+    const double sigma = options_.parentDetailSigma;
+    cv::GaussianBlur(parent_.dropped, parent_.droppedBlur, cv::Size(0, 0), sigma, sigma, cv::BORDER_CONSTANT);
+    for (size_t j = 0; j < where.size(); ++j) {
+        const float fine = parent_.dropped.at<float>(where[j]) -
+                           parent_.droppedBlur.at<float>(where[j]) / parent_.blurredMask.at<float>(where[j]);
+        texY_(static_cast<Eigen::Index>(j)) += parent_.seamWeight(static_cast<Eigen::Index>(j)) * fine;
+    }
 }
 
 void Reconstructor::synthesiseAll(const std::vector<Eigen::VectorXd>& params)
@@ -472,6 +513,7 @@ void Reconstructor::approximateThroughParent()
     reconstruct(parent_.y, parent_.rootY, deltaY_, root.y.basis(), rc.yMean, rc.yLimit, coefY_, texY_);
     reconstruct(parent_.i, parent_.rootI, deltaI_, root.i.basis(), rc.iMean, rc.iLimit, coefI_, texI_);
     reconstruct(parent_.q, parent_.rootQ, deltaQ_, root.q.basis(), rc.qMean, rc.qLimit, coefQ_, texQ_);
+    if (options_.parentDetailSigma > 0) keepDroppedDetail();
     interleave(texY_, texI_, texQ_, yiq_);
     merged_ = root.warp->scatter(yiq_, CV_32FC3);
 }

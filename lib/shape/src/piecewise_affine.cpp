@@ -1,6 +1,7 @@
 #include "hierface/shape/piecewise_affine.hpp"
 
 #include "hierface/core/error.hpp"
+#include "hierface/shape/catmull_rom.hpp"
 
 #include <algorithm>
 #include <cmath>
@@ -82,13 +83,10 @@ struct Taps {
 inline Taps cubicTaps(float u, int n)
 {
     u = std::min(std::max(u, -1.0f), static_cast<float>(n));
-    const float f = std::floor(u), t = u - f, t2 = t * t, t3 = t2 * t;
+    const float f = std::floor(u);
     const int x = static_cast<int>(f);
     Taps k;
-    k.w[0] = -0.5f * t3 + t2 - 0.5f * t;
-    k.w[1] = 1.5f * t3 - 2.5f * t2 + 1.0f;
-    k.w[2] = -1.5f * t3 + 2.0f * t2 + 0.5f * t;
-    k.w[3] = 0.5f * t3 - 0.5f * t2;
+    catmullRomWeights(u - f, k.w);
     k.inside = x - 1 >= 0 && x + 2 <= n - 1;
     for (int j = 0; j < 4; ++j) k.i[j] = std::min(std::max(x - 1 + j, 0), n - 1);
     return k;
@@ -108,6 +106,19 @@ inline float cubicRead(const cv::Mat& img, const Taps& tx, const Taps& ty, int c
 }
 
 }  // namespace
+
+const char* interpolationName(Interpolation interpolation)
+{
+    return interpolation == Interpolation::Cubic ? "cubic" : "bilinear";
+}
+
+bool parseInterpolation(const std::string& text, Interpolation& out)
+{
+    if (text == "bilinear") out = Interpolation::Bilinear;
+    else if (text == "cubic") out = Interpolation::Cubic;
+    else return false;
+    return true;
+}
 
 ReferenceFrame fitReferenceFrame(const Shape2d& shape, int margin)
 {

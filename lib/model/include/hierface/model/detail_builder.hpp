@@ -17,12 +17,14 @@ struct DetailOptions {
     int stride = 4;               // keep training frames 0, stride, 2·stride, ...
     double highPassSigma = 2.0;   // px of the shape-free frame: the residual minus its blur of this σ
     double step = 0.5;            // grey levels per int8 step (±63.5 grey levels representable)
-    // Strength the layer is rendered with (DetailLayer::gain). 2: the residual
-    // is measured before the paste's resampling and the encoder take their
-    // share; chosen on GRID training clips left out of the layer (bbaz4n:
-    // mouth sharpness 0.45 without detail, 0.62 at gain 1.6, 0.76 at 2.2, for
-    // 0.13 and 0.26 dB of face PSNR; docs/method.md §11).
-    double gain = 2.0;
+    // Strength the layer is rendered with (DetailLayer::gain). Above 1: the
+    // residual is measured before the render's and the encoder's resampling
+    // take their share. Chosen on 11 GRID training clips left out of the
+    // layer, with cubic sampling and paste (mouth:4): mouth sharpness 0.64
+    // without detail, 0.69 at gain 1, 0.75 at 1.5, 0.85 at 2, for −0.08,
+    // −0.19 and −0.34 dB of face PSNR and flicker 1.12 / 1.19 / 1.32
+    // (docs/method.md §11). 1.5 meets the sharpness target with margin.
+    double gain = 1.5;
     void validate() const;        // hf::InvalidArgument when out of range
 };
 

@@ -13,6 +13,7 @@
 #include "hierface/core/landmark_file.hpp"
 #include "hierface/core/progress.hpp"
 #include "hierface/model/speaker_model.hpp"
+#include "hierface/shape/piecewise_affine.hpp"
 
 #include <opencv2/core.hpp>
 
@@ -48,6 +49,10 @@ struct BuildOptions {
     int threads = 2;                   // node-level parallelism
     std::string scratchDir;            // spill files ("" = system temp)
     double minConfidence = 0.0;        // frames below are skipped
+    // How each training frame is read into the nodes' shape-free frames:
+    // the model's textures (and so every render) can hold no more detail
+    // than this first resampling keeps.
+    shape::Interpolation sampling = shape::Interpolation::Cubic;
     void validate() const;             // hf::InvalidArgument naming the field
 };
 

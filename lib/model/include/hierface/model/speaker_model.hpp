@@ -38,6 +38,10 @@ public:
     std::vector<NodeModel> nodes;      // layout order: nodes[0] is the root
     CorpusSummary corpus;
     double energy = 0.98;              // variance kept per model
+    // How the training frames were read into the shape-free frames (and so
+    // how a frame should be read to analyse it the same way). Files from
+    // before the attribute existed were sampled bilinearly.
+    shape::Interpolation sampling = shape::Interpolation::Bilinear;
 
     int find(const std::string& name) const;              // -1 when absent
     const NodeModel& node(const std::string& name) const; // hf::InvalidArgument when absent

@@ -35,6 +35,7 @@
 #pragma once
 
 #include "hierface/core/landmark_scheme.hpp"
+#include "hierface/shape/piecewise_affine.hpp"
 #include "hierface/shape/shape2d.hpp"
 #include "hierface/shape/triangulation.hpp"
 
@@ -112,6 +113,12 @@ struct CompositorOptions {
     // smoothing, so the face's light does not flicker with the border's
     // texture), in [0, 1); 0 = each frame on its own.
     double colourSmoothing = 0.5;
+    // How the paste reads the face between its pixels: the fitted
+    // similarity rarely lands on the pixel grid, and a bilinear read there
+    // softens the face once more (about 0.7 of the Laplacian variance at a
+    // random offset); Catmull-Rom keeps about 0.87. Identity fits are exact
+    // either way.
+    shape::Interpolation interpolation = shape::Interpolation::Cubic;
 };
 
 // "48-67,31-35,4-12" (commas and/or spaces, ranges inclusive) → indices in

@@ -10,7 +10,12 @@
 //    first, so brows land on the face, eyes on brows, mouth on lower face;
 //  3 parent approximation: the merged Y, I, Q projected through the root's
 //    Y/I/Q PCA, each weight clamped to ±clampSd s.d., reconstructed —
-//    removes seams and lighting jumps between regions;
+//    removes seams and lighting jumps between regions; then (not in the
+//    thesis) the fine part of Y the projection dropped — the high-pass of
+//    merged − projected, σ = parentDetailSigma — is added back except
+//    within a few σ of a child's border: seams and lighting jumps are
+//    coarse and stay removed, the children's and the root's own fine
+//    texture (lip edges, teeth, eye lids) is no longer projected away;
 //  4 shape merge: root mean + each node's displacement (x − x̄) at its
 //    points; children override parents unless the parent has
 //    shape_over_children (brows over eyes); anchors keep the root's value;
@@ -54,6 +59,9 @@ enum class Photometric { LutRow, TrainingMean };
 struct ReconstructOptions {
     bool parentApproximation = true;
     double parentClampSd = 2.0;
+    // σ (px of the root's frame) of the high-pass that keeps what the parent
+    // approximation drops; 0 = the thesis's plain projection.
+    double parentDetailSigma = 2.0;
     Photometric photometric = Photometric::LutRow;
     bool unsharp = false;
     double unsharpAlpha = 0.1;   // eq 9.7
@@ -167,6 +175,13 @@ private:
         Eigen::MatrixXf y, i, q;               // the root bases' rows at S
         Eigen::VectorXf rootY, rootI, rootQ;   // Pᵀ(x_root − μ), valid while the root's yiq is
         bool valid = false;
+        // Detail kept through it: per root mask pixel (gather order) how much
+        // of the dropped high-pass is added back (0 at a child's border);
+        // the frame's positions of the mask pixels; the blurred mask that
+        // normalises the high-pass's blur near the frame's edge.
+        Eigen::VectorXf seamWeight;
+        std::vector<cv::Point> maskWhere;
+        cv::Mat blurredMask, dropped, droppedBlur;
     };
     // Every node's normalised grey and model-frame shape for `params`
     // (validated) into grey_ / shape_; the colour choice and the merge
@@ -176,6 +191,7 @@ private:
     void composeSynthesised(const std::vector<NodeColour>& colours, FaceRender& out);
     void buildParentProjection();
     void approximateThroughParent();
+    void keepDroppedDetail();  // texY_ += the seam-weighted high-pass of merged Y − texY_
     void addDetail();
     cv::Size baseCanvas() const;  // the canvas at render scale 1
     std::shared_ptr<const model::SpeakerModel> model_;

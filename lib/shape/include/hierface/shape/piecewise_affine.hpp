@@ -22,6 +22,7 @@
 #include <opencv2/core.hpp>
 
 #include <cstdint>
+#include <string>
 #include <vector>
 
 namespace hf::shape {
@@ -43,6 +44,10 @@ ReferenceFrame fitReferenceFrame(const Shape2d& shape, int margin = 1);
 // Laplacian variance, four cubic ones 58 %), at about three times the cost.
 // Cubic can overshoot at edges; 8-bit results saturate.
 enum class Interpolation { Bilinear, Cubic };
+// "bilinear" / "cubic", as the CLI and model files spell them; parse returns
+// false (and leaves `out`) for any other text.
+const char* interpolationName(Interpolation interpolation);
+bool parseInterpolation(const std::string& text, Interpolation& out);
 
 class PiecewiseAffineWarp {
 public:
