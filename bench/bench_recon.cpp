@@ -1,7 +1,7 @@
 // Reconstruction speed (issue 5 target: hierrecon ≥ 100 fps with model 2,
 // ≥ 40 fps with model 1, one core, 360×288 footage): renders N frames whose
 // animated nodes take training parameters (rows of trainingParams, cycled).
-//   taskset -c 0 bench_recon MODEL [N] [--no-parent]
+//   taskset -c 0 bench_recon MODEL [N] [--no-parent] [--parent-detail SIGMA] [--no-detail]
 #include "hierface/render/reconstructor.hpp"
 
 #include <chrono>
@@ -23,13 +23,16 @@ double cpuSeconds()
 int main(int argc, char** argv)
 {
     if (argc < 2) {
-        std::fprintf(stderr, "usage: bench_recon MODEL [N] [--no-parent]\n");
+        std::fprintf(stderr, "usage: bench_recon MODEL [N] [--no-parent] [--parent-detail SIGMA] [--no-detail]\n");
         return 2;
     }
     const int n = argc > 2 && argv[2][0] != '-' ? std::atoi(argv[2]) : 300;
     hf::render::ReconstructOptions o;
-    for (int a = 2; a < argc; ++a)
+    for (int a = 2; a < argc; ++a) {
         if (!std::strcmp(argv[a], "--no-parent")) o.parentApproximation = false;
+        if (!std::strcmp(argv[a], "--no-detail")) o.detail = false;
+        if (!std::strcmp(argv[a], "--parent-detail") && a + 1 < argc) o.parentDetailSigma = std::atof(argv[++a]);
+    }
     try {
         auto model = std::make_shared<const hf::model::SpeakerModel>(hf::model::SpeakerModel::load(argv[1]));
         hf::render::Reconstructor r(model, o);
@@ -48,9 +51,10 @@ int main(int argc, char** argv)
         }
         const double cpu = cpuSeconds() - c0;
         const double wall = std::chrono::duration<double>(std::chrono::steady_clock::now() - w0).count();
-        std::printf("%s: %d frames, canvas %dx%d, parent approximation %s: %.2f ms CPU/frame (%.0f fps), wall %.2f ms\n",
+        std::printf("%s: %d frames, canvas %dx%d, parent approximation %s (detail sigma %g), detail layers %s: "
+                    "%.2f ms CPU/frame (%.0f fps), wall %.2f ms\n",
                     argv[1], n, r.canvasSize().width, r.canvasSize().height, o.parentApproximation ? "on" : "off",
-                    1e3 * cpu / n, n / cpu, 1e3 * wall / n);
+                    o.parentDetailSigma, o.detail ? "on" : "off", 1e3 * cpu / n, n / cpu, 1e3 * wall / n);
     } catch (const std::exception& e) {
         std::fprintf(stderr, "bench_recon: %s\n", e.what());
         return 1;
