@@ -79,12 +79,16 @@ int main(int argc, char** argv)
         const char* name;
         bool warp;
         int feather;
+        hf::shape::Interpolation paste;
     };
-    for (const Case& c : {Case{"warp + feather 10 (defaults)", true, 10}, Case{"no warp, feather 10", false, 10},
-                          Case{"warp, hard edge", true, 0}}) {
+    constexpr auto kCubic = hf::shape::Interpolation::Cubic, kBilinear = hf::shape::Interpolation::Bilinear;
+    for (const Case& c : {Case{"warp + feather 10 (defaults)", true, 10, kCubic},
+                          Case{"the same, bilinear paste", true, 10, kBilinear}, Case{"no warp, feather 10", false, 10, kCubic},
+                          Case{"warp, hard edge", true, 0, kCubic}}) {
         hf::render::CompositorOptions o;
         o.warpBackground = c.warp;
         o.feather = c.feather;
+        o.interpolation = c.paste;
         hf::render::Compositor compositor(o);
         hf::render::ComposeResult r;
         const Timing t = msPerCall(iterations, [&] { r = compositor.compose(bg, bgLm, face, faceLm, out); });

@@ -23,14 +23,9 @@
 # in WORK_DIR and reused; nothing is written into GRID_DIR.
 set -eu
 
-[ $# -ge 5 ] || { sed -n '2,20p' "$0" >&2; exit 2; }
-build=$1 model=$2 grid=$3 lmdir=$4 work=$5
+. "$(dirname "$0")/resynth_inputs.sh"
+resynth_inputs resynth_eval test.txt 2,20 "$@"
 shift 5
-tool=$build/tools/hierface
-[ -x "$tool" ] || { echo "resynth_eval: $tool is not built." >&2; exit 1; }
-[ -f "$model" ] || { echo "resynth_eval: no model $model." >&2; exit 1; }
-[ -f "$grid/splits/test.txt" ] || { echo "resynth_eval: $grid/splits/test.txt not found." >&2; exit 1; }
-[ -d "$lmdir" ] || { echo "resynth_eval: no landmark folder $lmdir." >&2; exit 1; }
 mkdir -p "$work/resynth"
 
 ids=$(grep -v '^[[:space:]]*\(#\|$\)' "$grid/splits/test.txt")
