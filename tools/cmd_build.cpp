@@ -8,6 +8,7 @@
 // (it pairs speech with the appearance parameters just rebuilt).
 #include "cli.hpp"
 #include "commands.hpp"
+#include "detail_stage.hpp"
 #include "landmark_cache.hpp"
 #include "synth_training.hpp"
 
@@ -24,6 +25,8 @@
 #include <chrono>
 #include <cstdio>
 #include <filesystem>
+#include <limits>
+#include <map>
 #include <memory>
 
 namespace fsys = std::filesystem;
@@ -128,7 +131,9 @@ int runBuild(int argc, char** argv)
                 "--beside-clips). Then the speech-driven synthesis models (SAM, HMCM) are trained from the same\n"
                 "clips, as `hierface synth` does (with a standardised speech PCA, normalised as --cmn/--cvn say,\n"
                 "fitted first when the file has no /speech), unless --no-synth. An existing model file keeps its /speech and /tracker groups;\n"
-                "its /synth is retrained (or kept untouched with --no-synth). Synthesis options: see below.");
+                "its /synth is retrained (or kept untouched with --no-synth). Detail layers (--detail, as\n"
+                "`hierface detail` adds them) come from a second pass over the training frames unless --no-detail.\n"
+                "Synthesis options: see below.");
     p.option("out", "MODEL", "model file to write (.hface)");
     p.option("layout", "L", "node layout: model1, model2 or a layout file", "model2");
     p.option("energy", "E", "variance kept by every model", "0.98");
@@ -148,6 +153,10 @@ int runBuild(int argc, char** argv)
              "how training frames are read into the shape-free frames: cubic (keeps the fine detail) or bilinear "
              "(models before issue 12)",
              "cubic");
+    p.option("detail", "LIST",
+             "detail layers added from the training frames, as `hierface detail --nodes` (NAME[:STRIDE[:GAIN]],...)",
+             kDefaultDetailNodes);
+    p.flag("no-detail", "add no detail layers (hierface detail can add them later)");
     p.flag("no-synth", "build the appearance model only: no /speech or /synth training (hierface synth does it later)");
     p.option("cmn", "MODE", "cepstral mean normalisation of a /speech fitted now: none, utterance or running", "utterance");
     p.option("cvn", "MODE", "variance normalisation of a /speech fitted now: auto (the kind of --cmn), none, utterance, running",
@@ -171,11 +180,21 @@ int runBuild(int argc, char** argv)
     const std::string lut = p.get("lut");
     if (lut != "float32" && lut != "float16") throw UsageError("--lut must be float32 or float16, not '" + lut + "'");
     const bool withSynth = !p.has("no-synth");
+    std::vector<DetailNodeSpec> detail;
+    if (!p.has("no-detail")) detail = parseDetailNodes(p.get("detail"), model::DetailOptions{});
     const speech2face::SynthTrainingOptions synthOptions = synthOptionsFrom(p);  // fail before any work
     SpeechNormalisation norm;
     norm.cmn = audio::parseCmnMode(p.get("cmn"));
     norm.cvn = audio::resolveCvnMode(p.get("cvn"), norm.cmn);
     const texture::Layout layout = texture::resolveLayout(o.layout);  // fail before any tracking
+    // The default list keeps the nodes this layout has; a list given is checked now, before any work.
+    const auto inLayout = [&](const DetailNodeSpec& s) {
+        return std::any_of(layout.nodes.begin(), layout.nodes.end(), [&](const auto& n) { return n.name == s.node; });
+    };
+    if (!p.has("detail"))
+        detail.erase(std::remove_if(detail.begin(), detail.end(), [&](const auto& s) { return !inLayout(s); }), detail.end());
+    for (const auto& s : detail)
+        if (!inLayout(s)) throw UsageError("--detail names node " + s.node + ", which layout " + o.layout + " lacks");
 
     const auto t0 = std::chrono::steady_clock::now();
     const std::vector<ClipEntry> clips = resolveClips(p.args(), p.get("clips"));
@@ -199,6 +218,23 @@ int runBuild(int argc, char** argv)
     model::BuildReport report;
     model::SpeakerModel m = model::buildSpeakerModel(training, frames, o, progress, &report);
     if (bar) bar->finish();
+    if (!detail.empty()) {
+        // The training frames once more, each node's fine texture its own
+        // render misses (docs/method.md §11 step 6).
+        std::map<std::string, size_t> index;
+        for (size_t c = 0; c < clips.size(); ++c) index[clips[c].id] = c;
+        const auto layers = buildDetailLayers(m, out, detail, {}, [&](const std::string& id) {
+            const size_t c = index.at(id);
+            DetailClip d{clips[c].videoPath, {}};
+            for (const LandmarkFrame& f : training[c].track.frames)
+                d.landmarks.push_back(f.hasFace() ? f.points : Landmarks::Constant(std::numeric_limits<double>::quiet_NaN()));
+            return d;
+        });
+        for (const DetailResult& r : layers) {
+            m.nodes[static_cast<size_t>(r.node)].detail = r.layer;
+            printDetailLayer(m.nodes[static_cast<size_t>(r.node)].name, r);
+        }
+    }
     // float16 tables: GRID model 2 261 -> 185 MB, face PSNR of the test
     // split's resynthesis unchanged to 0.005 dB (docs/architecture.md).
     if (lut == "float16")

@@ -6,6 +6,7 @@
 // texture wherever a node's parameters are near a stored frame's.
 #include "cli.hpp"
 #include "commands.hpp"
+#include "detail_stage.hpp"
 #include "model_input.hpp"
 #include "video_output.hpp"
 
@@ -23,6 +24,7 @@
 #include <filesystem>
 #include <map>
 #include <memory>
+#include <set>
 
 namespace fsys = std::filesystem;
 
@@ -40,7 +42,7 @@ int runDetail(int argc, char** argv)
     p.option("landmarks", "DIR", "landmarks from DIR/<id>.landmarks (default: the track cache, else dlib)");
     p.option("predictor", "FILE", "dlib 68-point shape predictor for a clip without landmarks", track::kDefaultPredictorPath);
     p.option("nodes", "LIST", "comma list of nodes to give detail, each NAME[:STRIDE[:GAIN]] (its own stride and render strength)",
-             "mouth,face:8:1");
+             kDefaultDetailNodes);
     p.option("stride", "N", "keep every N-th training frame", std::to_string(model::DetailOptions{}.stride));
     p.option("sigma", "PX", "high-pass: the residual minus its Gaussian blur of this sigma (shape-free px)",
              shortNumber(model::DetailOptions{}.highPassSigma));
@@ -55,90 +57,28 @@ int runDetail(int argc, char** argv)
     opt.highPassSigma = p.getDouble("sigma");
     opt.step = p.getDouble("step");
     opt.gain = p.getDouble("gain");
-    try {
-        opt.validate();
-    } catch (const InvalidArgument& e) {
-        throw UsageError(e.what());
-    }
     const std::string modelPath = p.args()[0], out = p.get("out");
+    const std::vector<DetailNodeSpec> specs = parseDetailNodes(p.get("nodes"), opt);
     const auto t0 = std::chrono::steady_clock::now();
     const auto m = loadAppearanceModel(modelPath);
-
-    std::vector<std::unique_ptr<model::DetailBuilder>> builders;
-    std::vector<const model::NodeModel*> nodes;
-    for (const auto& item : splitCommas(p.get("nodes"), EmptyFields::Skip)) {
-        // NAME[:STRIDE[:GAIN]]: a larger node can afford fewer frames, and
-        // each node is rendered at the strength measured for it.
-        const auto colon = item.find(':');
-        model::DetailOptions nodeOpt = opt;
-        if (colon != std::string::npos) {
-            const auto second = item.find(':', colon + 1);
-            try {
-                nodeOpt.stride = std::stoi(item.substr(colon + 1, second == std::string::npos ? std::string::npos : second - colon - 1));
-                if (second != std::string::npos) nodeOpt.gain = std::stod(item.substr(second + 1));
-            } catch (const std::exception&) {
-                throw UsageError("--nodes: '" + item + "' is not NAME[:STRIDE[:GAIN]]");
-            }
-            try {
-                nodeOpt.validate();
-            } catch (const InvalidArgument& e) {
-                throw UsageError("--nodes: '" + item + "': " + e.what());
-            }
-        }
-        const model::NodeModel* n = selectNodes(*m, item.substr(0, colon), modelPath).front();
-        nodes.push_back(n);
-        builders.push_back(std::make_unique<model::DetailBuilder>(*n, nodeOpt));
-    }
-    if (nodes.empty()) throw UsageError("--nodes names no node");
-
-    // Training frames by clip and video frame index.
-    const auto& corpus = m->corpus;
-    std::vector<std::map<int, int>> wanted(corpus.clipIds.size());
-    std::vector<bool> skip(corpus.clipIds.size(), false);
+    std::set<std::string> skip;
     if (p.has("skip-clips"))
-        for (const auto& id : readIdList(p.get("skip-clips")))
-            for (size_t c = 0; c < corpus.clipIds.size(); ++c)
-                if (corpus.clipIds[c] == id) skip[c] = true;
-    for (size_t j = 0; j < corpus.frameClip.size(); ++j) {
-        if (skip[static_cast<size_t>(corpus.frameClip[j])]) continue;
-        for (const auto& b : builders)
-            if (b->wants(static_cast<int>(j))) {
-                wanted[static_cast<size_t>(corpus.frameClip[j])][corpus.frameIndex[j]] = static_cast<int>(j);
-                break;
-            }
-    }
+        for (const auto& id : readIdList(p.get("skip-clips"))) skip.insert(id);
     std::map<std::string, ClipEntry> clips;
     for (const auto& c : findClips(p.args()[1])) clips[c.id] = c;
-
-    ProgressBar bar("detail", static_cast<long>(corpus.clipIds.size()), "clips");
-    for (size_t c = 0; c < corpus.clipIds.size(); ++c) {
-        if (wanted[c].empty()) continue;
-        const auto it = clips.find(corpus.clipIds[c]);
+    const std::vector<DetailResult> layers = buildDetailLayers(*m, modelPath, specs, skip, [&](const std::string& id) {
+        const auto it = clips.find(id);
         if (it == clips.end())
-            throw DataError(withPath(p.args()[1], "has no clip " + corpus.clipIds[c] + ", which the model was built from."));
-        const std::vector<Landmarks> lm = clipLandmarks(it->second, p.get("landmarks"), p.get("predictor"));
-        gst::VideoReader reader(it->second.videoPath);
-        cv::Mat bgr;
-        double pts = 0;
-        for (int f = 0; reader.next(bgr, pts); ++f) {
-            const auto w = wanted[c].find(f);
-            if (w == wanted[c].end() || static_cast<size_t>(f) >= lm.size() || !lm[static_cast<size_t>(f)].allFinite()) continue;
-            const shape::Shape2d ext = model::extendedShape(lm[static_cast<size_t>(f)]);
-            for (auto& b : builders)
-                if (b->wants(w->second)) b->add(w->second, bgr, ext);
-        }
-        bar.update(static_cast<long>(c + 1));
-    }
-    bar.finish();
+            throw DataError(withPath(p.args()[1], "has no clip " + id + ", which the model was built from."));
+        return DetailClip{it->second.videoPath, clipLandmarks(it->second, p.get("landmarks"), p.get("predictor"))};
+    });
 
     copyModelFile(modelPath, out);
     io::ModelWriter w = io::ModelWriter::update(out);
-    for (size_t k = 0; k < nodes.size(); ++k) {
-        const model::DetailLayer layer = builders[k]->finish();
-        layer.save(w, "/nodes/" + nodes[k]->name + "/detail");
-        std::printf("detail: node %s: %d training frames stored (%ld skipped as unlike the model), %.1f MB\n",
-                    nodes[k]->name.c_str(), layer.rows(), builders[k]->skipped(),
-                    layer.rows() * double(layer.pixels()) / 1e6);
+    for (const DetailResult& r : layers) {
+        const std::string& name = m->nodes[static_cast<size_t>(r.node)].name;
+        r.layer.save(w, "/nodes/" + name + "/detail");
+        printDetailLayer(name, r);
     }
     w.commit();
     const double wall = std::chrono::duration<double>(std::chrono::steady_clock::now() - t0).count();

@@ -43,6 +43,10 @@ TEST_F(BuildTool, WritesAModelThatInspectAndH5pyRead)
     EXPECT_EQ(m.nodes.size(), 2u);
     EXPECT_EQ(m.corpus.clipIds.size(), 3u);
     EXPECT_EQ(m.sampling, hf::shape::Interpolation::Cubic);  // the default --sampling
+    // The default --detail: the mouth every 4th training frame, the face every 8th.
+    EXPECT_EQ(m.node("mouth").detail.rows(), (225 + 3) / 4);
+    EXPECT_EQ(m.node("face").detail.rows(), (225 + 7) / 8);
+    EXPECT_NE(r.out.find("detail: node mouth"), std::string::npos) << r.out;
 
     const auto in = runTool("inspect " + model, dir_);
     ASSERT_EQ(in.status, 0) << in.err;
@@ -158,7 +162,7 @@ TEST_F(BuildTool, KeepsTheOtherGroupsOfAnExistingModel)
     auto r = runTool("speech " + dir_ + "/corpus -o " + model, dir_);
     ASSERT_EQ(r.status, 0) << r.err;
     const std::string id = hf::io::ModelReader(model).modelId();
-    r = runTool("build " + dir_ + "/corpus --no-synth --landmarks " + dir_ + "/corpus/truth --layout model1 --lut float32 --sampling bilinear -o " +
+    r = runTool("build " + dir_ + "/corpus --no-synth --landmarks " + dir_ + "/corpus/truth --layout model1 --lut float32 --sampling bilinear --no-detail -o " +
                     model, dir_);
     ASSERT_EQ(r.status, 0) << r.err;
     const hf::io::ModelReader reader(model);
@@ -166,6 +170,7 @@ TEST_F(BuildTool, KeepsTheOtherGroupsOfAnExistingModel)
     EXPECT_TRUE(reader.has("/nodes/eye_l"));
     EXPECT_FALSE(reader.isFloat16("/nodes/eye_l/lut/y")) << "--lut float32";
     EXPECT_EQ(reader.stringAttribute("/nodes", "sampling"), "bilinear");
+    EXPECT_FALSE(reader.has("/nodes/mouth/detail")) << "--no-detail";
     EXPECT_EQ(reader.modelId(), id);
 }
 
@@ -183,6 +188,8 @@ TEST_F(BuildTool, BadInputFailsWithOneSentenceAndNoFile)
         {"build " + dir_ + "/corpus --landmarks " + dir_ + "/corpus/truth --energy 2 -o " + model, "energy"},
         {"build " + dir_ + "/corpus --landmarks " + dir_ + "/corpus/truth --lut float64 -o " + model, "float64"},
         {"build " + dir_ + "/corpus --landmarks " + dir_ + "/corpus/truth --sampling nearest -o " + model, "nearest"},
+        {"build " + dir_ + "/corpus --landmarks " + dir_ + "/corpus/truth --detail mouth:x -o " + model, "mouth:x"},
+        {"build " + dir_ + "/corpus --landmarks " + dir_ + "/corpus/truth --detail chin -o " + model, "chin"},
         {"build " + dir_ + "/corpus --landmarks " + dir_ + "/corpus/truth --states 0 -o " + model, "states"},
         {"build " + dir_ + "/corpus --landmarks " + dir_ + "/corpus/truth --default-method nosuch -o " + model, "nosuch"},
         {"inspect " + dir_ + "/nothing.hface", "nothing.hface"},
