@@ -25,8 +25,6 @@
 #include <chrono>
 #include <cstdio>
 #include <filesystem>
-#include <limits>
-#include <map>
 #include <memory>
 
 namespace fsys = std::filesystem;
@@ -132,7 +130,7 @@ int runBuild(int argc, char** argv)
                 "clips, as `hierface synth` does (with a standardised speech PCA, normalised as --cmn/--cvn say,\n"
                 "fitted first when the file has no /speech), unless --no-synth. An existing model file keeps its /speech and /tracker groups;\n"
                 "its /synth is retrained (or kept untouched with --no-synth). Detail layers (--detail, as\n"
-                "`hierface detail` adds them) come from a second pass over the training frames unless --no-detail.\n"
+                "`hierface detail` adds them) come from the training frames' own patches unless --no-detail.\n"
                 "Synthesis options: see below.");
     p.option("out", "MODEL", "model file to write (.hface)");
     p.option("layout", "L", "node layout: model1, model2 or a layout file", "model2");
@@ -180,17 +178,17 @@ int runBuild(int argc, char** argv)
     const std::string lut = p.get("lut");
     if (lut != "float32" && lut != "float16") throw UsageError("--lut must be float32 or float16, not '" + lut + "'");
     const bool withSynth = !p.has("no-synth");
-    std::vector<DetailNodeSpec> detail;
-    if (!p.has("no-detail")) detail = parseDetailNodes(p.get("detail"), model::DetailOptions{});
+    if (!p.has("no-detail")) o.detail = parseDetailNodes(p.get("detail"), model::DetailOptions{});
     const speech2face::SynthTrainingOptions synthOptions = synthOptionsFrom(p);  // fail before any work
     SpeechNormalisation norm;
     norm.cmn = audio::parseCmnMode(p.get("cmn"));
     norm.cvn = audio::resolveCvnMode(p.get("cvn"), norm.cmn);
     const texture::Layout layout = texture::resolveLayout(o.layout);  // fail before any tracking
     // The default list keeps the nodes this layout has; a list given is checked now, before any work.
-    const auto inLayout = [&](const DetailNodeSpec& s) {
+    const auto inLayout = [&](const model::DetailRequest& s) {
         return std::any_of(layout.nodes.begin(), layout.nodes.end(), [&](const auto& n) { return n.name == s.node; });
     };
+    auto& detail = o.detail;
     if (!p.has("detail"))
         detail.erase(std::remove_if(detail.begin(), detail.end(), [&](const auto& s) { return !inLayout(s); }), detail.end());
     for (const auto& s : detail)
@@ -218,23 +216,8 @@ int runBuild(int argc, char** argv)
     model::BuildReport report;
     model::SpeakerModel m = model::buildSpeakerModel(training, frames, o, progress, &report);
     if (bar) bar->finish();
-    if (!detail.empty()) {
-        // The training frames once more, each node's fine texture its own
-        // render misses (docs/method.md §11 step 6).
-        std::map<std::string, size_t> index;
-        for (size_t c = 0; c < clips.size(); ++c) index[clips[c].id] = c;
-        const auto layers = buildDetailLayers(m, out, detail, {}, [&](const std::string& id) {
-            const size_t c = index.at(id);
-            DetailClip d{clips[c].videoPath, {}};
-            for (const LandmarkFrame& f : training[c].track.frames)
-                d.landmarks.push_back(f.hasFace() ? f.points : Landmarks::Constant(std::numeric_limits<double>::quiet_NaN()));
-            return d;
-        });
-        for (const DetailResult& r : layers) {
-            m.nodes[static_cast<size_t>(r.node)].detail = r.layer;
-            printDetailLayer(m.nodes[static_cast<size_t>(r.node)].name, r);
-        }
-    }
+    for (const auto& n : m.nodes)
+        if (n.detail.rows() > 0) printDetailLayer(n.name, n.detail, 0);
     // float16 tables: GRID model 2 261 -> 185 MB, face PSNR of the test
     // split's resynthesis unchanged to 0.005 dB (docs/architecture.md).
     if (lut == "float16")

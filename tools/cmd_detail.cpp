@@ -58,27 +58,61 @@ int runDetail(int argc, char** argv)
     opt.step = p.getDouble("step");
     opt.gain = p.getDouble("gain");
     const std::string modelPath = p.args()[0], out = p.get("out");
-    const std::vector<DetailNodeSpec> specs = parseDetailNodes(p.get("nodes"), opt);
+    const std::vector<model::DetailRequest> requests = parseDetailNodes(p.get("nodes"), opt);
     const auto t0 = std::chrono::steady_clock::now();
     const auto m = loadAppearanceModel(modelPath);
+    std::vector<std::unique_ptr<model::DetailBuilder>> builders;
+    std::vector<const model::NodeModel*> nodes;
+    for (const auto& r : requests) {
+        nodes.push_back(selectNodes(*m, r.node, modelPath).front());
+        builders.push_back(std::make_unique<model::DetailBuilder>(*nodes.back(), r.options));
+    }
+
+    // Training frames by clip and video frame index.
+    const auto& corpus = m->corpus;
+    std::vector<std::map<int, int>> wanted(corpus.clipIds.size());
     std::set<std::string> skip;
     if (p.has("skip-clips"))
         for (const auto& id : readIdList(p.get("skip-clips"))) skip.insert(id);
+    for (size_t j = 0; j < corpus.frameClip.size(); ++j) {
+        const size_t c = static_cast<size_t>(corpus.frameClip[j]);
+        if (skip.count(corpus.clipIds[c])) continue;
+        for (const auto& b : builders)
+            if (b->wants(static_cast<int>(j))) {
+                wanted[c][corpus.frameIndex[j]] = static_cast<int>(j);
+                break;
+            }
+    }
     std::map<std::string, ClipEntry> clips;
     for (const auto& c : findClips(p.args()[1])) clips[c.id] = c;
-    const std::vector<DetailResult> layers = buildDetailLayers(*m, modelPath, specs, skip, [&](const std::string& id) {
-        const auto it = clips.find(id);
+
+    ProgressBar bar("detail", static_cast<long>(corpus.clipIds.size()), "clips");
+    for (size_t c = 0; c < corpus.clipIds.size(); ++c) {
+        if (wanted[c].empty()) continue;
+        const auto it = clips.find(corpus.clipIds[c]);
         if (it == clips.end())
-            throw DataError(withPath(p.args()[1], "has no clip " + id + ", which the model was built from."));
-        return DetailClip{it->second.videoPath, clipLandmarks(it->second, p.get("landmarks"), p.get("predictor"))};
-    });
+            throw DataError(withPath(p.args()[1], "has no clip " + corpus.clipIds[c] + ", which the model was built from."));
+        const std::vector<Landmarks> lm = clipLandmarks(it->second, p.get("landmarks"), p.get("predictor"));
+        gst::VideoReader reader(it->second.videoPath);
+        cv::Mat bgr;
+        double pts = 0;
+        for (int f = 0; reader.next(bgr, pts); ++f) {
+            const auto w = wanted[c].find(f);
+            if (w == wanted[c].end() || static_cast<size_t>(f) >= lm.size() || !lm[static_cast<size_t>(f)].allFinite()) continue;
+            const shape::Shape2d ext = model::extendedShape(lm[static_cast<size_t>(f)]);
+            for (auto& b : builders)
+                if (b->wants(w->second)) b->add(w->second, bgr, ext);
+        }
+        bar.update(static_cast<long>(c + 1));
+    }
+    bar.finish();
 
     copyModelFile(modelPath, out);
     io::ModelWriter w = io::ModelWriter::update(out);
-    for (const DetailResult& r : layers) {
-        const std::string& name = m->nodes[static_cast<size_t>(r.node)].name;
-        r.layer.save(w, "/nodes/" + name + "/detail");
-        printDetailLayer(name, r);
+    for (size_t k = 0; k < nodes.size(); ++k) {
+        const model::DetailLayer layer = builders[k]->finish();
+        layer.save(w, "/nodes/" + nodes[k]->name + "/detail");
+        printDetailLayer(nodes[k]->name, layer, builders[k]->skipped());
     }
     w.commit();
     const double wall = std::chrono::duration<double>(std::chrono::steady_clock::now() - t0).count();

@@ -4,6 +4,7 @@ hf_lib_incdirs += include_directories('include')
 hf_lib_sources += files(
   'src/appearance_model.cpp',
   'src/build_appearance.cpp',
+  'src/build_detail.cpp',
   'src/build_parallel.cpp',
   'src/build_photometric.cpp',
   'src/build_shapes.cpp',

@@ -189,6 +189,44 @@ double mouthDetailRms(const SpeakerModel& m, int mouth, const render::FaceRender
     return std::sqrt(d.squaredNorm() / double(d.size()));
 }
 
+// hierface build stores detail from its own spilled training patches instead
+// of decoding the clips again: the same frames and, up to the int8 step,
+// the same residuals as a DetailBuilder fed the decoded frames (the build
+// samples with cubic interpolation, as DetailBuilder::add does).
+TEST(DetailLayer, TheBuildersOwnPatchesGiveTheLayerTheDecodedFramesGive)
+{
+    const DetailModel& d = model1WithMouthDetail();
+    const DetailLayer& decoded = d.model->nodes[static_cast<size_t>(d.mouth)].detail;
+    const auto& corpus = test::syntheticCorpus();
+    test::RenderedFrames f(corpus);
+    BuildOptions o = test::smallBlockOptions("model1");
+    DetailRequest mouth;
+    mouth.node = "mouth";
+    mouth.options.stride = 3;
+    mouth.options.gain = 1.0;
+    o.detail = {mouth};
+    const SpeakerModel built = buildSpeakerModel(corpus.training, f, o);
+    const DetailLayer& spilled = built.node("mouth").detail;
+    EXPECT_TRUE(built.node("face").detail.empty());
+    ASSERT_EQ(spilled.frames(), decoded.frames());
+    double diff = 0, size = 0;
+    for (int r = 0; r < spilled.rows(); ++r) {
+        Eigen::VectorXf a = Eigen::VectorXf::Zero(spilled.pixels()), b = a;
+        spilled.addTo(r, 1.0f, a);
+        decoded.addTo(r, 1.0f, b);
+        diff += (a - b).squaredNorm();
+        size += b.squaredNorm();
+    }
+    std::printf("detail from the build's patches vs decoded frames: relative RMS difference %.4f over %d rows\n",
+                std::sqrt(diff / size), spilled.rows());
+    EXPECT_LT(std::sqrt(diff / size), 0.05) << "relative RMS difference of the residuals";
+
+    DetailRequest chin = mouth;
+    chin.node = "chin";
+    o.detail = {chin};
+    EXPECT_THROW(buildSpeakerModel(corpus.training, f, o), InvalidArgument);
+}
+
 TEST(DetailRender, AStoredTrainingFrameComesBackCloserWithItsDetail)
 {
     const DetailModel& d = model1WithMouthDetail();

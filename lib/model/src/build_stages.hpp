@@ -15,6 +15,8 @@
 //   6 appearance  buildAppearance      per node: final PDM, colour LUT, W_s, PCA of
 //                                      b = [W_s b_x; b_g], c per frame
 //                 findMeanings         the c mode best correlated with each feature
+//                 buildDetailFromSpill the nodes' detail layers (BuildOptions::detail)
+//                                      from the spilled patches, no second decoding
 //
 // Thread safety: the stages that take `threads` run nodes or tasks on worker
 // threads internally (runParallel); each stage is called from one thread.
@@ -23,6 +25,7 @@
 #include "patch_spill.hpp"
 
 #include "hierface/core/progress.hpp"
+#include "hierface/model/detail_builder.hpp"
 #include "hierface/model/model_builder.hpp"
 #include "hierface/shape/pdm.hpp"
 #include "hierface/stats/pca.hpp"
@@ -149,5 +152,11 @@ void buildAppearance(NodeWork& w, const std::vector<ShapeRow>& rows, const std::
 // 6: per feature the node can measure, the c mode best correlated with it
 // over the used rows (docs/method.md §5).
 void findMeanings(NodeModel& n, const std::vector<ShapeRow>& rows, const std::vector<std::int64_t>& used);
+
+// 6 (nodes with a DetailRequest): the layer of `options` built from the
+// node's own spilled patches of the used rows (the frames it was trained on,
+// read as BuildOptions::sampling says), into w.model.detail. Needs the
+// node's LUT and training parameters (after buildAppearance) and its spill.
+void buildDetailFromSpill(NodeWork& w, const std::vector<std::int64_t>& used, const DetailOptions& options);
 
 }  // namespace hf::model::detail

@@ -52,10 +52,19 @@ void DetailBuilder::add(int j, const cv::Mat& bgr, const shape::Shape2d& extende
         ++skipped_;
         return;
     }
+    addLuminance(j, a.y);
+}
+
+void DetailBuilder::addLuminance(int j, const Eigen::VectorXf& y)
+{
+    if (!wants(j)) throw InvalidArgument("detail builder: training frame " + std::to_string(j) + " is not one it keeps.");
+    if (y.size() != node_.pixels())
+        throw InvalidArgument("detail builder: a luminance of " + std::to_string(y.size()) + " values for node " +
+                              node_.name + " of " + std::to_string(node_.pixels()) + " pixels.");
     // What the renderer gives this frame: its own c with its own α, β.
     const NodeSynthesis s = node_.synthesise(node_.trainingParams().row(j).transpose().cast<double>());
     const Eigen::VectorXf rendered = node_.denormalise(s.grey, node_.lut.alpha()(j), node_.lut.beta()(j));
-    const Eigen::VectorXf r = highPass(*node_.warp, a.y - rendered, options_.highPassSigma);
+    const Eigen::VectorXf r = highPass(*node_.warp, y - rendered, options_.highPassSigma);
     const float inv = static_cast<float>(1.0 / options_.step);
     Eigen::Matrix<std::int8_t, 1, Eigen::Dynamic> q(r.size());
     for (Eigen::Index k = 0; k < r.size(); ++k)

@@ -78,6 +78,15 @@ SpeakerModel buildSpeakerModel(const std::vector<TrainingClip>& clips, FrameSour
     model.sampling = options.sampling;
     model.layout = texture::resolveLayout(options.layout);
     model.layoutText = layoutText(options.layout);
+    std::vector<const DetailRequest*> detailOf(model.layout.nodes.size(), nullptr);
+    for (const DetailRequest& d : options.detail) {
+        d.options.validate();
+        const auto it = std::find_if(model.layout.nodes.begin(), model.layout.nodes.end(),
+                                     [&](const texture::LayoutNode& n) { return n.name == d.node; });
+        if (it == model.layout.nodes.end())
+            throw InvalidArgument("detail asked for node " + d.node + ", which layout " + options.layout + " lacks.");
+        detailOf[static_cast<size_t>(it - model.layout.nodes.begin())] = &d;
+    }
     shape::PdmOptions pdmOpt;
     pdmOpt.energy = options.energy;
 
@@ -109,6 +118,7 @@ SpeakerModel buildSpeakerModel(const std::vector<TrainingClip>& clips, FrameSour
     runParallel(static_cast<int>(work.size()), threads, [&](int k) {
         buildAppearance(work[k], rows, used, pdmOpt, options.energy);
         findMeanings(work[k].model, rows, used);
+        if (detailOf[static_cast<size_t>(k)]) buildDetailFromSpill(work[k], used, detailOf[static_cast<size_t>(k)]->options);
         work[k].spill.reset();
     });
     const std::int64_t N = static_cast<std::int64_t>(used.size());

@@ -28,6 +28,13 @@ struct DetailOptions {
     void validate() const;        // hf::InvalidArgument when out of range
 };
 
+// A detail layer asked for on one node (hierface build --detail, hierface
+// detail --nodes).
+struct DetailRequest {
+    std::string node;
+    DetailOptions options;
+};
+
 class DetailBuilder {
 public:
     // The node must have its training parameters and colour table (a built
@@ -40,6 +47,9 @@ public:
     // Frames may come in any order; one that does not resemble the node
     // (hf::DataError from its analysis) is skipped and counted.
     void add(int trainingFrame, const cv::Mat& bgr, const shape::Shape2d& extended);
+    // The same from the frame's shape-free luminance, already sampled (the
+    // model builder's own patches): pixels() values, mask order.
+    void addLuminance(int trainingFrame, const Eigen::VectorXf& y);
     long skipped() const { return skipped_; }
     int added() const { return static_cast<int>(rows_.size()); }
 

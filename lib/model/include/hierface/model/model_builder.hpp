@@ -12,6 +12,7 @@
 
 #include "hierface/core/landmark_file.hpp"
 #include "hierface/core/progress.hpp"
+#include "hierface/model/detail_builder.hpp"
 #include "hierface/model/speaker_model.hpp"
 #include "hierface/shape/piecewise_affine.hpp"
 
@@ -53,6 +54,10 @@ struct BuildOptions {
     // the model's textures (and so every render) can hold no more detail
     // than this first resampling keeps.
     shape::Interpolation sampling = shape::Interpolation::Cubic;
+    // Detail layers built from the training patches themselves (no second
+    // decoding); every node named must be in the layout (else
+    // hf::InvalidArgument from buildSpeakerModel, before any work).
+    std::vector<DetailRequest> detail;
     void validate() const;             // hf::InvalidArgument naming the field
 };
 
