@@ -90,12 +90,8 @@ subdir('lib/png')
 # line, the tests and the benchmarks.
 subdir('lib/synthetic')
 
-# Enforce principle 1: no lib/ source may include a GStreamer or GLib header.
-foreach dep : hf_lib_deps
-  if dep.name().startswith('gstreamer') or dep.name().startswith('glib')
-    error('lib/ must not depend on GStreamer or GLib')
-  endif
-endforeach
+# Principle 1 (lib/ never includes GStreamer or GLib) is checked on the real
+# build by tests/scripts/test_lib_independent.py.
 
 # GStreamer side: shared glue (media reader, caps, frame wrapping) and the plugin.
 gst_req = '>= 1.22'

@@ -6,6 +6,8 @@ subdir('common')
 hierface_gst = static_library('hierface-gst', hierface_gst_sources,
   include_directories: include_directories('common/include'),
   dependencies: [hierface_dep, gst_dep, gstbase_dep, gstvideo_dep, gstaudio_dep, gstapp_dep],
+  # where an installed command line finds the plugin (hierface_elements.cpp)
+  cpp_args: ['-DHF_PLUGIN_INSTALL_DIR="' + (get_option('prefix') / get_option('libdir') / 'gstreamer-1.0') + '"'],
   pic: true)
 hierface_gst_dep = declare_dependency(link_with: hierface_gst,
   include_directories: include_directories('common/include'),

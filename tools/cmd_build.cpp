@@ -9,7 +9,7 @@
 #include "cli.hpp"
 #include "commands.hpp"
 #include "detail_stage.hpp"
-#include "landmark_cache.hpp"
+#include "clip_tracking.hpp"
 #include "synth_training.hpp"
 
 #include "hierface/core/corpus.hpp"

@@ -1,24 +1,68 @@
 // hierface redub --model M --audio SPEECH --background VIDEO -o OUT.mp4:
 // the speech-driven mouth of a model, driven by new speech, pasted into
-// background footage, encoded with the new speech (redub.hpp has the
-// pipeline). --pairs FILE runs many jobs with one model.
+// background footage, encoded with the new speech (hierface/gst/redub_job.hpp
+// has the pipeline). --pairs FILE runs many jobs with one model.
+#include "audio_input.hpp"
 #include "cli.hpp"
 #include "commands.hpp"
-#include "redub.hpp"
 #include "video_output.hpp"
 
 #include "hierface/core/error.hpp"
+#include "hierface/core/landmark_file.hpp"
+#include "hierface/eval/face_fit.hpp"
+#include "hierface/gst/redub_job.hpp"
 #include "hierface/track/landmark_tracker.hpp"
 
 #include <algorithm>
+#include <cmath>
 #include <cstdio>
+#include <filesystem>
 #include <fstream>
 #include <sstream>
 #include <tuple>
 
 namespace hf::cli {
 
+using namespace gst;
+
 namespace {
+
+Fit parseFit(const std::string& name)
+{
+    if (name == "hold") return Fit::Hold;
+    if (name == "loop") return Fit::Loop;
+    if (name == "trim") return Fit::Trim;
+    throw UsageError("--fit must be hold, loop or trim, not '" + name + "'");
+}
+
+// The background's landmarks per frame (NaN rows: no face): the job's or the
+// options' landmark file when set, else the cache of hierface track, else
+// dlib (then cached).
+std::vector<Landmarks> backgroundLandmarks(const RedubJob& job, const RedubOptions& o)
+{
+    const std::string file = job.landmarks.empty() ? o.landmarks : job.landmarks;
+    if (file.empty()) {
+        ClipEntry clip{std::filesystem::path(job.background).stem().string(), job.background, ""};
+        return clipLandmarks(clip, "", o.predictor);
+    }
+    const LandmarkTrack track = readLandmarkFile(file);
+    std::vector<Landmarks> out;
+    for (const LandmarkFrame& f : track.frames) {
+        if (f.index < 0) continue;
+        if (size_t(f.index) >= out.size()) out.resize(size_t(f.index) + 1, Landmarks::Constant(std::nan("")));
+        if (f.hasFace()) out[size_t(f.index)] = f.points;
+    }
+    return out;
+}
+
+// The job's inputs the pipeline cannot read itself; the speech is read whole
+// once for its length and the warnings of readSpeech.
+RedubSources sourcesFor(const RedubModel& model, const RedubOptions& o)
+{
+    const int rate = model.speech.mfccOptions().sampleRate;
+    return {[rate](const RedubJob& job) { return double(readSpeech(job.speech, rate, "redub").size()) / rate; },
+            [o](const RedubJob& job) { return backgroundLandmarks(job, o); }};
+}
 
 struct PairRow {
     int line = 0;
@@ -78,7 +122,7 @@ int runRedub(int argc, char** argv)
                 "The background's landmarks come from --landmarks FILE, else the cache of hierface track, else dlib\n"
                 "(then cached). Warnings: a background without a face (it passes through unchanged), a face that\n"
                 "fits the model badly (its mouth-node residual above " +
-                    std::to_string(int(kBadFitRatio)) +
+                    std::to_string(int(eval::kBadFitRatio)) +
                     " times the model's training residual), silent or clipped speech.\n"
                 "--pairs FILE runs one job per line \"SPEECH BACKGROUND OUTPUT [LANDMARKS]\" (# comments) with one model;\n"
                 "a bad line is reported by its number, the other lines are still done, and the exit status is 1.\n"
@@ -167,12 +211,10 @@ int runRedub(int argc, char** argv)
         int bad = 0;
         for (const PairRow& r : rows) {
             if (r.job.background.empty()) continue;
-            RedubOptions withFile = o;
-            if (!r.job.landmarks.empty()) withFile.landmarks = r.job.landmarks;
-            const std::vector<Landmarks> lm = redubBackgroundLandmarks(r.job.background, withFile);
+            const std::vector<Landmarks> lm = backgroundLandmarks(r.job, o);
             const long faces = long(std::count_if(lm.begin(), lm.end(), [](const Landmarks& l) { return l.allFinite(); }));
             const double ratio = backgroundResidualRatio(model, r.job.background, lm);
-            const bool poor = faces == 0 || !(ratio <= kBadFitRatio);
+            const bool poor = faces == 0 || !(ratio <= eval::kBadFitRatio);
             bad += poor;
             std::printf("check: %s: face in %ld of %zu frames, %s residual %.2f x the model's training residual%s\n",
                         r.job.background.c_str(), faces, lm.size(), model.synth.nodes.front().c_str(), ratio,
@@ -181,7 +223,7 @@ int runRedub(int argc, char** argv)
         return bad ? 1 : 0;
     }
     if (!p.has("pairs")) {
-        printResult(rows.front().job, redub(model, rows.front().job, o));
+        printResult(rows.front().job, redub(model, rows.front().job, sourcesFor(model, o), o));
         return 0;
     }
     int failed = 0;
@@ -193,7 +235,7 @@ int runRedub(int argc, char** argv)
             continue;
         }
         try {
-            printResult(r.job, redub(model, r.job, o));
+            printResult(r.job, redub(model, r.job, sourcesFor(model, o), o));
         } catch (const std::exception& e) {
             std::fprintf(stderr, "hierface redub: %s: %s\n", where.c_str(), e.what());
             ++failed;

@@ -3,7 +3,7 @@
 // up to date, with a progress bar, a summary and an optional overlay video.
 #include "cli.hpp"
 #include "commands.hpp"
-#include "landmark_cache.hpp"
+#include "clip_tracking.hpp"
 
 #include "hierface/core/corpus.hpp"
 #include "hierface/core/error.hpp"

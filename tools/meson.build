@@ -1,9 +1,7 @@
 # The `hierface` command line: main.cpp dispatches to one cmd_<name>.cpp
 # per subcommand; every command is a thin layer over lib/ and plugins/common.
-tool_sources = files('main.cpp', 'cli.cpp', 'audio_input.cpp', 'feature_output.cpp', 'landmark_cache.cpp', 'model_input.cpp', 'plot.cpp',
+tool_sources = files('main.cpp', 'cli.cpp', 'audio_input.cpp', 'feature_output.cpp', 'clip_tracking.cpp', 'model_input.cpp', 'plot.cpp',
   'synth_training.cpp', 'eval_report.cpp', 'video_output.cpp', 'model_selection.cpp', 'detail_stage.cpp')
-# hierface redub: the model side, the pipeline, the plugin in-process.
-tool_sources += files('redub_model.cpp', 'redub_pipeline.cpp', 'redub_scale.cpp', 'hierface_elements.cpp')
 foreach c : ['features', 'speech', 'synthetic', 'track', 'build', 'inspect', 'modes', 'analyse',
           'judge', 'render', 'resynth', 'synth', 'select', 'eval', 'redub', 'detail', 'upgrade']
   tool_sources += files('cmd_' + c + '.cpp')
@@ -12,6 +10,4 @@ endforeach
 # beyond libhierface's core + imgproc (tests/tools/test_linking.cpp).
 hierface_tool = executable('hierface', tool_sources,
   dependencies: [hierface_gst_dep, hierface_synthetic_dep, hierface_png_dep],
-  # where an installed hierface finds its GStreamer plugin (hierface_elements.cpp)
-  cpp_args: ['-DHF_PLUGIN_INSTALL_DIR="' + (get_option('prefix') / get_option('libdir') / 'gstreamer-1.0') + '"'],
   install: true)

@@ -7,16 +7,6 @@
 
 namespace hf::cli {
 
-std::shared_ptr<const model::SpeakerModel> loadAppearanceModel(const std::string& path)
-{
-    std::error_code ec;
-    if (!std::filesystem::exists(path, ec)) throw IoError(withPath(path, "no such model file."));
-    const io::ModelReader reader(path);
-    if (!reader.has("/nodes"))
-        throw FormatError(withPath(path, "the model has no appearance part (/nodes); run `hierface build` first."));
-    return std::make_shared<const model::SpeakerModel>(model::SpeakerModel::load(reader));
-}
-
 void copyModelFile(const std::string& from, const std::string& to)
 {
     std::error_code ec;

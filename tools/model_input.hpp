@@ -10,10 +10,7 @@
 
 namespace hf::cli {
 
-// Loads the appearance part of a model file. Throws hf::IoError when the
-// file is missing or unreadable and hf::FormatError when it is not a
-// hierface model or has no /nodes (not built yet).
-std::shared_ptr<const model::SpeakerModel> loadAppearanceModel(const std::string& path);
+using model::loadAppearanceModel;
 
 // Copies the model file `from` to `to` (unless they are the same file) for
 // a ModelWriter::update of the copy: written beside `to` and renamed over

@@ -1,7 +1,7 @@
 #include "video_output.hpp"
 
 #include "cli.hpp"
-#include "landmark_cache.hpp"
+#include "clip_tracking.hpp"
 
 #include "hierface/core/error.hpp"
 #include "hierface/io/model_file.hpp"
@@ -55,15 +55,6 @@ cv::Size parseFrameSize(const std::string& text, const std::string& option)
     return {w, h};
 }
 
-FrameRate frameRateOf(double fps)
-{
-    if (!(fps > 0) || !std::isfinite(fps)) return {};
-    const int whole = static_cast<int>(std::max(1L, std::lround(fps)));
-    if (std::abs(fps - whole) < 1e-4 * fps) return {whole, 1};
-    const long ntsc = std::lround(fps * 1.001);
-    if (std::abs(fps * 1.001 - static_cast<double>(ntsc)) < 1e-4 * fps) return {static_cast<int>(ntsc) * 1000, 1001};
-    return {whole, 1};
-}
 
 namespace {
 

@@ -18,9 +18,9 @@
 
 namespace hf::cli {
 
-// x264's constant quantiser used by default: 18 is at least as good as
-// crf 18 (crf lets complex frames go above its nominal quantiser).
-constexpr int kDefaultVideoQuantizer = 18;
+using gst::kDefaultVideoQuantizer;
+using gst::FrameRate;
+using gst::frameRateOf;
 
 // The landmarks of every frame of `clip` (NaN rows = no face): from
 // DIR/<id>.landmarks when `dir` is given (hf::IoError when absent), else the
@@ -31,16 +31,6 @@ std::vector<Landmarks> clipLandmarks(const ClipEntry& clip, const std::string& d
 // "WxH" with both positive and even (x264's 4:2:0 needs even sides); throws
 // UsageError naming `option` otherwise.
 cv::Size parseFrameSize(const std::string& text, const std::string& option);
-
-// A frame rate as a fraction, as the container stores it.
-struct FrameRate {
-    int num = 25, den = 1;
-    double value() const { return static_cast<double>(num) / den; }
-};
-// The fraction for a measured rate: NTSC-style rates (29.97, 23.976, 59.94)
-// become n·1000/1001, others the nearest integer; a rate <= 0 (unknown)
-// gives 25/1. Rounding 29.97 to 30 would drift 3.6 s an hour from the audio.
-FrameRate frameRateOf(double fps);
 
 // An MP4 (H.264 at constant quantiser `quantizer`, AAC) of `size` at `fps`
 // frames/s, with a mono audio track at `sampleRate` when `audio` is not

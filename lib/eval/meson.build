@@ -6,6 +6,7 @@ hf_lib_incdirs += include_directories('include')
 hf_lib_sources += files(
   'src/blinks.cpp',
   'src/detail_meter.cpp',
+  'src/face_fit.cpp',
   'src/face_psnr.cpp',
   'src/ssim.cpp',
   'src/judge.cpp',

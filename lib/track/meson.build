@@ -6,6 +6,7 @@ hf_lib_sources += files(
   'src/dlib_predictor_cache.cpp',
   'src/dlib_landmarker.cpp',
   'src/landmark_tracker.cpp',
+  'src/clip_tracking.cpp',
   'src/dsm_model.cpp',
   'src/dsm_tracker.cpp',
   'src/profile_model.cpp',

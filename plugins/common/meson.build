@@ -1,5 +1,5 @@
 # Shared GStreamer glue: media reader (clipsrc), writer, stream caps, frame
-# wrapping and I420 planes, the landmarks meta.
+# wrapping and I420 planes, the landmarks meta, the re-dub job.
 hierface_gst_sources += files(
   'src/media_reader.cpp',
   'src/clipsrc_bin.cpp',
@@ -11,4 +11,11 @@ hierface_gst_sources += files(
   'src/landmarks_meta.cpp',
   'src/params_caps.cpp',
   'src/caps_query.cpp',
+)
+# The re-dub job of `hierface redub` (one pipeline in-process) and loading
+# the plugin into the command line's own process.
+hierface_gst_sources += files(
+  'src/redub_model.cpp',
+  'src/redub_pipeline.cpp',
+  'src/hierface_elements.cpp',
 )

@@ -38,6 +38,7 @@
 
 #include "hierface/core/error.hpp"
 #include "hierface/io/model_file.hpp"
+#include "hierface/render/footage_scale.hpp"
 
 #include <cmath>
 
@@ -142,8 +143,8 @@ static gboolean gst_hier_recon_start(GstHierRecon* self)
     {
         const cv::Size c = p->recon->canvasSize();
         const double sx = double(p->outSize.width) / c.width, sy = double(p->outSize.height) / c.height;
-        const auto inRange = [](double v) { return v >= 1.0 / 16 && v <= 16.0; };
-        if (p->outSize != c && inRange(sx) && inRange(sy)) p->recon->setRenderSize(p->outSize);
+        if (p->outSize != c && hf::render::renderScaleInRange(sx) && hf::render::renderScaleInRange(sy))
+            p->recon->setRenderSize(p->outSize);
     }
     GstCaps* caps = gst_caps_new_simple("video/x-raw", "format", G_TYPE_STRING, "RGBA", "width", G_TYPE_INT,
                                         p->outSize.width, "height", G_TYPE_INT, p->outSize.height, "framerate",

@@ -2,6 +2,7 @@
 // against a stream: lookup by time, rescaling, seeks), atomic writes, the
 // comma splitter.
 #include "hierface/core/error.hpp"
+#include "hierface/core/landmark_cache.hpp"
 #include "hierface/core/landmark_file.hpp"
 #include "hierface/core/landmark_playback.hpp"
 #include "hierface/core/landmark_scheme.hpp"
@@ -12,6 +13,8 @@
 
 #include <gtest/gtest.h>
 
+#include <chrono>
+#include <cstdio>
 #include <filesystem>
 #include <fstream>
 #include <random>
@@ -283,4 +286,87 @@ TEST(WordAlignment, GridTicksAreSecondsAndBadLinesNameTheirLine)
     fails("0 1.5 sil\n", "a.align:1:");
     fails("0 100 sil extra\n", "a.align:1:");
     EXPECT_THROW(hf::readWordAlignment("/nonexistent/x.align"), hf::IoError);
+}
+
+// The cache folder's name is fixed by FNV-1a's definition (not std::hash):
+// the published test vectors of the 64-bit variant.
+TEST(LandmarkCache, StableHashIsFnv1a64)
+{
+    EXPECT_EQ(hf::stableHash64(""), 0xcbf29ce484222325ull);
+    EXPECT_EQ(hf::stableHash64("a"), 0xaf63dc4c8601ec8cull);
+    EXPECT_EQ(hf::stableHash64("foobar"), 0x85944171f73967e8ull);
+}
+
+TEST(LandmarkCache, PathsFollowThePlaceAndTheCacheFolderIsTheClipFoldersHash)
+{
+    namespace fsys = std::filesystem;
+    const std::string dir = hf::test::scratchDir("lm-cache-paths");
+    const std::string corpus = dir + "/corpus";
+    fsys::create_directories(corpus);
+    const hf::ClipEntry clip{"bbaf2n", corpus + "/bbaf2n.mpg", ""};
+    char hex[17];
+    std::snprintf(hex, sizeof hex, "%016llx",
+                  static_cast<unsigned long long>(hf::stableHash64(fsys::weakly_canonical(corpus).string())));
+    const std::string cached = hf::userCacheDir() + "/landmarks/" + hex + "/bbaf2n.landmarks";
+    EXPECT_EQ(hf::landmarkPathFor(clip, {}), cached);
+    EXPECT_TRUE(fsys::is_directory(fsys::path(cached).parent_path()));
+    EXPECT_EQ(hf::landmarkPathFor(clip, {dir + "/out", false}), dir + "/out/bbaf2n.landmarks");
+    EXPECT_EQ(hf::landmarkPathFor(clip, {{}, true}), corpus + "/bbaf2n.landmarks");
+    const std::vector<std::string> known = hf::knownLandmarkPaths(clip);
+    ASSERT_EQ(known.size(), 3u);
+    EXPECT_EQ(known[0], cached);
+    EXPECT_EQ(known[1], corpus + "/bbaf2n.landmarks");
+    EXPECT_NE(known[2], cached);  // the older std::hash folder, still read
+}
+
+TEST(LandmarkCache, OnlyUpToDateFilesOfThisClipAndMethodAreTaken)
+{
+    namespace fsys = std::filesystem;
+    const std::string dir = hf::test::scratchDir("lm-cache-fresh");
+    const hf::ClipEntry clip{"bbaf2n", dir + "/bbaf2n.mpg", ""};
+    std::ofstream(clip.videoPath) << "not a video";
+    const std::string lm = dir + "/x.landmarks";
+    hf::writeTextAtomically(lm, hf::formatLandmarkText(sampleTrack(6)));  // dlib and dsm frames
+    const auto now = fsys::last_write_time(clip.videoPath);
+    fsys::last_write_time(lm, now + std::chrono::seconds(5));
+
+    ASSERT_TRUE(hf::cachedTrack(lm, clip, "").has_value());
+    EXPECT_EQ(hf::cachedTrack(lm, clip, "")->frames.size(), 6u);
+    EXPECT_FALSE(hf::cachedTrack(lm, clip, "dlib").has_value());  // some faces came from dsm
+    EXPECT_FALSE(hf::cachedTrack(dir + "/missing.landmarks", clip, "").has_value());
+
+    fsys::last_write_time(lm, now - std::chrono::seconds(5));  // older than the clip
+    EXPECT_FALSE(hf::cachedTrack(lm, clip, "").has_value());
+    fsys::last_write_time(lm, now + std::chrono::seconds(5));
+
+    const hf::ClipEntry other{"bbaf3n", dir + "/bbaf3n.mpg", ""};
+    std::ofstream(other.videoPath) << "another";
+    fsys::last_write_time(other.videoPath, now);
+    EXPECT_FALSE(hf::cachedTrack(lm, other, "").has_value());  // the file is about bbaf2n.mpg
+
+    hf::LandmarkTrack manual = sampleTrack(6);
+    for (auto& f : manual.frames)
+        if (f.hasFace() && f.method == "dsm") f.method = "manual";
+    hf::writeTextAtomically(lm, hf::formatLandmarkText(manual));
+    fsys::last_write_time(lm, now + std::chrono::seconds(5));
+    EXPECT_TRUE(hf::cachedTrack(lm, clip, "dlib").has_value());  // hand-corrected frames count as any method
+
+    hf::writeTextAtomically(lm, "garbage\n");
+    fsys::last_write_time(lm, now + std::chrono::seconds(5));
+    EXPECT_FALSE(hf::cachedTrack(lm, clip, "").has_value());  // unreadable: tracked again
+}
+
+TEST(LandmarkCache, KnownTrackFindsTheFileOfTheOlderCacheFolder)
+{
+    namespace fsys = std::filesystem;
+    const std::string dir = hf::test::scratchDir("lm-cache-legacy");
+    const hf::ClipEntry clip{"bbaf2n", dir + "/bbaf2n.mpg", ""};
+    std::ofstream(clip.videoPath) << "not a video";
+    EXPECT_FALSE(hf::knownTrack(clip).has_value());
+    const std::string legacy = hf::knownLandmarkPaths(clip)[2];
+    fsys::create_directories(fsys::path(legacy).parent_path());
+    hf::writeTextAtomically(legacy, hf::formatLandmarkText(sampleTrack(4)));
+    fsys::last_write_time(legacy, fsys::last_write_time(clip.videoPath) + std::chrono::seconds(5));
+    ASSERT_TRUE(hf::knownTrack(clip).has_value());
+    EXPECT_EQ(hf::knownTrack(clip)->frames.size(), 4u);
 }

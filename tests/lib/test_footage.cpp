@@ -6,6 +6,7 @@
 // and blown up by the paste); under ±15 % brightness and contrast the colour
 // match must bring the face to the footage's light.
 #include "hierface/core/landmark_playback.hpp"
+#include "hierface/eval/face_fit.hpp"
 #include "hierface/eval/face_psnr.hpp"
 #include "hierface/eval/ssim.hpp"
 #include "hierface/render/compositor.hpp"
@@ -19,7 +20,9 @@
 #include <gtest/gtest.h>
 #include <opencv2/imgproc.hpp>
 
+#include <cmath>
 #include <cstdio>
+#include <limits>
 #include <vector>
 
 namespace hf::render {
@@ -183,3 +186,60 @@ TEST(FootageClippedLight, ClippedSkinDoesNotBiasTheMatch)
 
 }  // namespace
 }  // namespace hf::render
+
+namespace hf::eval {
+namespace {
+
+// Frames from memory; counts how many were read.
+class Frames : public FrameSource {
+public:
+    std::vector<cv::Mat> frames;
+    int read = 0;
+    bool next(cv::Mat& bgr, double& pts, bool& corrupted) override
+    {
+        if (read >= int(frames.size())) return false;
+        bgr = frames[size_t(read)];
+        pts = 0.04 * read++;
+        corrupted = false;
+        return true;
+    }
+};
+
+}  // namespace
+
+// The model's own kind of footage fits it (ratio near 1, far below the
+// warning's 4); the same face with its colours inverted does not; frames
+// without a face give NaN and are never read beyond the last sampled one.
+TEST(FaceFit, TrainingLikeFootageFitsAndInvertedFootageDoesNot)
+{
+    const auto m = test::syntheticModel1();
+    const int mouth = m->find("mouth");
+    ASSERT_GE(mouth, 0);
+    const model::NodeModel& node = m->nodes[size_t(mouth)];
+    Frames own, inverted;
+    std::vector<Landmarks> lm;
+    for (int k = 0; k < 12; ++k) {
+        render::Frame f = render::syntheticFrame(1, 3 * k);
+        own.frames.push_back(f.bgr);
+        cv::Mat inv;
+        cv::bitwise_not(f.bgr, inv);
+        inverted.frames.push_back(inv);
+        lm.push_back(f.points);
+    }
+    const double ownRatio = footageFitRatio(node, m->sampling, own, lm, 6);
+    const double invRatio = footageFitRatio(node, m->sampling, inverted, lm, 6);
+    std::printf("fit ratio: own footage %.2f, inverted %.2f\n", ownRatio, invRatio);
+    EXPECT_LT(ownRatio, kBadFitRatio);
+    EXPECT_GT(invRatio, kBadFitRatio);
+    EXPECT_EQ(own.read, 11);  // samples 0, 2, ..., 10: frame 11 is never decoded
+    EXPECT_NEAR(fitResidualRatio(node, m->sampling, own.frames[0], lm[0]), ownRatio, 3 * ownRatio);
+
+    std::vector<Landmarks> none(lm.size());
+    for (auto& l : none) l.setConstant(std::numeric_limits<double>::quiet_NaN());
+    Frames again;
+    again.frames = own.frames;
+    EXPECT_TRUE(std::isnan(footageFitRatio(node, m->sampling, again, none)));
+    EXPECT_EQ(again.read, 0);
+}
+
+}  // namespace hf::eval

@@ -4,6 +4,7 @@
 #include "hierface/core/error.hpp"
 #include "hierface/render/colour_filter.hpp"
 #include "hierface/render/compositor.hpp"
+#include "hierface/render/footage_scale.hpp"
 #include "hierface/render/temporal_filter.hpp"
 #include "hierface/synthetic/face_model.hpp"
 #include "hierface/texture/forehead.hpp"
@@ -12,6 +13,7 @@
 #include <opencv2/imgproc.hpp>
 
 #include <cmath>
+#include <limits>
 #include <random>
 #include <vector>
 
@@ -137,6 +139,35 @@ TEST(Compositor, ScaleFitRecoversZoom)
     o.scaleFit = false;
     const ComposeResult rigid = Compositor(o).compose(bg, bgLm, makeFace(s), s, out);
     EXPECT_DOUBLE_EQ(rigid.transform.scale, 1.0);
+}
+
+// One draw size for a stream: the median paste scale of the frames with a
+// face times the canvas; footage within 10 % of the model's size, or with
+// no face at all, keeps the canvas (0x0), and the scale is clamped.
+TEST(StreamFaceSize, MedianPasteScaleOfTheFramesWithAFace)
+{
+    const Landmarks s = faceShape();
+    const cv::Size canvas(100, 80);
+    CompositorOptions o;
+    o.scaleFit = true;
+    Landmarks none;
+    none.setConstant(std::numeric_limits<double>::quiet_NaN());
+    // scales 1.5, 2, 2.5 and two frames without a face: median 2
+    const std::vector<Landmarks> bg{transformed(s, 2.0, {3.0, 1.0}, 2.5), none, transformed(s, 0.0, {0.0, 0.0}, 1.5),
+                                    transformed(s, -4.0, {-2.0, 6.0}, 2.0), none};
+    double scale = 0;
+    EXPECT_EQ(hf::render::streamFaceSize(s, canvas, bg, o, &scale), cv::Size(200, 160));
+    EXPECT_NEAR(scale, 2.0, 1e-9);
+
+    EXPECT_EQ(hf::render::streamFaceSize(s, canvas, {transformed(s, 1.0, {0.0, 0.0}, 1.08)}, o, &scale), cv::Size());
+    EXPECT_NEAR(scale, 1.08, 1e-9);
+    EXPECT_EQ(hf::render::streamFaceSize(s, canvas, {none, none}, o, &scale), cv::Size());
+    EXPECT_DOUBLE_EQ(scale, 1.0);
+    EXPECT_EQ(hf::render::streamFaceSize(s, canvas, {transformed(s, 0.0, {0.0, 0.0}, 40.0)}, o, &scale),
+              cv::Size(1600, 1280));
+    EXPECT_DOUBLE_EQ(scale, hf::render::kMaxRenderScale);
+    EXPECT_TRUE(hf::render::renderScaleInRange(1.0 / 16));
+    EXPECT_FALSE(hf::render::renderScaleInRange(std::numeric_limits<double>::quiet_NaN()));
 }
 
 TEST(Compositor, OpenMouthDoesNotTurnTheHead)

@@ -5,7 +5,9 @@
 #include "hierface/io/model_file.hpp"
 #include "hierface/synthetic/rng.hpp"
 #include "hierface/synthetic/speaker.hpp"
+#include "hierface/track/clip_tracking.hpp"
 #include "hierface/track/dsm_tracker.hpp"
+#include "hierface/track/landmark_tracker.hpp"
 
 #include "synthetic_tracking.hpp"
 #include "test_support.hpp"
@@ -19,6 +21,7 @@
 #include <cstddef>
 #include <memory>
 #include <random>
+#include <stdexcept>
 #include <vector>
 
 #include "alloc_counter.hpp"
@@ -323,4 +326,105 @@ TEST_F(DsmSynthetic, RejectsBadFrames)
 }
 
 }  // namespace
+}  // namespace hf::track
+
+namespace hf::track {
+namespace {
+
+// Blank frames with chosen times and concealed (corrupted) frames; the last
+// frame's decoding can be made to fail.
+class ScriptedFrames : public FrameSource {
+public:
+    std::vector<double> pts;
+    std::vector<bool> corrupted;
+    int failAt = -1;
+    bool next(cv::Mat& bgr, double& t, bool& bad) override
+    {
+        if (k_ == failAt) throw std::runtime_error("decoder gave up");
+        if (k_ >= int(pts.size())) return false;
+        bgr = cv::Mat(48, 64, CV_8UC3, cv::Scalar(90, 120, 150));
+        t = pts[size_t(k_)];
+        bad = corrupted[size_t(k_)];
+        ++k_;
+        return true;
+    }
+
+private:
+    int k_ = 0;
+};
+
+}  // namespace
+
+TEST(ClipTracking, FramesWithoutATimeGoOnTheGridAndConcealedFramesHoldNoFace)
+{
+    LandmarkTracker tracker{TrackerOptions{}};
+    ScriptedFrames src;
+    src.pts = {-1.0, 0.04, 1e300, 0.12};  // two frames without a time
+    src.corrupted = {true, false, false, false};
+    std::vector<int> seen;
+    const LandmarkTrack t = trackClip(src, {"c.mpg", "/d/c.mpg", 64, 48, 25.0}, tracker, nullptr,
+                                      [&](cv::Mat& bgr, double pts, const LandmarkFrame& f) {
+                                          EXPECT_EQ(bgr.cols, 64);
+                                          EXPECT_NEAR(pts, f.time, 1e-12);
+                                          seen.push_back(f.index);
+                                      });
+    EXPECT_EQ(seen, (std::vector<int>{0, 1, 2, 3}));
+    ASSERT_EQ(t.frames.size(), 4u);
+    EXPECT_EQ(t.clip, "c.mpg");
+    EXPECT_EQ(t.fpsNum, 25);
+    EXPECT_EQ(t.fpsDen, 1);
+    EXPECT_DOUBLE_EQ(t.frames[0].time, 0.0);
+    EXPECT_DOUBLE_EQ(t.frames[2].time, 2 / 25.0);
+    for (const auto& f : t.frames) EXPECT_FALSE(f.hasFace());  // blank frames, no face
+}
+
+TEST(ClipTracking, ACachedTrackIsTakenOverWithoutTracking)
+{
+    LandmarkTracker tracker{TrackerOptions{}};
+    LandmarkTrack cached;
+    cached.clip = "c.mpg";
+    for (int i = 0; i < 3; ++i) {
+        LandmarkFrame f;
+        f.index = 10 + i;  // renumbered for the caller's view
+        f.time = 0.04 * i;
+        f.method = "manual";
+        f.confidence = 1.0;
+        f.points.setConstant(5.0 + i);  // a "face" on a blank frame: only a cache gives it
+        cached.frames.push_back(f);
+    }
+    ScriptedFrames src;
+    src.pts = {0.0, 0.04, 0.08};
+    src.corrupted = {false, false, false};
+    std::vector<LandmarkFrame> seen;
+    const LandmarkTrack t = trackClip(src, {"c.mpg", "", 64, 48, 29.97}, tracker, &cached,
+                                      [&](cv::Mat&, double, const LandmarkFrame& f) { seen.push_back(f); });
+    ASSERT_EQ(seen.size(), 3u);
+    for (int i = 0; i < 3; ++i) {
+        EXPECT_EQ(seen[size_t(i)].index, i);
+        EXPECT_TRUE(seen[size_t(i)].hasFace());
+        EXPECT_DOUBLE_EQ(seen[size_t(i)].points(0, 0), 5.0 + i);
+    }
+    EXPECT_EQ(t.frames.size(), 3u);
+    EXPECT_EQ(t.frames[1].index, 11);  // the cached track itself comes back
+    int num = 0, den = 0;
+    frameRateFraction(29.97, num, den);
+    EXPECT_EQ(num, 29970);
+    EXPECT_EQ(den, 1000);
+}
+
+TEST(ClipTracking, AFailingFrameNamesTheClipAndTheFrame)
+{
+    LandmarkTracker tracker{TrackerOptions{}};
+    ScriptedFrames src;
+    src.pts = {0.0, 0.04, 0.08};
+    src.corrupted = {false, false, false};
+    src.failAt = 2;
+    try {
+        trackClip(src, {"c.mpg", "/data/c.mpg", 64, 48, 25.0}, tracker, nullptr, {});
+        FAIL() << "no error";
+    } catch (const DataError& e) {
+        EXPECT_NE(std::string(e.what()).find("/data/c.mpg frame 2: decoder gave up"), std::string::npos) << e.what();
+    }
+}
+
 }  // namespace hf::track

@@ -4,6 +4,8 @@
 #include "hierface/core/error.hpp"
 #include "hierface/io/model_file.hpp"
 
+#include <filesystem>
+
 #include <sstream>
 
 namespace hf::model {
@@ -77,6 +79,16 @@ SpeakerModel SpeakerModel::load(const std::string& path)
 {
     const io::ModelReader reader(path);
     return load(reader);
+}
+
+std::shared_ptr<const SpeakerModel> loadAppearanceModel(const std::string& path)
+{
+    std::error_code ec;
+    if (!std::filesystem::exists(path, ec)) throw IoError(withPath(path, "no such model file."));
+    const io::ModelReader reader(path);
+    if (!reader.has("/nodes"))
+        throw FormatError(withPath(path, "the model has no appearance part (/nodes); run `hierface build` first."));
+    return std::make_shared<const SpeakerModel>(SpeakerModel::load(reader));
 }
 
 SpeakerModel SpeakerModel::load(const io::ModelReader& r)

@@ -2,6 +2,7 @@
 
 #include "hierface/core/error.hpp"
 #include "hierface/core/landmark_playback.hpp"
+#include "hierface/render/compositor.hpp"
 
 #include <opencv2/imgproc.hpp>
 
@@ -24,6 +25,21 @@ void toModelScale(const cv::Mat& frame, const Landmarks& points, double scale, c
     const cv::Size small(std::max(1, int(std::lround(frame.cols / scale))), std::max(1, int(std::lround(frame.rows / scale))));
     cv::resize(frame, outFrame, small, 0, 0, scale > 1.0 ? cv::INTER_AREA : cv::INTER_CUBIC);
     outPoints = rescaleLandmarks(points, frame.cols, frame.rows, small.width, small.height);
+}
+
+cv::Size streamFaceSize(const Landmarks& meanFace, cv::Size canvas, const std::vector<Landmarks>& background,
+                        const CompositorOptions& options, double* scaleOut)
+{
+    if (scaleOut) *scaleOut = 1.0;
+    std::vector<double> scales;
+    for (const Landmarks& l : background)
+        if (l.allFinite()) scales.push_back(pasteScale(meanFace, l, options));
+    if (scales.empty()) return {};
+    std::nth_element(scales.begin(), scales.begin() + long(scales.size() / 2), scales.end());
+    const double s = std::clamp(scales[scales.size() / 2], kMinRenderScale, kMaxRenderScale);
+    if (scaleOut) *scaleOut = s;
+    if (std::abs(s - 1.0) <= kAnalyseAsIsWithin) return {};
+    return {std::max(1, int(std::lround(canvas.width * s))), std::max(1, int(std::lround(canvas.height * s)))};
 }
 
 }  // namespace hf::render

@@ -1,5 +1,7 @@
 #include "hierface/render/reconstructor.hpp"
 
+#include "hierface/render/footage_scale.hpp"
+
 #include "antialias.hpp"
 
 #include "hierface/core/error.hpp"
@@ -139,22 +141,36 @@ Reconstructor::Reconstructor(std::shared_ptr<const model::SpeakerModel> model, c
     if (options.parentApproximation) buildParentProjection();
 }
 
-namespace {
+Landmarks meanFaceShape(const model::SpeakerModel& model, const ReconstructOptions& options)
+{
+    if (model.nodes.empty()) throw InvalidArgument("the model has no nodes.");
+    const model::NodeModel& root = model.nodes[0];
+    Eigen::RowVector2d offset = root.reference.colwise().mean() - root.pdm.meanShape().colwise().mean();
+    offset.array() += options.margin;
+    const shape::Shape2d mean = root.pdm.meanShape().rowwise() + offset;
+    Landmarks out;
+    for (int p = 0; p < kNumLandmarks; ++p) {
+        const auto it = std::find(root.points.begin(), root.points.end(), p);
+        if (it == root.points.end()) throw InvalidArgument("the root node lacks landmark " + std::to_string(p) + ".");
+        out.row(p) = mean.row(it - root.points.begin());
+    }
+    return out;
+}
 
-constexpr double kMinRenderScale = 1.0 / 16, kMaxRenderScale = 16.0;
-
-bool renderScaleOk(double s) { return s >= kMinRenderScale && s <= kMaxRenderScale; }  // false for NaN
-
-}  // namespace
+cv::Size baseCanvasSize(const model::SpeakerModel& model, const ReconstructOptions& options)
+{
+    if (model.nodes.empty()) throw InvalidArgument("the model has no nodes.");
+    return model.nodes[0].frameSize + cv::Size(2 * options.margin, 2 * options.margin);
+}
 
 cv::Size Reconstructor::baseCanvas() const
 {
-    return model_->nodes[0].frameSize + cv::Size(2 * options_.margin, 2 * options_.margin);
+    return baseCanvasSize(*model_, options_);
 }
 
 void Reconstructor::setRenderScale(double scale)
 {
-    if (!renderScaleOk(scale))
+    if (!renderScaleInRange(scale))
         throw InvalidArgument("the render scale " + std::to_string(scale) + " is not between 1/16 and 16.");
     const cv::Size base = baseCanvas();
     canvas_ = cv::Size(int(std::ceil(base.width * scale)), int(std::ceil(base.height * scale)));
@@ -165,7 +181,7 @@ void Reconstructor::setRenderSize(cv::Size size)
 {
     const cv::Size base = baseCanvas();
     const Eigen::RowVector2d s(double(size.width) / base.width, double(size.height) / base.height);
-    if (!renderScaleOk(s.x()) || !renderScaleOk(s.y()))
+    if (!renderScaleInRange(s.x()) || !renderScaleInRange(s.y()))
         throw InvalidArgument("a render size of " + std::to_string(size.width) + "x" + std::to_string(size.height) +
                               " is not within 1/16 to 16 times the canvas of " + std::to_string(base.width) + "x" +
                               std::to_string(base.height) + ".");
@@ -175,15 +191,7 @@ void Reconstructor::setRenderSize(cv::Size size)
 
 Landmarks Reconstructor::meanFaceShape() const
 {
-    const model::NodeModel& root = model_->nodes[0];
-    const shape::Shape2d mean = root.pdm.meanShape().rowwise() + offset_;
-    Landmarks out;
-    for (int p = 0; p < kNumLandmarks; ++p) {
-        const auto it = std::find(root.points.begin(), root.points.end(), p);
-        if (it == root.points.end()) throw InvalidArgument("the root node lacks landmark " + std::to_string(p) + ".");
-        out.row(p) = mean.row(it - root.points.begin());
-    }
-    return out;
+    return render::meanFaceShape(*model_, options_);
 }
 
 void Reconstructor::buildParentProjection()

@@ -400,6 +400,13 @@ void VideoReader::close()
 
 bool VideoReader::isOpen() const { return impl_->pipeline != nullptr; }
 
+bool VideoReader::next(cv::Mat& bgr, double& ptsSeconds, bool& corrupted)
+{
+    const bool more = next(bgr, ptsSeconds);
+    corrupted = more && lastFrameCorrupted();
+    return more;
+}
+
 bool VideoReader::next(cv::Mat& bgr, double& ptsSeconds)
 {
     if (!impl_->pipeline) throw InvalidArgument("VideoReader::next called without an open clip.");

@@ -9,7 +9,9 @@
 #include <gst/video/video.h>
 #include <unistd.h>
 
+#include <algorithm>
 #include <atomic>
+#include <cmath>
 #include <cerrno>
 #include <cstdio>
 #include <cstring>
@@ -268,6 +270,16 @@ long MediaWriter::framesWritten() const
 long MediaWriter::sampleFramesWritten() const
 {
     return impl_->samples;
+}
+
+FrameRate frameRateOf(double fps)
+{
+    if (!(fps > 0) || !std::isfinite(fps)) return {};
+    const int whole = static_cast<int>(std::max(1L, std::lround(fps)));
+    if (std::abs(fps - whole) < 1e-4 * fps) return {whole, 1};
+    const long ntsc = std::lround(fps * 1.001);
+    if (std::abs(fps * 1.001 - static_cast<double>(ntsc)) < 1e-4 * fps) return {static_cast<int>(ntsc) * 1000, 1001};
+    return {whole, 1};
 }
 
 }  // namespace hf::gst

@@ -12,6 +12,7 @@
 #include "hierface/texture/layout.hpp"
 
 #include <cstdint>
+#include <memory>
 #include <string>
 #include <vector>
 
@@ -53,5 +54,12 @@ public:
     static SpeakerModel load(const std::string& path);
     static SpeakerModel load(const io::ModelReader& reader);
 };
+
+// The appearance part of a model file, shared read-only, for everything that
+// draws or analyses with it (the command line, the re-dub job). Throws
+// hf::IoError when the file is missing or unreadable and hf::FormatError when
+// it is not a hierface model or has no /nodes (not built yet), with a
+// sentence that says what to do.
+std::shared_ptr<const SpeakerModel> loadAppearanceModel(const std::string& path);
 
 }  // namespace hf::model

@@ -100,6 +100,14 @@ struct FaceRender {
     shape::Shape2d extended;      // 78 points (with the virtual forehead)
 };
 
+// The root's mean 68 points on the scale-1 canvas of `options` (the root's
+// frame plus the margin), and that canvas: what Reconstructor::meanFaceShape
+// and canvasSize give before any render scale, without building one (no
+// parent projection, no caches). Requires a model whose root node holds
+// every landmark (else hf::InvalidArgument).
+Landmarks meanFaceShape(const model::SpeakerModel& model, const ReconstructOptions& options = {});
+cv::Size baseCanvasSize(const model::SpeakerModel& model, const ReconstructOptions& options = {});
+
 class Reconstructor {
 public:
     // Requires a loaded model (nodes with warps). Throws hf::InvalidArgument.

@@ -11,6 +11,8 @@
 // by one thread at a time.
 #pragma once
 
+#include "hierface/core/frame_source.hpp"
+
 #include <opencv2/core.hpp>
 
 #include <memory>
@@ -38,12 +40,12 @@ struct ClipInfo {
 ClipInfo probeClip(const std::string& path);
 
 // Streams BGR frames of a clip in presentation order.
-class VideoReader {
+class VideoReader : public FrameSource {
 public:
     VideoReader();
     // As open(path).
     explicit VideoReader(const std::string& path);
-    ~VideoReader();
+    ~VideoReader() override;
     VideoReader(const VideoReader&) = delete;
     VideoReader& operator=(const VideoReader&) = delete;
 
@@ -58,6 +60,9 @@ public:
     // false at the end of the clip. Throws hf::FormatError when decoding
     // fails mid-stream. Requires isOpen().
     bool next(cv::Mat& bgr, double& ptsSeconds);
+    // The same as a FrameSource (library code that reads footage):
+    // `corrupted` is lastFrameCorrupted().
+    bool next(cv::Mat& bgr, double& ptsSeconds, bool& corrupted) override;
 
     int width() const;
     int height() const;

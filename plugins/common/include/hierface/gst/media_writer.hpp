@@ -22,6 +22,21 @@
 
 namespace hf::gst {
 
+// x264's constant quantiser used by default: 18 is at least as good as
+// crf 18 (crf lets complex frames go above its nominal quantiser).
+constexpr int kDefaultVideoQuantizer = 18;
+
+// A frame rate as a fraction, as the container stores it.
+struct FrameRate {
+    int num = 25, den = 1;
+    double value() const { return static_cast<double>(num) / den; }
+};
+
+// The fraction for a measured rate: NTSC-style rates (29.97, 23.976, 59.94)
+// become n·1000/1001, others the nearest integer; a rate <= 0 (unknown)
+// gives 25/1. Rounding 29.97 to 30 would drift 3.6 s an hour from the audio.
+FrameRate frameRateOf(double fps);
+
 enum class Container {
     MpegPs,  // MPEG-1 system stream (avmux_mpeg): MPEG-1 video (mpeg2enc format=0) + MP2 audio
     Mp4,     // H.264 (x264enc, constant quantiser) + AAC (avenc_aac or voaacenc)

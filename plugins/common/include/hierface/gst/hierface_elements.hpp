@@ -4,11 +4,11 @@
 // the executable in a build tree (../plugins) or in the install folder.
 #pragma once
 
-namespace hf::cli {
+namespace hf::gst {
 
 // Makes mfcc, hmcmsynth, hierrecon and bgcompose creatable with
 // gst_element_factory_make. Throws hf::IoError (one sentence: where it
 // looked) when the plugin cannot be found or loaded. Thread-safe.
 void requireHierfaceElements();
 
-}  // namespace hf::cli
+}  // namespace hf::gst

@@ -1,5 +1,5 @@
-// `hierface redub`: new speech onto background footage through the
-// GStreamer pipeline, in-process (docs/tutorial.md "Re-dubbing"):
+// The re-dub job of `hierface redub`: new speech onto background footage
+// through one GStreamer pipeline, in-process (docs/tutorial.md "Re-dubbing"):
 //
 //   speech: clipsrc ! audioconvert (mono F32) ! tee
 //     tee ! queue ! audioresample ! mfcc (the model's /speech settings) ! hmcmsynth ! hierrecon ! bgcompose.face
@@ -20,13 +20,18 @@
 #include "hierface/audio/speech_pca.hpp"
 #include "hierface/core/landmark_scheme.hpp"
 #include "hierface/model/speaker_model.hpp"
+#include "hierface/render/compositor.hpp"
 #include "hierface/speech2face/synth_model.hpp"
+#include "hierface/speech2face/synthesiser.hpp"
 
+#include "hierface/gst/media_writer.hpp"
+
+#include <functional>
 #include <memory>
 #include <string>
 #include <vector>
 
-namespace hf::cli {
+namespace hf::gst {
 
 // What the command needs of the model, loaded once for all jobs.
 struct RedubModel {
@@ -42,26 +47,12 @@ struct RedubModel {
 // the library's sentence.
 RedubModel loadRedubModel(const std::string& path);
 
-// The paste scales redubFaceSize keeps the face drawn within, and the band
-// around 1 in which it is drawn at the model's canvas size.
-constexpr double kMinRedubFaceScale = 1.0 / 16, kMaxRedubFaceScale = 16.0, kRedubFaceScaleWithin = 0.1;
-
-// The size hierrecon should draw the face at for `background`'s landmarks
-// (one entry per frame, NaN without a face): the model's canvas times the
-// median paste scale (render::pasteScale) of the frames with a face, or 0×0
-// (the canvas as it is) when scaleFit is off, no frame has a face, or the
-// scale is within kRedubFaceScaleWithin of 1. *scaleOut (if given) receives
-// that median scale (1 when there is none).
-cv::Size redubFaceSize(const std::shared_ptr<const model::SpeakerModel>& appearance,
-                       const std::vector<Landmarks>& background, bool scaleFit, double* scaleOut = nullptr);
-
 // How the output length follows the inputs.
 enum class Fit {
     Hold,  // as long as the speech; a shorter background holds its last frame
     Loop,  // as long as the speech; a shorter background starts again
     Trim,  // as long as the shorter of the two
 };
-Fit parseFit(const std::string& name);  // UsageError otherwise
 
 struct RedubOptions {
     Fit fit = Fit::Hold;
@@ -70,9 +61,9 @@ struct RedubOptions {
     bool blink = false;
     std::string landmarks;   // landmark file of the background ("" = cache, else dlib)
     std::string predictor;
-    int quality = 18;        // x264 constant quantiser
-    int feather = 10;
-    // bgcompose scale-fit (and the face drawn at the paste size, redubFaceSize):
+    int quality = kDefaultVideoQuantizer;  // x264 constant quantiser
+    int feather = render::CompositorOptions{}.feather;
+    // bgcompose scale-fit (and the face drawn at the paste size, render::streamFaceSize):
     // footage at another size than the model's.
     bool scaleFit = true;
     // bgcompose colour-match: the face's light fitted to the footage's skin.
@@ -80,7 +71,7 @@ struct RedubOptions {
     // hmcmsynth properties, as gst-launch values ("default" = the model's)
     std::string method = "default", search = "default", postFilter = "default";
     double joinWeight = -1.0;
-    int beam = 0, maxSegment = 1500;
+    int beam = 0, maxSegment = speech2face::Synthesiser::kDefaultMaxSegmentFrames;
 };
 
 struct RedubJob {
@@ -98,28 +89,27 @@ struct RedubResult {
     // shared machine wall time includes waiting for a core, this does not.
     double cpuSeconds = 0.0;
     double residualRatio = 0.0;         // backgroundResidualRatio (NaN: no face)
-    double faceScale = 1.0;             // median paste scale of the background (redubFaceSize)
+    double faceScale = 1.0;             // median paste scale of the background (render::streamFaceSize)
     std::vector<std::string> warnings;  // one line each, naming the clip
 };
 
-// The background's landmarks per frame (NaN rows: no face): options.landmarks
-// when set, else the cache of hierface track, else dlib (then cached).
-std::vector<Landmarks> redubBackgroundLandmarks(const std::string& video, const RedubOptions& options);
+// What the job asks its caller for, in this order, after it has checked
+// the output's folder: the speech's length in seconds (the command line
+// reads the speech anyway, to warn of silent or clipped audio) and, once the
+// background is known to have video, its landmarks per frame (NaN rows: no
+// face), from a file, the cache of `hierface track` or dlib.
+struct RedubSources {
+    std::function<double(const RedubJob&)> speechSeconds;
+    std::function<std::vector<Landmarks>(const RedubJob&)> backgroundLandmarks;
+};
 
 // Runs one job; the output appears only when it is complete. Throws
 // hf::Error (one sentence) on failure, leaving no output file.
-RedubResult redub(const RedubModel& model, const RedubJob& job, const RedubOptions& options);
+RedubResult redub(const RedubModel& model, const RedubJob& job, const RedubSources& sources, const RedubOptions& options);
 
-// The background's face against the model, over up to `samples` frames
-// with landmarks: the median over frames of the speech-driven node's
-// grey-level residual (the frame's normalised shape-free luminance minus
-// its projection on the node's grey-level PCA, squared) divided by the
-// model's own training residual (the variance its PCA leaves out). About 1
-// for the model's training footage; NaN without a face or a residual.
+// The background's face against the model's first speech-driven node, over
+// up to `samples` frames with landmarks (eval::footageFitRatio).
 double backgroundResidualRatio(const RedubModel& model, const std::string& video, const std::vector<Landmarks>& lm,
                                int samples = 12);
-// Above this ratio the command warns that the face fits the model badly
-// (chosen on GRID s1, docs/tutorial.md "Re-dubbing").
-constexpr double kBadFitRatio = 4.0;
 
-}  // namespace hf::cli
+}  // namespace hf::gst

@@ -1,4 +1,4 @@
-#include "hierface_elements.hpp"
+#include "hierface/gst/hierface_elements.hpp"
 
 #include "hierface/core/error.hpp"
 #include "hierface/gst/media_reader.hpp"
@@ -14,7 +14,7 @@
 #define HF_PLUGIN_INSTALL_DIR ""
 #endif
 
-namespace hf::cli {
+namespace hf::gst {
 
 namespace {
 
@@ -48,7 +48,7 @@ void requireHierfaceElements()
     static std::once_flag once;
     static std::string failure;
     std::call_once(once, [] {
-        gst::ensureInit();
+        ensureInit();
         if (haveElements()) return;
         std::string tried;
         for (const std::string& path : candidates()) {
@@ -67,4 +67,4 @@ void requireHierfaceElements()
     if (!failure.empty()) throw IoError(failure);
 }
 
-}  // namespace hf::cli
+}  // namespace hf::gst

@@ -1,16 +1,18 @@
 // `hierface redub`'s pipeline: built from a launch description, the
 // background fed through appsrc (held, looped or trimmed with its
 // landmarks), run to EOS with a stall watchdog, output renamed into place.
-#include "redub.hpp"
+#include "hierface/gst/redub_job.hpp"
 
-#include "audio_input.hpp"
-#include "hierface_elements.hpp"
-#include "video_output.hpp"
+#include "hierface/gst/hierface_elements.hpp"
 
 #include "hierface/core/error.hpp"
 #include "hierface/core/landmark_file.hpp"
+#include "hierface/eval/face_fit.hpp"
 #include "hierface/gst/landmarks_meta.h"
 #include "hierface/gst/media_reader.hpp"
+#include "hierface/render/compositor.hpp"
+#include "hierface/render/footage_scale.hpp"
+#include "hierface/render/reconstructor.hpp"
 #include "hierface/track/landmark_tracker.hpp"
 
 #include <gst/app/gstappsrc.h>
@@ -27,7 +29,7 @@
 #include <mutex>
 #include <unistd.h>
 
-namespace hf::cli {
+namespace hf::gst {
 
 namespace {
 
@@ -50,22 +52,6 @@ std::string needElement(const std::string& out, std::initializer_list<const char
 }
 
 }  // namespace
-
-std::vector<Landmarks> redubBackgroundLandmarks(const std::string& video, const RedubOptions& o)
-{
-    if (o.landmarks.empty()) {
-        ClipEntry clip{std::filesystem::path(video).stem().string(), video, ""};
-        return clipLandmarks(clip, "", o.predictor);
-    }
-    const LandmarkTrack track = readLandmarkFile(o.landmarks);
-    std::vector<Landmarks> out;
-    for (const LandmarkFrame& f : track.frames) {
-        if (f.index < 0) continue;
-        if (size_t(f.index) >= out.size()) out.resize(size_t(f.index) + 1, Landmarks::Constant(std::nan("")));
-        if (f.hasFace()) out[size_t(f.index)] = f.points;
-    }
-    return out;
-}
 
 namespace {
 
@@ -285,9 +271,23 @@ struct TempFile {
     }
 };
 
+// The size hierrecon draws the face at: footage at another size than the
+// model's gets the face drawn once at the size it is pasted at (as
+// `hierface resynth` does per frame) instead of drawn at the training size
+// and resampled by the paste (blurred when enlarging, aliased when reducing).
+cv::Size faceDrawSize(const RedubModel& m, const std::vector<Landmarks>& background, bool scaleFit, double* scale)
+{
+    *scale = 1.0;
+    if (!scaleFit) return {};
+    render::CompositorOptions co;
+    co.scaleFit = true;
+    return render::streamFaceSize(render::meanFaceShape(*m.appearance), render::baseCanvasSize(*m.appearance),
+                                  background, co, scale);
+}
+
 }  // namespace
 
-RedubResult redub(const RedubModel& m, const RedubJob& job, const RedubOptions& o)
+RedubResult redub(const RedubModel& m, const RedubJob& job, const RedubSources& sources, const RedubOptions& o)
 {
     const auto t0 = std::chrono::steady_clock::now();
     const std::clock_t cpu0 = std::clock();  // process CPU time: all pipeline threads
@@ -297,23 +297,19 @@ RedubResult redub(const RedubModel& m, const RedubJob& job, const RedubOptions& 
     if (!outDir.empty() && !std::filesystem::is_directory(outDir))
         throw IoError(withPath(job.out, "cannot be written: its folder does not exist."));
 
-    // The speech: its length, and warnings for silent or clipped audio.
-    const int rate = m.speech.mfccOptions().sampleRate;
-    result.speechSeconds = double(readSpeech(job.speech, rate, "redub").size()) / rate;
+    result.speechSeconds = sources.speechSeconds(job);
     const gst::ClipInfo speechInfo = gst::probeClip(job.speech);
     const gst::ClipInfo bg = gst::probeClip(job.background);
     if (!bg.hasVideo) throw FormatError(withPath(job.background, "has no video stream to re-dub."));
     const FrameRate fps = frameRateOf(bg.fps);
-    RedubOptions withFile = o;
-    if (!job.landmarks.empty()) withFile.landmarks = job.landmarks;
-    const std::vector<Landmarks> lm = redubBackgroundLandmarks(job.background, withFile);
+    const std::vector<Landmarks> lm = sources.backgroundLandmarks(job);
     if (std::none_of(lm.begin(), lm.end(), [](const Landmarks& l) { return l.allFinite(); })) {
         result.residualRatio = std::numeric_limits<double>::quiet_NaN();
         result.warnings.push_back(job.background + ": no face found in the background: the footage passes through "
                                   "unchanged.");
     } else {
         const double ratio = result.residualRatio = backgroundResidualRatio(m, job.background, lm);
-        if (std::isfinite(ratio) ? ratio > kBadFitRatio : !std::isnan(ratio)) {
+        if (std::isfinite(ratio) ? ratio > eval::kBadFitRatio : !std::isnan(ratio)) {
             char buf[64];
             std::snprintf(buf, sizeof buf, "%.1f", ratio);
             result.warnings.push_back(job.background + ": the face fits the model badly (" + m.synth.nodes.front() +
@@ -343,7 +339,7 @@ RedubResult redub(const RedubModel& m, const RedubJob& job, const RedubOptions& 
         throw IoError(withPath(job.out, "the re-dub pipeline could not be built: " + sentence(msg)));
     }
     TempFile tmp(job.out);
-    configure(pipe, m, mfccProperties, job, tmp.path, o, redubFaceSize(m.appearance, lm, o.scaleFit, &result.faceScale));
+    configure(pipe, m, mfccProperties, job, tmp.path, o, faceDrawSize(m, lm, o.scaleFit, &result.faceScale));
 
     // Frames: the face ends the output (face-eos=stop) for hold and loop; a
     // limit guards against a face that never ends.
@@ -441,4 +437,4 @@ RedubResult redub(const RedubModel& m, const RedubJob& job, const RedubOptions& 
     return result;
 }
 
-}  // namespace hf::cli
+}  // namespace hf::gst
