@@ -5,6 +5,7 @@ hf_lib_sources += files(
   'src/landmark_file.cpp',
   'src/landmark_playback.cpp',
   'src/landmark_scheme.cpp',
+  'src/model_cache.cpp',
   'src/progress.cpp',
   'src/paths.cpp',
   'src/text.cpp',

@@ -1,16 +1,15 @@
-// One shape predictor per path per process: loading the 95 MB model takes
+// One shape predictor per file per process (hf::ModelCache): loading the 95 MB model takes
 // ≈0.6 s at -O2 (16 s under valgrind, docs/platform.md), and the predictor is
 // read-only once loaded, so every landmarker shares it.
 #include "hierface/track/dlib_landmarker.hpp"
 
 #include "hierface/core/error.hpp"
+#include "hierface/core/model_cache.hpp"
 
 #include <dlib/image_processing/shape_predictor.h>
 
 #include <filesystem>
 #include <fstream>
-#include <map>
-#include <mutex>
 
 namespace hf::track {
 
@@ -43,19 +42,10 @@ std::shared_ptr<const dlib::shape_predictor> loadPredictor(const std::string& pa
 
 std::shared_ptr<const dlib::shape_predictor> sharedShapePredictor(const std::string& path)
 {
-    static std::mutex lock;
-    static std::map<std::string, std::shared_ptr<const dlib::shape_predictor>> cache;
-    std::error_code ec;
-    std::string key = std::filesystem::weakly_canonical(path, ec).string();
-    if (ec || key.empty()) key = path;
-    // Loading under the lock: two threads asking for the same file must not
-    // both spend the load time and memory.
-    std::lock_guard<std::mutex> guard(lock);
-    auto it = cache.find(key);
-    if (it != cache.end()) return it->second;
-    auto sp = loadPredictor(path);
-    cache.emplace(key, sp);
-    return sp;
+    // Keyed by the file's canonical path, size and modification time: a
+    // rewritten predictor is loaded again. The latest one stays loaded.
+    static ModelCache<dlib::shape_predictor> cache(1);
+    return cache.get(path, loadPredictor).model;
 }
 
 }  // namespace hf::track

@@ -2,6 +2,7 @@
 #include "hierface/track/landmark_tracker.hpp"
 
 #include "hierface/core/error.hpp"
+#include "hierface/core/model_cache.hpp"
 
 #include "hierface/io/model_file.hpp"
 #include "hierface/track/dsm_tracker.hpp"
@@ -135,11 +136,16 @@ LandmarkTracker::LandmarkTracker(const TrackerOptions& options)
         return;
     }
     if (options.modelPath.empty()) needModel(options.modelPath);
-    const io::ModelReader reader(options.modelPath);
-    if (!reader.has("/tracker")) needModel(options.modelPath);
-    DsmModel model = DsmModel::load(reader);
+    // One /tracker per model file per process (hf::ModelCache); each
+    // tracker copies it, as its per-clip state lives beside the model.
+    static ModelCache<DsmModel> cache(1);
+    const std::shared_ptr<const DsmModel> model = cache.get(options.modelPath, [](const std::string& path) {
+        const io::ModelReader reader(path);
+        if (!reader.has("/tracker")) needModel(path);
+        return std::make_shared<const DsmModel>(DsmModel::load(reader));
+    }).model;
     impl_ = std::make_unique<Impl>(options);
-    impl_->dsm.emplace(std::move(model));
+    impl_->dsm.emplace(*model);
 }
 
 LandmarkTracker::LandmarkTracker(const TrackerOptions& options, const DsmModel& model)
