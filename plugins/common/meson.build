@@ -11,4 +11,5 @@ hierface_gst_sources += files(
   'src/landmarks_meta.cpp',
   'src/params_caps.cpp',
   'src/caps_query.cpp',
+  'src/model_element.cpp',
 )

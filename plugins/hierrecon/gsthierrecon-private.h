@@ -4,6 +4,7 @@
 #pragma once
 
 #include "gsthierrecon.h"
+#include "hierface/gst/model_element.hpp"
 #include "hierface/gst/params_caps.hpp"
 #include "hierface/model/speaker_model.hpp"
 #include "hierface/render/reconstructor.hpp"
@@ -15,7 +16,6 @@
 
 #include <atomic>
 #include <memory>
-#include <mutex>
 #include <string>
 #include <vector>
 
@@ -33,8 +33,11 @@ struct HierReconSettings {
 };
 
 struct HierReconPrivate {
-    std::mutex lock;    // guards `settings` only
-    HierReconSettings settings;  // property values, read on READY→PAUSED
+    hf::gst::LockedSettings<HierReconSettings> settings;  // property values, read on READY→PAUSED
+    // Sink caps (the model's dims), src caps (what it can produce) and the
+    // latency (one parameter frame, set at caps) for queries from any thread;
+    // its own lock; cleared on PAUSED→READY.
+    hf::gst::PadAnswers answers;
 
     // Built on READY→PAUSED, freed on PAUSED→READY; used by the streaming
     // thread in between (pad functions), so no lock.
@@ -45,12 +48,11 @@ struct HierReconPrivate {
     std::unique_ptr<hf::animation::Keyframes> keyframes;  // null: no animation
     std::vector<bool> animated;                       // per model node: driven by `keyframes`
     cv::Size outSize;
-    GstCaps* srcCaps = nullptr;  // what the src pad can produce; object lock (read by queries)
 
     // Stream state (streaming thread).
     hf::gst::ParamsFormat format;
     bool haveFormat = false;
-    GstClockTime paramsFrame = GST_SECOND / 50;  // one parameter frame (the latency)
+    GstClockTime paramsFrame = GST_SECOND / 50;  // one parameter frame (also in `answers`: the latency)
     GstClockTime nextPts = 0;                    // for parameter buffers without a PTS
     bool negotiated = false;
     GstVideoInfo info;

@@ -37,7 +37,6 @@
 #include "gsthierrecon-private.h"
 
 #include "hierface/core/error.hpp"
-#include "hierface/io/model_file.hpp"
 
 #include <cmath>
 
@@ -81,32 +80,28 @@ GST_ELEMENT_REGISTER_DEFINE(hierrecon, "hierrecon", GST_RANK_NONE, GST_TYPE_HIER
 static gboolean gst_hier_recon_start(GstHierRecon* self)
 {
     HierReconPrivate* p = self->priv;
-    HierReconSettings s;  // a copy: properties may change while the files load
-    {
-        std::lock_guard<std::mutex> g(p->lock);
-        s = p->settings;
-    }
+    hier_recon_reset_stream(p);
+    p->nonFinite = 0;
+    p->clamped = 0;
+    const HierReconSettings s = p->settings.copy();  // properties may change while the files load
     if (s.model.empty()) {
         GST_ELEMENT_ERROR(self, RESOURCE, NOT_FOUND, ("No model set: hierrecon needs model=PATH."), (nullptr));
         return FALSE;
     }
-    std::vector<std::string> warnings;
-    try {
-        {
-            const hf::io::ModelReader reader(s.model);
-            p->model = std::make_shared<const hf::model::SpeakerModel>(hf::model::SpeakerModel::load(reader));
-            p->modelId = reader.modelId();
-        }
+    int modelDims = 0;  // every node's modes
+    const auto load = [&] {
+        const hf::gst::SpeakerModelFile m = hf::gst::sharedSpeakerModel(GST_OBJECT(self), s.model);
+        p->model = m.model;
+        p->modelId = m.modelId;
         p->recon = std::make_unique<hf::render::Reconstructor>(p->model, s.recon);
-        p->params = std::make_unique<hf::animation::ParamsCleaner>(hf::animation::paramsNodes(*p->model),
-                                                                   hf::animation::kParamLimitSd);
-    } catch (const hf::IoError& e) {
-        GST_ELEMENT_ERROR(self, RESOURCE, OPEN_READ, ("%s", e.what()), ("model=%s", s.model.c_str()));
+        const std::vector<hf::animation::ParamsNode> nodes = hf::animation::paramsNodes(*p->model);
+        for (const auto& n : nodes) modelDims += int(n.standardDeviations.size());
+        p->params = std::make_unique<hf::animation::ParamsCleaner>(nodes, hf::animation::kParamLimitSd);
+    };
+    if (!hf::gst::loadOrPost(GST_ELEMENT(self), load, GST_RESOURCE_ERROR_OPEN_READ, GST_RESOURCE_ERROR_READ,
+                             "model=" + s.model))
         return FALSE;
-    } catch (const std::exception& e) {
-        GST_ELEMENT_ERROR(self, RESOURCE, READ, ("%s", e.what()), ("model=%s", s.model.c_str()));
-        return FALSE;
-    }
+    std::vector<std::string> warnings;
     try {
         namespace syn = hf::animation;
         p->keyframes.reset();
@@ -149,9 +144,12 @@ static gboolean gst_hier_recon_start(GstHierRecon* self)
                                         p->outSize.width, "height", G_TYPE_INT, p->outSize.height, "framerate",
                                         GST_TYPE_FRACTION_RANGE, 1, 1, 1000, 1, "pixel-aspect-ratio",
                                         GST_TYPE_FRACTION, 1, 1, nullptr);
-    GST_OBJECT_LOCK(self);
-    gst_caps_replace(&p->srcCaps, caps);
-    GST_OBJECT_UNLOCK(self);
+    p->answers.setSrcCaps(caps);
+    gst_caps_unref(caps);
+    // Parameters of model nodes: at most every node's modes.
+    caps = gst_caps_from_string(HF_PARAMS_CAPS_TEMPLATE);
+    gst_caps_set_simple(caps, "dims", GST_TYPE_INT_RANGE, 1, std::max(modelDims, 2), nullptr);
+    p->answers.setSinkCaps(caps);
     gst_caps_unref(caps);
     GST_INFO_OBJECT(self, "model %s (id %s): %zu nodes, canvas %dx%d, output %dx%d, %s", s.model.c_str(),
                     p->modelId.c_str(), p->model->nodes.size(), p->recon->canvasSize().width,
@@ -163,15 +161,13 @@ static gboolean gst_hier_recon_start(GstHierRecon* self)
 static void gst_hier_recon_stop(GstHierRecon* self)
 {
     HierReconPrivate* p = self->priv;
+    p->answers.clear();
     hier_recon_reset_stream(p);
     p->recon.reset();
     p->params.reset();
     p->keyframes.reset();
     p->model.reset();
     p->face = hf::render::FaceRender();
-    GST_OBJECT_LOCK(self);
-    gst_clear_caps(&p->srcCaps);
-    GST_OBJECT_UNLOCK(self);
 }
 
 // ---- GObject / GstElement -----------------------------------------------
@@ -179,22 +175,14 @@ static void gst_hier_recon_stop(GstHierRecon* self)
 static GstStateChangeReturn gst_hier_recon_change_state(GstElement* element, GstStateChange transition)
 {
     auto* self = GST_HIER_RECON(element);
-    if (transition == GST_STATE_CHANGE_READY_TO_PAUSED) {
-        hier_recon_reset_stream(self->priv);
-        self->priv->nonFinite = 0;
-        self->priv->clamped = 0;
-        if (!gst_hier_recon_start(self)) return GST_STATE_CHANGE_FAILURE;
-    }
-    const GstStateChangeReturn ret = GST_ELEMENT_CLASS(gst_hier_recon_parent_class)->change_state(element, transition);
-    if (transition == GST_STATE_CHANGE_PAUSED_TO_READY) gst_hier_recon_stop(self);
-    return ret;
+    return hf::gst::changeModelState(element, transition, GST_ELEMENT_CLASS(gst_hier_recon_parent_class),
+                                     [self] { return gst_hier_recon_start(self); },
+                                     [self] { gst_hier_recon_stop(self); });
 }
 
 static void gst_hier_recon_set_property(GObject* object, guint id, const GValue* v, GParamSpec* pspec)
 {
-    auto* p = GST_HIER_RECON(object)->priv;
-    std::lock_guard<std::mutex> g(p->lock);
-    HierReconSettings& s = p->settings;
+    GST_HIER_RECON(object)->priv->settings.with([&](HierReconSettings& s) {
     switch (id) {
     case PROP_MODEL: s.model = g_value_get_string(v) ? g_value_get_string(v) : ""; break;
     case PROP_KEYFRAMES: s.keyframes = g_value_get_string(v) ? g_value_get_string(v) : ""; break;
@@ -207,13 +195,13 @@ static void gst_hier_recon_set_property(GObject* object, guint id, const GValue*
     case PROP_HEIGHT: s.height = g_value_get_int(v); break;
     default: G_OBJECT_WARN_INVALID_PROPERTY_ID(object, id, pspec); break;
     }
+    });
 }
 
 static void gst_hier_recon_get_property(GObject* object, guint id, GValue* v, GParamSpec* pspec)
 {
     auto* p = GST_HIER_RECON(object)->priv;
-    std::lock_guard<std::mutex> g(p->lock);
-    const HierReconSettings& s = p->settings;
+    p->settings.with([&](const HierReconSettings& s) {
     switch (id) {
     case PROP_MODEL: g_value_set_string(v, s.model.empty() ? nullptr : s.model.c_str()); break;
     case PROP_KEYFRAMES: g_value_set_string(v, s.keyframes.empty() ? nullptr : s.keyframes.c_str()); break;
@@ -228,13 +216,13 @@ static void gst_hier_recon_get_property(GObject* object, guint id, GValue* v, GP
     case PROP_CLAMPED: g_value_set_uint64(v, p->clamped.load()); break;
     default: G_OBJECT_WARN_INVALID_PROPERTY_ID(object, id, pspec); break;
     }
+    });
 }
 
 static void gst_hier_recon_finalize(GObject* object)
 {
     auto* p = GST_HIER_RECON(object)->priv;
     gst_clear_buffer(&p->last);
-    gst_clear_caps(&p->srcCaps);
     delete p;
     G_OBJECT_CLASS(gst_hier_recon_parent_class)->finalize(object);
 }
@@ -244,15 +232,9 @@ static void gst_hier_recon_init(GstHierRecon* self)
     self->priv = new HierReconPrivate();
     gst_segment_init(&self->priv->segment, GST_FORMAT_TIME);
     gst_video_info_init(&self->priv->info);
-    self->sinkpad = gst_pad_new_from_static_template(&sink_template, "sink");
-    gst_pad_set_chain_function(self->sinkpad, GST_DEBUG_FUNCPTR(hier_recon_chain));
-    gst_pad_set_event_function(self->sinkpad, GST_DEBUG_FUNCPTR(hier_recon_sink_event));
-    gst_pad_set_query_function(self->sinkpad, GST_DEBUG_FUNCPTR(hier_recon_sink_query));
-    gst_element_add_pad(GST_ELEMENT(self), self->sinkpad);
-    self->srcpad = gst_pad_new_from_static_template(&src_template, "src");
-    gst_pad_set_query_function(self->srcpad, GST_DEBUG_FUNCPTR(hier_recon_src_query));
-    gst_pad_use_fixed_caps(self->srcpad);
-    gst_element_add_pad(GST_ELEMENT(self), self->srcpad);
+    hf::gst::addFilterPads(GST_ELEMENT(self), &sink_template, &src_template, {GST_DEBUG_FUNCPTR(hier_recon_chain),
+                           GST_DEBUG_FUNCPTR(hier_recon_sink_event), GST_DEBUG_FUNCPTR(hier_recon_sink_query),
+                           GST_DEBUG_FUNCPTR(hier_recon_src_query)}, true, &self->sinkpad, &self->srcpad);
 }
 
 static void gst_hier_recon_class_init(GstHierReconClass* klass)

@@ -6,7 +6,6 @@
 
 #include "hierface/core/error.hpp"
 #include "hierface/core/landmark_playback.hpp"
-#include "hierface/gst/caps_query.h"
 #include "hierface/gst/frame_wrap.hpp"
 #include "hierface/gst/landmarks_meta.h"
 
@@ -51,9 +50,7 @@ static gboolean negotiate_output(GstHierRecon* self, int preferN = kHierReconDef
                                  bool renegotiating = false)
 {
     HierReconPrivate* p = self->priv;
-    GST_OBJECT_LOCK(self);
-    GstCaps* ours = p->srcCaps ? gst_caps_ref(p->srcCaps) : nullptr;
-    GST_OBJECT_UNLOCK(self);
+    GstCaps* ours = p->answers.srcCaps();
     if (!ours) return FALSE;
     GstCaps* caps = gst_pad_peer_query_caps(self->srcpad, ours);
     gst_caps_unref(ours);
@@ -144,6 +141,7 @@ static gboolean set_sink_caps(GstHierRecon* self, GstCaps* caps)
     p->format = f;
     p->haveFormat = true;
     p->paramsFrame = gst_util_uint64_scale(GST_SECOND, guint64(f.rateDen), guint64(f.rateNum));
+    p->answers.setLatency({p->paramsFrame, p->paramsFrame, false});  // a frame waits for the one after it
     p->timeline.clearFrames();
     p->in.resize(f.dims());
     GST_DEBUG_OBJECT(self, "parameters %" GST_PTR_FORMAT, caps);
@@ -317,10 +315,7 @@ gboolean hier_recon_sink_event(GstPad* pad, GstObject* parent, GstEvent* event)
     }
     case GST_EVENT_SEGMENT: {
         GstSegment seg;
-        gst_event_copy_segment(event, &seg);
-        if (seg.format != GST_FORMAT_TIME) {
-            GST_ELEMENT_ERROR(self, STREAM, FORMAT, ("hierrecon needs parameters in a TIME segment, not %s.",
-                                                     gst_format_get_name(seg.format)), (nullptr));
+        if (!hf::gst::timeSegment(GST_ELEMENT(self), event, "hierrecon needs parameters", seg)) {
             gst_event_unref(event);
             return FALSE;
         }
@@ -360,36 +355,17 @@ gboolean hier_recon_sink_event(GstPad* pad, GstObject* parent, GstEvent* event)
     return gst_pad_event_default(pad, parent, event);
 }
 
+// At most the model's dims (any layout: ACCEPT_CAPS answers the template,
+// so a node mismatch is named by set_sink_caps).
 gboolean hier_recon_sink_query(GstPad* pad, GstObject* parent, GstQuery* query)
 {
-    switch (GST_QUERY_TYPE(query)) {
-    case GST_QUERY_CAPS:
-        // Any parameter layout: a mismatch is reported by name on the CAPS
-        // event instead of failing as an anonymous empty intersection.
-        return hf_answer_caps_query(query, gst_pad_get_pad_template_caps(pad));
-    case GST_QUERY_ALLOCATION: return FALSE;  // our output is video, not parameters
-    default: return gst_pad_query_default(pad, parent, query);
-    }
+    return hf::gst::answerFilterSinkQuery(pad, parent, query, GST_HIER_RECON(parent)->priv->answers);
 }
 
+// A frame waits for the parameter frame after it (20 ms before caps).
 gboolean hier_recon_src_query(GstPad* pad, GstObject* parent, GstQuery* query)
 {
     auto* self = GST_HIER_RECON(parent);
-    HierReconPrivate* p = self->priv;
-    switch (GST_QUERY_TYPE(query)) {
-    case GST_QUERY_CAPS: return hf_answer_src_caps_query(query, pad, GST_OBJECT(self), &p->srcCaps);
-    case GST_QUERY_LATENCY: {
-        if (!gst_pad_peer_query(self->sinkpad, query)) return FALSE;
-        gboolean live;
-        GstClockTime min, max;
-        gst_query_parse_latency(query, &live, &min, &max);
-        // A frame waits for the parameter frame after it.
-        min += p->paramsFrame;
-        if (GST_CLOCK_TIME_IS_VALID(max)) max += p->paramsFrame;
-        gst_query_set_latency(query, live, min, max);
-        return TRUE;
-    }
-    default: return gst_pad_query_default(pad, parent, query);
-    }
+    return hf::gst::answerFilterSrcQuery(pad, parent, query, self->priv->answers, self->sinkpad,
+                                         {GST_SECOND / 50, GST_SECOND / 50, false});
 }
-

@@ -7,13 +7,13 @@
 
 #include "hierface/audio/speech_pca.hpp"
 #include "hierface/gst/features_caps.hpp"
+#include "hierface/gst/model_element.hpp"
 #include "hierface/speech2face/streaming_decoder.hpp"
 #include "hierface/speech2face/synth_model.hpp"
 
 #include <atomic>
 #include <deque>
 #include <memory>
-#include <mutex>
 #include <string>
 
 GST_DEBUG_CATEGORY_EXTERN(hmcm_synth_debug);
@@ -41,17 +41,18 @@ struct HmcmSynthStamp {
 };
 
 struct HmcmSynthPrivate {
-    std::mutex lock;  // guards `settings` only
-    HmcmSynthSettings settings;  // property values, read on READY→PAUSED
+    hf::gst::LockedSettings<HmcmSynthSettings> settings;  // property values, read on READY→PAUSED
+    // Sink and src caps and the latency for queries from any thread: set on
+    // READY→PAUSED, cleared on PAUSED→READY; its own lock.
+    hf::gst::PadAnswers answers;
 
     // Loaded on READY→PAUSED, freed on PAUSED→READY; used by the streaming
-    // thread in between, so no lock.
+    // thread in between, so no lock (queries read `answers` instead).
     std::string modelId;
     std::shared_ptr<const hf::audio::SpeechModel> speech;  // shared with the process-wide cache
     std::shared_ptr<const hf::speech2face::SynthModel> synth;
     std::unique_ptr<hf::speech2face::Synthesiser> synthesiser;
     int rateNum = 50, rateDen = 1;  // the model's speech frame rate
-    GstCaps* srcCaps = nullptr;     // the params caps it produces; object lock (queries)
 
     // Stream state (streaming thread).
     hf::gst::FeaturesFormat format;

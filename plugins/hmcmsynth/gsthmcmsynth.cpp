@@ -42,11 +42,7 @@
 
 #include "hierface/core/error.hpp"
 #include "hierface/gst/params_caps.hpp"
-#include "hierface/io/model_file.hpp"
 
-#include <cstdint>
-#include <filesystem>
-#include <mutex>
 #include <numeric>
 
 GST_DEBUG_CATEGORY(hmcm_synth_debug);
@@ -88,38 +84,27 @@ s2f::SynthesisOptions synthesis_options(const s2f::SynthModel& m, const HmcmSynt
     return o;
 }
 
-// The last model loaded in this process, kept while its file is unchanged
-// (same path, size and modification time): `hierface redub --pairs` and
-// applications that build one pipeline after another load it once. One
-// model stays in memory after the elements are gone.
-struct LoadedSynth {
-    std::string path, modelId;
-    std::uintmax_t size = 0;
-    std::filesystem::file_time_type mtime;
-    std::shared_ptr<const hf::audio::SpeechModel> speech;
-    std::shared_ptr<const s2f::SynthModel> synth;
-};
-
-LoadedSynth load_synth(const std::string& path)
+// The features the model takes: MFCC of its feature dims after its CMN
+// and CVN, or its own speech-PCA coefficients, at its frame rate.
+GstCaps* accepted_features(const HmcmSynthPrivate* p)
 {
-    static std::mutex lock;
-    static LoadedSynth last;
-    std::error_code ec;
-    const std::uintmax_t size = std::filesystem::file_size(path, ec);
-    const auto mtime = ec ? std::filesystem::file_time_type() : std::filesystem::last_write_time(path, ec);
-    std::lock_guard<std::mutex> g(lock);
-    if (!ec && last.synth && last.path == path && last.size == size && last.mtime == mtime) return last;
-    const hf::io::ModelReader reader(path);  // throws for a missing file with the library's sentence
-    LoadedSynth m;
-    m.path = path;
-    m.size = size;
-    m.mtime = mtime;
-    m.modelId = reader.modelId();
-    auto speech = std::make_shared<const hf::audio::SpeechModel>(hf::audio::SpeechModel::load(reader));
-    m.synth = std::make_shared<const s2f::SynthModel>(s2f::SynthModel::load(reader, *speech));
-    m.speech = std::move(speech);
-    if (!ec) last = m;
-    return m;
+    hf::gst::FeaturesFormat mfcc;
+    mfcc.kind = hf::gst::FeatureKind::Mfcc;
+    mfcc.dims = p->speech->featureDims();
+    mfcc.rateNum = p->rateNum;
+    mfcc.rateDen = p->rateDen;
+    mfcc.cmn = hf::audio::cmnModeName(p->speech->cmnMode());
+    mfcc.cvn = hf::audio::cvnModeName(p->speech->cvnMode());
+    hf::gst::FeaturesFormat pca = mfcc;
+    pca.kind = hf::gst::FeatureKind::SpeechPca;
+    pca.dims = p->speech->modes();
+    pca.cvn = "none";
+    pca.modelId = p->modelId;
+    GstCaps* caps = hf::gst::makeFeaturesCaps(mfcc);
+    GstCaps* second = hf::gst::makeFeaturesCaps(pca);
+    gst_structure_remove_fields(gst_caps_get_structure(second, 0), "cmn", "cvn", nullptr);  // not checked
+    gst_caps_append(caps, second);
+    return caps;
 }
 
 }  // namespace
@@ -168,34 +153,28 @@ GType gst_hmcm_synth_post_filter_get_type(void)
 static gboolean gst_hmcm_synth_start(GstHmcmSynth* self)
 {
     HmcmSynthPrivate* p = self->priv;
-    HmcmSynthSettings s;  // a copy: properties may change while the model loads
-    {
-        std::lock_guard<std::mutex> g(p->lock);
-        s = p->settings;
-    }
+    hmcm_synth_reset_stream(p);
+    p->framesIn = 0;
+    p->framesOut = 0;
+    const HmcmSynthSettings s = p->settings.copy();  // properties may change while the model loads
     if (s.model.empty()) {
         GST_ELEMENT_ERROR(self, RESOURCE, NOT_FOUND, ("No model set: hmcmsynth needs model=PATH."), (nullptr));
         return FALSE;
     }
-    try {
-        const LoadedSynth m = load_synth(s.model);
+    const std::string detail = "model=" + s.model;
+    const auto load = [&] {
+        const hf::gst::SynthModelFile m = hf::gst::sharedSynthModel(GST_OBJECT(self), s.model);
         p->modelId = m.modelId;
         p->speech = m.speech;
         p->synth = m.synth;
-    } catch (const hf::IoError& e) {
-        GST_ELEMENT_ERROR(self, RESOURCE, OPEN_READ, ("%s", e.what()), ("model=%s", s.model.c_str()));
-        return FALSE;
-    } catch (const std::exception& e) {
-        GST_ELEMENT_ERROR(self, RESOURCE, READ, ("%s", e.what()), ("model=%s", s.model.c_str()));
-        return FALSE;
-    }
-    try {
+    };
+    const auto build = [&] {
         p->synthesiser = std::make_unique<s2f::Synthesiser>(*p->synth, *p->speech, synthesis_options(*p->synth, s));
         p->synthesiser->maxSegmentFrames = s.maxSegment;
-    } catch (const std::exception& e) {
-        GST_ELEMENT_ERROR(self, RESOURCE, SETTINGS, ("%s", e.what()), ("model=%s", s.model.c_str()));
+    };
+    if (!hf::gst::loadOrPost(GST_ELEMENT(self), load, GST_RESOURCE_ERROR_OPEN_READ, GST_RESOURCE_ERROR_READ, detail) ||
+        !hf::gst::loadOrPost(GST_ELEMENT(self), build, GST_RESOURCE_ERROR_SETTINGS, GST_RESOURCE_ERROR_SETTINGS, detail))
         return FALSE;
-    }
     const hf::audio::MfccOptions& mfcc = p->speech->mfccOptions();
     const int g = std::gcd(mfcc.sampleRate, mfcc.frameShift());
     p->rateNum = mfcc.sampleRate / g;
@@ -207,10 +186,18 @@ static gboolean gst_hmcm_synth_start(GstHmcmSynth* self)
     out.rateDen = p->rateDen;
     out.modelId = p->modelId;
     GstCaps* caps = hf::gst::makeParamsCaps(out);
-    GST_OBJECT_LOCK(self);
-    gst_caps_replace(&p->srcCaps, caps);
-    GST_OBJECT_UNLOCK(self);
+    p->answers.setSrcCaps(caps);
     gst_caps_unref(caps);
+    caps = accepted_features(p);
+    p->answers.setSinkCaps(caps);
+    gst_caps_unref(caps);
+    // Offline: a frame may wait for max-segment (+ context) frames after it,
+    // or for EOS on a shorter utterance; nothing bounds the maximum.
+    hf::gst::Latency latency;
+    latency.min = gst_util_uint64_scale(guint64(s.maxSegment + p->synthesiser->contextFrames()),
+                                        GST_SECOND * guint64(p->rateDen), guint64(p->rateNum));
+    latency.unbounded = true;
+    p->answers.setLatency(latency);
     const s2f::SynthesisOptions& o = p->synthesiser->options();
     GST_INFO_OBJECT(self, "model %s (id %s): %zu speech-driven nodes, %d dims; %s, search %s, join weight %g, beam %d, "
                     "post-filter %s, segments of at most %d frames", s.model.c_str(), p->modelId.c_str(),
@@ -223,6 +210,7 @@ static gboolean gst_hmcm_synth_start(GstHmcmSynth* self)
 static void gst_hmcm_synth_stop(GstHmcmSynth* self)
 {
     HmcmSynthPrivate* p = self->priv;
+    p->answers.clear();  // first: queries from other threads stop reading the model
     hmcm_synth_reset_stream(p);
     // The decoder belongs to the negotiated format: forget both, so that the
     // next start negotiates (and builds a decoder) again.
@@ -231,9 +219,6 @@ static void gst_hmcm_synth_stop(GstHmcmSynth* self)
     p->synthesiser.reset();
     p->synth.reset();
     p->speech.reset();
-    GST_OBJECT_LOCK(self);
-    gst_clear_caps(&p->srcCaps);
-    GST_OBJECT_UNLOCK(self);
 }
 
 // ---- GObject / GstElement -----------------------------------------------
@@ -241,58 +226,49 @@ static void gst_hmcm_synth_stop(GstHmcmSynth* self)
 static GstStateChangeReturn gst_hmcm_synth_change_state(GstElement* element, GstStateChange transition)
 {
     auto* self = GST_HMCM_SYNTH(element);
-    if (transition == GST_STATE_CHANGE_READY_TO_PAUSED) {
-        hmcm_synth_reset_stream(self->priv);
-        self->priv->framesIn = 0;
-        self->priv->framesOut = 0;
-        if (!gst_hmcm_synth_start(self)) return GST_STATE_CHANGE_FAILURE;
-    }
-    const GstStateChangeReturn ret = GST_ELEMENT_CLASS(gst_hmcm_synth_parent_class)->change_state(element, transition);
-    if (transition == GST_STATE_CHANGE_PAUSED_TO_READY) gst_hmcm_synth_stop(self);
-    return ret;
+    return hf::gst::changeModelState(element, transition, GST_ELEMENT_CLASS(gst_hmcm_synth_parent_class),
+                                     [self] { return gst_hmcm_synth_start(self); },
+                                     [self] { gst_hmcm_synth_stop(self); });
 }
 
 static void gst_hmcm_synth_set_property(GObject* object, guint id, const GValue* v, GParamSpec* pspec)
 {
-    auto* p = GST_HMCM_SYNTH(object)->priv;
-    std::lock_guard<std::mutex> g(p->lock);
-    HmcmSynthSettings& s = p->settings;
-    switch (id) {
-    case PROP_MODEL: s.model = g_value_get_string(v) ? g_value_get_string(v) : ""; break;
-    case PROP_METHOD: s.method = HmcmSynthMethod(g_value_get_enum(v)); break;
-    case PROP_SEARCH: s.search = HmcmSynthSearch(g_value_get_enum(v)); break;
-    case PROP_POST_FILTER: s.postFilter = HmcmSynthPostFilter(g_value_get_enum(v)); break;
-    case PROP_JOIN_WEIGHT: s.joinWeight = g_value_get_double(v); break;
-    case PROP_BEAM: s.beam = g_value_get_int(v); break;
-    case PROP_MAX_SEGMENT: s.maxSegment = g_value_get_int(v); break;
-    default: G_OBJECT_WARN_INVALID_PROPERTY_ID(object, id, pspec); break;
-    }
+    GST_HMCM_SYNTH(object)->priv->settings.with([&](HmcmSynthSettings& s) {
+        switch (id) {
+        case PROP_MODEL: s.model = g_value_get_string(v) ? g_value_get_string(v) : ""; break;
+        case PROP_METHOD: s.method = HmcmSynthMethod(g_value_get_enum(v)); break;
+        case PROP_SEARCH: s.search = HmcmSynthSearch(g_value_get_enum(v)); break;
+        case PROP_POST_FILTER: s.postFilter = HmcmSynthPostFilter(g_value_get_enum(v)); break;
+        case PROP_JOIN_WEIGHT: s.joinWeight = g_value_get_double(v); break;
+        case PROP_BEAM: s.beam = g_value_get_int(v); break;
+        case PROP_MAX_SEGMENT: s.maxSegment = g_value_get_int(v); break;
+        default: G_OBJECT_WARN_INVALID_PROPERTY_ID(object, id, pspec); break;
+        }
+    });
 }
 
 static void gst_hmcm_synth_get_property(GObject* object, guint id, GValue* v, GParamSpec* pspec)
 {
     auto* p = GST_HMCM_SYNTH(object)->priv;
-    std::lock_guard<std::mutex> g(p->lock);
-    const HmcmSynthSettings& s = p->settings;
-    switch (id) {
-    case PROP_MODEL: g_value_set_string(v, s.model.empty() ? nullptr : s.model.c_str()); break;
-    case PROP_METHOD: g_value_set_enum(v, int(s.method)); break;
-    case PROP_SEARCH: g_value_set_enum(v, int(s.search)); break;
-    case PROP_POST_FILTER: g_value_set_enum(v, int(s.postFilter)); break;
-    case PROP_JOIN_WEIGHT: g_value_set_double(v, s.joinWeight); break;
-    case PROP_BEAM: g_value_set_int(v, s.beam); break;
-    case PROP_MAX_SEGMENT: g_value_set_int(v, s.maxSegment); break;
-    case PROP_FRAMES_IN: g_value_set_uint64(v, p->framesIn.load()); break;
-    case PROP_FRAMES_OUT: g_value_set_uint64(v, p->framesOut.load()); break;
-    default: G_OBJECT_WARN_INVALID_PROPERTY_ID(object, id, pspec); break;
-    }
+    p->settings.with([&](const HmcmSynthSettings& s) {
+        switch (id) {
+        case PROP_MODEL: g_value_set_string(v, s.model.empty() ? nullptr : s.model.c_str()); break;
+        case PROP_METHOD: g_value_set_enum(v, int(s.method)); break;
+        case PROP_SEARCH: g_value_set_enum(v, int(s.search)); break;
+        case PROP_POST_FILTER: g_value_set_enum(v, int(s.postFilter)); break;
+        case PROP_JOIN_WEIGHT: g_value_set_double(v, s.joinWeight); break;
+        case PROP_BEAM: g_value_set_int(v, s.beam); break;
+        case PROP_MAX_SEGMENT: g_value_set_int(v, s.maxSegment); break;
+        case PROP_FRAMES_IN: g_value_set_uint64(v, p->framesIn.load()); break;
+        case PROP_FRAMES_OUT: g_value_set_uint64(v, p->framesOut.load()); break;
+        default: G_OBJECT_WARN_INVALID_PROPERTY_ID(object, id, pspec); break;
+        }
+    });
 }
 
 static void gst_hmcm_synth_finalize(GObject* object)
 {
-    auto* p = GST_HMCM_SYNTH(object)->priv;
-    gst_clear_caps(&p->srcCaps);
-    delete p;
+    delete GST_HMCM_SYNTH(object)->priv;
     G_OBJECT_CLASS(gst_hmcm_synth_parent_class)->finalize(object);
 }
 
@@ -300,15 +276,9 @@ static void gst_hmcm_synth_init(GstHmcmSynth* self)
 {
     self->priv = new HmcmSynthPrivate();
     gst_segment_init(&self->priv->segment, GST_FORMAT_TIME);
-    self->sinkpad = gst_pad_new_from_static_template(&sink_template, "sink");
-    gst_pad_set_chain_function(self->sinkpad, GST_DEBUG_FUNCPTR(hmcm_synth_chain));
-    gst_pad_set_event_function(self->sinkpad, GST_DEBUG_FUNCPTR(hmcm_synth_sink_event));
-    gst_pad_set_query_function(self->sinkpad, GST_DEBUG_FUNCPTR(hmcm_synth_sink_query));
-    gst_element_add_pad(GST_ELEMENT(self), self->sinkpad);
-    self->srcpad = gst_pad_new_from_static_template(&src_template, "src");
-    gst_pad_set_query_function(self->srcpad, GST_DEBUG_FUNCPTR(hmcm_synth_src_query));
-    gst_pad_use_fixed_caps(self->srcpad);
-    gst_element_add_pad(GST_ELEMENT(self), self->srcpad);
+    hf::gst::addFilterPads(GST_ELEMENT(self), &sink_template, &src_template, {GST_DEBUG_FUNCPTR(hmcm_synth_chain),
+                           GST_DEBUG_FUNCPTR(hmcm_synth_sink_event), GST_DEBUG_FUNCPTR(hmcm_synth_sink_query),
+                           GST_DEBUG_FUNCPTR(hmcm_synth_src_query)}, true, &self->sinkpad, &self->srcpad);
 }
 
 static void gst_hmcm_synth_class_init(GstHmcmSynthClass* klass)

@@ -5,7 +5,6 @@
 #include "gsthmcmsynth-private.h"
 
 #include "hierface/audio/feature_stream.hpp"
-#include "hierface/gst/caps_query.h"
 
 #include <vector>
 
@@ -76,9 +75,7 @@ static gboolean set_sink_caps(GstHmcmSynth* self, GstCaps* caps)
         *p->synthesiser, f.kind == hf::gst::FeatureKind::Mfcc ? s2f::SpeechInput::Features : s2f::SpeechInput::SpeechPca,
         f.dims);
     p->stamps.clear();
-    GST_OBJECT_LOCK(self);
-    GstCaps* out = p->srcCaps ? gst_caps_ref(p->srcCaps) : nullptr;
-    GST_OBJECT_UNLOCK(self);
+    GstCaps* out = p->answers.srcCaps();
     if (!out) return FALSE;
     GST_DEBUG_OBJECT(self, "features %" GST_PTR_FORMAT " -> %" GST_PTR_FORMAT, caps, out);
     const gboolean ok = gst_pad_push_event(self->srcpad, gst_event_new_caps(out));
@@ -206,10 +203,7 @@ gboolean hmcm_synth_sink_event(GstPad* pad, GstObject* parent, GstEvent* event)
     }
     case GST_EVENT_SEGMENT: {
         GstSegment seg;
-        gst_event_copy_segment(event, &seg);
-        if (seg.format != GST_FORMAT_TIME) {
-            GST_ELEMENT_ERROR(self, STREAM, FORMAT, ("hmcmsynth needs features in a TIME segment, not %s.",
-                                                     gst_format_get_name(seg.format)), (nullptr));
+        if (!hf::gst::timeSegment(GST_ELEMENT(self), event, "hmcmsynth needs features", seg)) {
             gst_event_unref(event);
             return FALSE;
         }
@@ -247,41 +241,25 @@ gboolean hmcm_synth_sink_event(GstPad* pad, GstObject* parent, GstEvent* event)
     return gst_pad_event_default(pad, parent, event);
 }
 
+// The features the model takes; ACCEPT_CAPS answers the template, so a
+// CAPS event that does not suit the model is named by set_sink_caps.
 gboolean hmcm_synth_sink_query(GstPad* pad, GstObject* parent, GstQuery* query)
 {
-    switch (GST_QUERY_TYPE(query)) {
-    case GST_QUERY_CAPS:
-        // Any features: a mismatch is reported by name on the CAPS event
-        // instead of failing as an anonymous empty intersection.
-        return hf_answer_caps_query(query, gst_pad_get_pad_template_caps(pad));
-    case GST_QUERY_ALLOCATION: return FALSE;  // our output is parameters, not features
-    default: return gst_pad_query_default(pad, parent, query);
-    }
+    return hf::gst::answerFilterSinkQuery(pad, parent, query, GST_HMCM_SYNTH(parent)->priv->answers);
 }
 
 gboolean hmcm_synth_src_query(GstPad* pad, GstObject* parent, GstQuery* query)
 {
     auto* self = GST_HMCM_SYNTH(parent);
     HmcmSynthPrivate* p = self->priv;
-    switch (GST_QUERY_TYPE(query)) {
-    case GST_QUERY_CAPS: return hf_answer_src_caps_query(query, pad, GST_OBJECT(self), &p->srcCaps);
-    case GST_QUERY_LATENCY: {
-        if (!gst_pad_peer_query(self->sinkpad, query)) return FALSE;
-        gboolean live;
-        GstClockTime min, max;
-        gst_query_parse_latency(query, &live, &min, &max);
-        // Offline: a frame may wait for max-segment (+ context) frames after
-        // it, or for EOS on a shorter utterance; nothing bounds the maximum.
-        int frames;
-        {
-            std::lock_guard<std::mutex> g(p->lock);
-            frames = p->settings.maxSegment;
-        }
-        if (p->synthesiser) frames += p->synthesiser->contextFrames();
-        min += gst_util_uint64_scale(guint64(frames), GST_SECOND * guint64(p->rateDen), guint64(p->rateNum));
-        gst_query_set_latency(query, live, min, GST_CLOCK_TIME_NONE);
-        return TRUE;
+    // The latency is read from `answers` under its lock (stop() clears it
+    // before it frees the synthesiser); before the model is loaded it is
+    // the longest hold at the usual 50 Hz. Never bounded: offline.
+    hf::gst::Latency before;
+    before.unbounded = true;
+    if (GST_QUERY_TYPE(query) == GST_QUERY_LATENCY) {
+        const int frames = p->settings.with([](const HmcmSynthSettings& s) { return s.maxSegment; });
+        before.min = gst_util_uint64_scale(guint64(frames), GST_SECOND, 50);
     }
-    default: return gst_pad_query_default(pad, parent, query);
-    }
+    return hf::gst::answerFilterSrcQuery(pad, parent, query, p->answers, self->sinkpad, before);
 }

@@ -29,13 +29,11 @@
 
 #include "hierface/core/error.hpp"
 #include "hierface/gst/params_caps.hpp"
-#include "hierface/io/model_file.hpp"
-#include "hierface/model/speaker_model.hpp"
+#include "hierface/gst/model_element.hpp"
 #include "hierface/animation/keyframe_player.hpp"
 
 #include <cmath>
 #include <memory>
-#include <mutex>
 #include <string>
 
 GST_DEBUG_CATEGORY_STATIC(keyframe_src_debug);
@@ -77,8 +75,7 @@ std::vector<std::string> splitNodes(const std::string& s)
 }  // namespace
 
 struct KeyframeSrcPrivate {
-    std::mutex lock;    // guards `settings` only
-    Settings settings;  // property values, read on READY→PAUSED
+    hf::gst::LockedSettings<Settings> settings;  // property values, read on READY→PAUSED
 
     // Streaming state: built in start(), used by create/do_seek (stream lock) and freed in stop().
     std::unique_ptr<hf::animation::KeyframePlayer> player;
@@ -97,9 +94,7 @@ GST_ELEMENT_REGISTER_DEFINE(keyframesrc, "keyframesrc", GST_RANK_NONE, GST_TYPE_
 
 static void gst_keyframe_src_set_property(GObject* object, guint id, const GValue* value, GParamSpec* pspec)
 {
-    auto* p = GST_KEYFRAME_SRC(object)->priv;
-    std::lock_guard<std::mutex> g(p->lock);
-    Settings& s = p->settings;
+    GST_KEYFRAME_SRC(object)->priv->settings.with([&](Settings& s) {
     switch (id) {
     case PROP_KEYFRAMES: s.keyframes = g_value_get_string(value) ? g_value_get_string(value) : ""; break;
     case PROP_MODEL: s.model = g_value_get_string(value) ? g_value_get_string(value) : ""; break;
@@ -110,13 +105,12 @@ static void gst_keyframe_src_set_property(GObject* object, guint id, const GValu
     case PROP_IGNORE_MISSING: s.ignoreMissing = g_value_get_boolean(value); break;
     default: G_OBJECT_WARN_INVALID_PROPERTY_ID(object, id, pspec); break;
     }
+    });
 }
 
 static void gst_keyframe_src_get_property(GObject* object, guint id, GValue* value, GParamSpec* pspec)
 {
-    auto* p = GST_KEYFRAME_SRC(object)->priv;
-    std::lock_guard<std::mutex> g(p->lock);
-    const Settings& s = p->settings;
+    GST_KEYFRAME_SRC(object)->priv->settings.with([&](const Settings& s) {
     switch (id) {
     case PROP_KEYFRAMES: g_value_set_string(value, s.keyframes.empty() ? nullptr : s.keyframes.c_str()); break;
     case PROP_MODEL: g_value_set_string(value, s.model.empty() ? nullptr : s.model.c_str()); break;
@@ -127,6 +121,7 @@ static void gst_keyframe_src_get_property(GObject* object, guint id, GValue* val
     case PROP_IGNORE_MISSING: g_value_set_boolean(value, s.ignoreMissing); break;
     default: G_OBJECT_WARN_INVALID_PROPERTY_ID(object, id, pspec); break;
     }
+    });
 }
 
 // Start of frame i (also the stream time after i frames) at the params rate.
@@ -137,15 +132,17 @@ static GstClockTime frame_start(gint64 i)
 }
 
 // Loads the model and the keyframes into a player; throws hf::Error.
-static std::unique_ptr<hf::animation::KeyframePlayer> build_player(const Settings& s, std::string& modelId,
-                                                               std::vector<std::string>& warnings)
+static std::unique_ptr<hf::animation::KeyframePlayer> build_player(GstObject* self, const Settings& s,
+                                                                   std::string& modelId,
+                                                                   std::vector<std::string>& warnings)
 {
     namespace syn = hf::animation;
     std::vector<syn::KeyframeTarget> targets;
     {
-        const hf::io::ModelReader reader(s.model);
-        targets = syn::targetsFromModel(hf::model::SpeakerModel::load(reader));
-        modelId = reader.modelId();
+        // Shared with hierrecon (and other keyframesrc) of the process.
+        const hf::gst::SpeakerModelFile m = hf::gst::sharedSpeakerModel(self, s.model);
+        targets = syn::targetsFromModel(*m.model);
+        modelId = m.modelId;
     }
     syn::KeyframeOptions ko;
     ko.ignoreMissingNodes = s.ignoreMissing;
@@ -163,11 +160,7 @@ static gboolean gst_keyframe_src_start(GstBaseSrc* base)
 {
     auto* self = GST_KEYFRAME_SRC(base);
     KeyframeSrcPrivate* p = self->priv;
-    Settings s;  // a copy: properties may change while the files load
-    {
-        std::lock_guard<std::mutex> g(p->lock);
-        s = p->settings;
-    }
+    const Settings s = p->settings.copy();  // properties may change while the files load
     if (s.model.empty()) {
         GST_ELEMENT_ERROR(self, RESOURCE, NOT_FOUND, ("No model set: keyframesrc needs model=PATH."), (nullptr));
         return FALSE;
@@ -180,7 +173,7 @@ static gboolean gst_keyframe_src_start(GstBaseSrc* base)
     std::vector<std::string> warnings;
     try {
         std::string modelId;
-        p->player = build_player(s, modelId, warnings);
+        p->player = build_player(GST_OBJECT(self), s, modelId, warnings);
         p->format = hf::gst::ParamsFormat();
         const auto names = p->player->outputNames();
         const auto dims = p->player->outputDims();

@@ -5,6 +5,7 @@
 
 #include "hierface/audio/feature_stream.hpp"
 #include "gstmfcc.h"
+#include "hierface/gst/model_element.hpp"
 
 #include <gst/base/gstadapter.h>
 
@@ -31,6 +32,10 @@ struct MfccPrivate {
     std::mutex lock;    // guards `settings` and `lastRefusedCaps` only
     Settings settings;  // property values, read at caps and READY→PAUSED
     std::string lastRefusedCaps;  // of the last refused ACCEPT_CAPS query (its warning is posted once)
+    // The sink caps (the model's rate, set on READY→PAUSED) and the latency
+    // (set at caps) for queries from any thread; its own lock; cleared on
+    // PAUSED→READY.
+    hf::gst::PadAnswers answers;
 
     // Streaming state: used with the sink pad's stream lock held (chain,
     // serialized events) or in change_state while the pads are inactive.

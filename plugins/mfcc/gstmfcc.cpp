@@ -39,7 +39,6 @@
  */
 #include "gstmfcc-private.h"
 #include "hierface/core/error.hpp"
-#include "hierface/gst/caps_query.h"
 #include "hierface/gst/features_caps.hpp"
 
 #include <gst/audio/audio.h>
@@ -151,6 +150,11 @@ static gboolean set_caps(GstMfcc* self, GstCaps* caps)
     }
     p->rate = rate;
     gst_mfcc_reset_run(p);
+    // The analysis window and the Δ lookahead; utterance CMN holds the stream.
+    const guint64 samples = guint64(p->stream->frameLength()) +
+                            guint64(p->stream->lookahead()) * guint64(p->stream->frameShift());
+    const GstClockTime ours = gst_util_uint64_scale(samples, GST_SECOND, rate);
+    p->answers.setLatency({ours, ours, p->stream->cmn() == CmnMode::Utterance});
     hf::gst::FeaturesFormat fmt;
     fmt.kind = model ? hf::gst::FeatureKind::SpeechPca : hf::gst::FeatureKind::Mfcc;
     fmt.dims = p->stream->dims();
@@ -203,12 +207,8 @@ static gboolean gst_mfcc_sink_event(GstPad* pad, GstObject* parent, GstEvent* ev
 // model is loaded (it fixes the analysis rate).
 static GstCaps* sink_caps(GstMfcc* self, GstPad* pad)
 {
-    GstCaps* caps = gst_pad_get_pad_template_caps(pad);
-    if (const auto& model = self->priv->model.model) {
-        caps = gst_caps_make_writable(caps);
-        gst_caps_set_simple(caps, "rate", G_TYPE_INT, model->mfccOptions().sampleRate, nullptr);
-    }
-    return caps;
+    GstCaps* caps = self->priv->answers.sinkCaps();
+    return caps ? caps : gst_pad_get_pad_template_caps(pad);
 }
 
 // Why fixed `caps` lie outside `allowed` (one structure): the media type or
@@ -238,7 +238,7 @@ static std::string refusal(const GstCaps* caps, const GstCaps* allowed)
 static gboolean gst_mfcc_sink_query(GstPad* pad, GstObject* parent, GstQuery* query)
 {
     auto* self = GST_MFCC(parent);
-    if (GST_QUERY_TYPE(query) == GST_QUERY_CAPS) return hf_answer_caps_query(query, sink_caps(self, pad));
+    if (GST_QUERY_TYPE(query) == GST_QUERY_CAPS) return hf::gst::answerSinkCapsQuery(query, pad, self->priv->answers);
     if (GST_QUERY_TYPE(query) == GST_QUERY_ALLOCATION) return FALSE;  // our output is not audio
     const gboolean ok = gst_pad_query_default(pad, parent, query);
     if (GST_QUERY_TYPE(query) == GST_QUERY_ACCEPT_CAPS) {
@@ -273,24 +273,11 @@ static gboolean gst_mfcc_src_query(GstPad* pad, GstObject* parent, GstQuery* que
 {
     auto* self = GST_MFCC(parent);
     MfccPrivate* p = self->priv;
-    if (GST_QUERY_TYPE(query) == GST_QUERY_CAPS) return hf_answer_src_caps_query(query, pad, parent, nullptr);
+    if (GST_QUERY_TYPE(query) == GST_QUERY_CAPS) return hf::gst::answerSrcCapsQuery(query, pad, p->answers);
     if (GST_QUERY_TYPE(query) == GST_QUERY_LATENCY) {
-        if (!gst_pad_peer_query(self->sinkpad, query)) return FALSE;
-        gboolean live;
-        GstClockTime min, max;
-        gst_query_parse_latency(query, &live, &min, &max);
-        if (p->stream && p->rate > 0) {
-            const guint64 samples = guint64(p->stream->frameLength()) +
-                                    guint64(p->stream->lookahead()) * guint64(p->stream->frameShift());
-            const GstClockTime ours = gst_util_uint64_scale(samples, GST_SECOND, p->rate);
-            min += ours;
-            if (p->stream->cmn() == CmnMode::Utterance)
-                max = GST_CLOCK_TIME_NONE;
-            else if (GST_CLOCK_TIME_IS_VALID(max))
-                max += ours;
-        }
-        gst_query_set_latency(query, live, min, max);
-        return TRUE;
+        hf::gst::Latency ours;  // nothing before caps
+        p->answers.latency(ours);
+        return hf::gst::answerLatencyQuery(query, self->sinkpad, ours);
     }
     return gst_pad_query_default(pad, parent, query);
 }
@@ -306,7 +293,7 @@ static gboolean load_model(GstMfcc* self)
     p->model = {};
     if (path.empty()) return TRUE;
     try {
-        p->model = hf::audio::loadSpeechModel(path);
+        p->model = hf::gst::sharedSpeechModel(GST_OBJECT(self), path);
     } catch (const hf::IoError& e) {
         GST_ELEMENT_ERROR(self, RESOURCE, NOT_FOUND, ("Could not open the speech model \"%s\".", path.c_str()),
             ("%s", e.what()));
@@ -316,6 +303,11 @@ static gboolean load_model(GstMfcc* self)
             ("%s", e.what()));
         return FALSE;
     }
+    GstCaps* caps = gst_pad_get_pad_template_caps(self->sinkpad);
+    caps = gst_caps_make_writable(caps);
+    gst_caps_set_simple(caps, "rate", G_TYPE_INT, p->model.model->mfccOptions().sampleRate, nullptr);
+    p->answers.setSinkCaps(caps);
+    gst_caps_unref(caps);
     GST_INFO_OBJECT(self, "speech model %s: %d modes", path.c_str(), p->model.model->modes());
     return TRUE;
 }
@@ -324,18 +316,19 @@ static GstStateChangeReturn gst_mfcc_change_state(GstElement* element, GstStateC
 {
     auto* self = GST_MFCC(element);
     MfccPrivate* p = self->priv;
-    if (transition == GST_STATE_CHANGE_READY_TO_PAUSED) {
-        if (!load_model(self)) return GST_STATE_CHANGE_FAILURE;
+    const auto start = [self, p] {
+        if (!load_model(self)) return false;
         gst_segment_init(&p->segment, GST_FORMAT_TIME);
         p->warnedNonFinite = false;
-    }
-    const GstStateChangeReturn ret = GST_ELEMENT_CLASS(gst_mfcc_parent_class)->change_state(element, transition);
-    if (transition == GST_STATE_CHANGE_PAUSED_TO_READY) {
+        return true;
+    };
+    const auto stop = [p] {
+        p->answers.clear();
         gst_mfcc_reset_run(p);
         p->stream.reset();
         p->model = {};
-    }
-    return ret;
+    };
+    return hf::gst::changeModelState(element, transition, GST_ELEMENT_CLASS(gst_mfcc_parent_class), start, stop);
 }
 
 static void gst_mfcc_set_property(GObject* object, guint id, const GValue* v, GParamSpec* pspec)
@@ -393,15 +386,11 @@ static void gst_mfcc_init(GstMfcc* self)
     self->priv = new MfccPrivate();
     self->priv->adapter = gst_adapter_new();
     gst_segment_init(&self->priv->segment, GST_FORMAT_TIME);
-    self->sinkpad = gst_pad_new_from_static_template(&sink_template, "sink");
-    gst_pad_set_chain_function(self->sinkpad, GST_DEBUG_FUNCPTR(gst_mfcc_chain));
-    gst_pad_set_event_function(self->sinkpad, GST_DEBUG_FUNCPTR(gst_mfcc_sink_event));
-    gst_pad_set_query_function(self->sinkpad, GST_DEBUG_FUNCPTR(gst_mfcc_sink_query));
-    gst_element_add_pad(GST_ELEMENT(self), self->sinkpad);
-    self->srcpad = gst_pad_new_from_static_template(&src_template, "src");
-    gst_pad_set_query_function(self->srcpad, GST_DEBUG_FUNCPTR(gst_mfcc_src_query));
-    gst_pad_use_fixed_caps(self->srcpad);
-    gst_element_add_pad(GST_ELEMENT(self), self->srcpad);
+    // ACCEPT_CAPS follows the CAPS query: a refusal (the model's rate) is
+    // named by the warning of gst_mfcc_sink_query.
+    hf::gst::addFilterPads(GST_ELEMENT(self), &sink_template, &src_template, {GST_DEBUG_FUNCPTR(gst_mfcc_chain),
+                           GST_DEBUG_FUNCPTR(gst_mfcc_sink_event), GST_DEBUG_FUNCPTR(gst_mfcc_sink_query),
+                           GST_DEBUG_FUNCPTR(gst_mfcc_src_query)}, false, &self->sinkpad, &self->srcpad);
 }
 
 static void gst_mfcc_class_init(GstMfccClass* klass)

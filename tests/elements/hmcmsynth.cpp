@@ -3,7 +3,9 @@
 // output frame per input frame with the input's PTS, bit-equality with
 // hf::speech2face::Synthesiser on the same features (MFCC and speech-PCA
 // input, HMCM and SAM), segmentation of a long input while it streams,
-// GAP frames, flushing and new segments, the latency answer.
+// GAP frames, flushing and new segments, the latency answer (also while
+// another thread changes the state), the sink caps query; the model cache
+// shared with hierrecon and keyframesrc (ModelElement).
 //
 // The model: a model-2 model (face + mouth) of a 3-clip synthetic speaker
 // built with `hierface build`, then `hierface synth` with small settings.
@@ -19,10 +21,15 @@
 #include <gst/gst.h>
 #include <gtest/gtest.h>
 
+#include <atomic>
+#include <chrono>
 #include <filesystem>
+#include <fstream>
 #include <limits>
 #include <map>
 #include <memory>
+#include <mutex>
+#include <thread>
 
 namespace {
 
@@ -464,4 +471,197 @@ TEST(HmcmSynth, FlushDropsHeldFramesAndANewSegmentSendsTheOldOnes)
     EXPECT_EQ(t.counter("frames-in"), 90u);
     EXPECT_EQ(t.counter("frames-out"), 50u);
     unrefAll(out);
+}
+
+// ---- the model-element skeleton (plugins/common/model_element.hpp) ---------
+
+namespace {
+
+// The INFO lines of the `hfmodelcache` category ("loaded model PATH",
+// "shared model PATH") while it lives; stderr logging is off meanwhile.
+class CacheLog {
+public:
+    CacheLog()
+    {
+        gst_debug_set_active(TRUE);
+        gst_debug_set_threshold_for_name("hfmodelcache", GST_LEVEL_INFO);
+        gst_debug_remove_log_function(gst_debug_log_default);
+        gst_debug_add_log_function(&CacheLog::log, this, nullptr);
+    }
+    ~CacheLog()
+    {
+        gst_debug_remove_log_function(&CacheLog::log);
+        gst_debug_add_log_function(gst_debug_log_default, nullptr, nullptr);
+        gst_debug_unset_threshold_for_name("hfmodelcache");
+    }
+    // The lines naming `path` since the last call.
+    std::vector<std::string> take(const std::string& path)
+    {
+        std::lock_guard<std::mutex> g(lock_);
+        std::vector<std::string> out;
+        for (const auto& l : lines_)
+            if (l.find(path) != std::string::npos) out.push_back(l.substr(0, l.find(' ')));
+        lines_.clear();
+        return out;
+    }
+
+private:
+    static void log(GstDebugCategory* category, GstDebugLevel, const gchar*, const gchar*, gint, GObject*,
+                    GstDebugMessage* message, gpointer self)
+    {
+        if (std::string(gst_debug_category_get_name(category)) != "hfmodelcache") return;
+        auto* me = static_cast<CacheLog*>(self);
+        std::lock_guard<std::mutex> g(me->lock_);
+        me->lines_.push_back(gst_debug_message_get(message));
+    }
+    std::mutex lock_;
+    std::vector<std::string> lines_;
+};
+
+// Sets `launch`'s element (one element) to PAUSED and back; true when it reached PAUSED.
+bool pauseOnce(GstElement* e)
+{
+    const bool ok = gst_element_set_state(e, GST_STATE_PAUSED) != GST_STATE_CHANGE_FAILURE;
+    gst_element_set_state(e, GST_STATE_NULL);
+    return ok;
+}
+
+GstElement* makeElement(const std::string& launch)
+{
+    GError* err = nullptr;
+    GstElement* e = gst_parse_launch(launch.c_str(), &err);
+    if (err) g_error_free(err);
+    return e;
+}
+
+}  // namespace
+
+TEST(ModelElement, OneModelPerFileIsSharedAndReloadedWhenTheFileChanges)
+{
+    REQUIRE_MODEL();
+    // A copy of our own, so that other tests' loads do not count.
+    const std::string path = std::filesystem::path(model().path).parent_path() / "cache-test.hface";
+    std::filesystem::copy_file(model().path, path, std::filesystem::copy_options::overwrite_existing);
+    CacheLog log;
+    GstElement* a = makeElement("hmcmsynth model=" + path);
+    GstElement* b = makeElement("hmcmsynth model=" + path);
+    ASSERT_NE(a, nullptr);
+    ASSERT_NE(b, nullptr);
+    // Two elements of the process at once: one load.
+    ASSERT_NE(gst_element_set_state(a, GST_STATE_PAUSED), GST_STATE_CHANGE_FAILURE);
+    ASSERT_NE(gst_element_set_state(b, GST_STATE_PAUSED), GST_STATE_CHANGE_FAILURE);
+    EXPECT_EQ(log.take(path), (std::vector<std::string>{"loaded", "shared"}));
+    gst_element_set_state(a, GST_STATE_NULL);
+    gst_element_set_state(b, GST_STATE_NULL);
+    // The latest load stays for the next pipeline.
+    EXPECT_TRUE(pauseOnce(a));
+    EXPECT_EQ(log.take(path), std::vector<std::string>{"shared"});
+    // Rewritten (another modification time): loaded again.
+    std::filesystem::last_write_time(path, std::filesystem::last_write_time(path) + std::chrono::seconds(10));
+    EXPECT_TRUE(pauseOnce(a));
+    EXPECT_TRUE(pauseOnce(b));
+    EXPECT_EQ(log.take(path), (std::vector<std::string>{"loaded", "shared"}));
+    // Another size: loaded again.
+    { std::ofstream(path, std::ios::app) << "padding after the HDF5 data"; }
+    EXPECT_TRUE(pauseOnce(b));
+    EXPECT_EQ(log.take(path), std::vector<std::string>{"loaded"});
+    gst_object_unref(a);
+    gst_object_unref(b);
+    // hierrecon and keyframesrc share the speaker model of one file.
+    GstElement* r = makeElement("hierrecon model=" + path);
+    const std::string keys = std::filesystem::path(path).parent_path() / "mouth.json";
+    std::ofstream(keys) << R"({"format": "hierface-keyframes", "version": 1, "tracks": [
+        {"node": "mouth", "mode": 0, "keys": [[0.0, 0.0], [0.5, 1.0]]}]})";
+    GstElement* k = makeElement("keyframesrc keyframes=" + keys + " model=" + path);
+    ASSERT_NE(r, nullptr);
+    ASSERT_NE(k, nullptr);
+    GstBus* bus = gst_bus_new();
+    gst_element_set_bus(k, bus);
+    ASSERT_NE(gst_element_set_state(r, GST_STATE_PAUSED), GST_STATE_CHANGE_FAILURE);
+    const bool started = gst_element_set_state(k, GST_STATE_PAUSED) != GST_STATE_CHANGE_FAILURE;
+    if (GstMessage* m = gst_bus_pop_filtered(bus, GST_MESSAGE_ERROR)) {
+        GError* err = nullptr;
+        gst_message_parse_error(m, &err, nullptr);
+        ADD_FAILURE() << err->message;
+        g_error_free(err);
+        gst_message_unref(m);
+    }
+    EXPECT_TRUE(started);
+    EXPECT_EQ(log.take(path), (std::vector<std::string>{"loaded", "shared"}));
+    gst_element_set_state(r, GST_STATE_NULL);
+    gst_element_set_state(k, GST_STATE_NULL);
+    gst_bus_set_flushing(bus, TRUE);
+    gst_object_unref(r);
+    gst_object_unref(k);
+    gst_object_unref(bus);
+}
+
+TEST(HmcmSynth, SinkCapsQueryAnswersWhatTheModelTakes)
+{
+    REQUIRE_MODEL();
+    Synth t("");
+    ASSERT_TRUE(t.playing);
+    GstElement* e = gst_harness_find_element(t.h, "hmcmsynth");
+    GstPad* sink = gst_element_get_static_pad(e, "sink");
+    const auto accepts = [sink](const hf::gst::FeaturesFormat& f) {
+        GstCaps* filter = hf::gst::makeFeaturesCaps(f);
+        GstCaps* caps = gst_pad_query_caps(sink, filter);
+        const bool ok = !gst_caps_is_empty(caps);
+        gst_caps_unref(caps);
+        gst_caps_unref(filter);
+        return ok;
+    };
+    EXPECT_TRUE(accepts(mfccFormat()));
+    EXPECT_TRUE(accepts(pcaFormat()));
+    auto dims = mfccFormat();
+    dims.dims += 1;
+    auto cmn = mfccFormat();
+    cmn.cmn = cmn.cmn == "none" ? "running" : "none";
+    auto id = pcaFormat();
+    id.modelId = "someone-else";
+    auto modes = pcaFormat();
+    modes.dims += 2;
+    auto rate = mfccFormat();
+    rate.rateNum = 100;
+    for (const auto& f : {dims, cmn, id, modes, rate}) EXPECT_FALSE(accepts(f)) << hf::gst::featureKindName(f.kind);
+    // Before the model is loaded: the template.
+    gst_element_set_state(t.h->element, GST_STATE_NULL);
+    EXPECT_TRUE(accepts(dims));
+    gst_object_unref(sink);
+    gst_object_unref(e);
+}
+
+TEST(HmcmSynth, LatencyQueryWhileTheStateChanges)
+{
+    REQUIRE_MODEL();
+    Synth t("");
+    ASSERT_TRUE(t.playing);
+    GstElement* e = gst_harness_find_element(t.h, "hmcmsynth");
+    GstPad* src = gst_element_get_static_pad(e, "src");
+    std::atomic<bool> done{false};
+    std::atomic<int> answered{0};
+    std::thread queries([&] {
+        while (!done) {
+            GstQuery* q = gst_query_new_latency();
+            if (gst_pad_query(src, q)) {
+                GstClockTime min, max;
+                gst_query_parse_latency(q, nullptr, &min, &max);
+                // max-segment frames, plus the speech context once loaded; never bounded.
+                EXPECT_GE(min, GstClockTime(s2f::Synthesiser::kDefaultMaxSegmentFrames) * (GST_SECOND / 50));
+                EXPECT_FALSE(GST_CLOCK_TIME_IS_VALID(max));
+                ++answered;
+            }
+            gst_query_unref(q);
+        }
+    });
+    // Each READY→PAUSED shares the cached model, so the changes are quick.
+    for (int i = 0; i < 20 || (answered < 20 && i < 2000); ++i) {
+        EXPECT_NE(gst_element_set_state(e, GST_STATE_READY), GST_STATE_CHANGE_FAILURE);
+        EXPECT_NE(gst_element_set_state(e, GST_STATE_PAUSED), GST_STATE_CHANGE_FAILURE);
+    }
+    done = true;
+    queries.join();
+    EXPECT_GT(answered.load(), 0);
+    gst_object_unref(src);
+    gst_object_unref(e);
 }

@@ -7,6 +7,7 @@
 #include "hierface/io/model_file.hpp"
 #include "test_support.hpp"
 
+#include <gst/audio/audio.h>
 #include <gst/check/gstharness.h>
 #include <gst/gst.h>
 #include <gtest/gtest.h>
@@ -473,6 +474,40 @@ TEST(Mfcc, OtherRatesThanTheModelsAreRefusedNamingTheRate)
     EXPECT_EQ(t.push(x, 640), GST_FLOW_NOT_NEGOTIATED);
     const std::string warning = messageText(t, GST_MESSAGE_WARNING);
     EXPECT_NE(warning.find("rate=22050 is outside 16000"), std::string::npos) << warning;
+}
+
+// The sink pad's CAPS query answers what the element takes: F32 mono, at
+// the model's rate once the model is loaded.
+TEST(Mfcc, SinkCapsQueryAnswersTheFormatAndTheModelsRate)
+{
+    std::string id;
+    hf::audio::SpeechModel model;
+    const std::string path = writeSpeechModel(hf::test::scratchDir("mfcc-model-query"), id, model);
+    GstElement* e = gst_element_factory_make("mfcc", nullptr);
+    ASSERT_NE(e, nullptr);
+    g_object_set(e, "model", path.c_str(), nullptr);
+    GstPad* sink = gst_element_get_static_pad(e, "sink");
+    const auto accepts = [sink](const char* caps) {
+        GstCaps* filter = gst_caps_from_string(caps);
+        GstCaps* answer = gst_pad_query_caps(sink, filter);
+        const bool ok = !gst_caps_is_empty(answer);
+        gst_caps_unref(answer);
+        gst_caps_unref(filter);
+        return ok;
+    };
+    const char* s16 = "audio/x-raw,format=S16LE,channels=1,rate=16000,layout=interleaved";
+    const char* f32at22k = "audio/x-raw,format=" GST_AUDIO_NE(F32) ",channels=1,rate=22050,layout=interleaved";
+    const char* f32at16k = "audio/x-raw,format=" GST_AUDIO_NE(F32) ",channels=1,rate=16000,layout=interleaved";
+    EXPECT_FALSE(accepts(s16));
+    EXPECT_TRUE(accepts(f32at22k)) << "any rate before the model is loaded";
+    ASSERT_NE(gst_element_set_state(e, GST_STATE_PAUSED), GST_STATE_CHANGE_FAILURE);
+    EXPECT_FALSE(accepts(s16));
+    EXPECT_FALSE(accepts(f32at22k)) << "the model's rate only";
+    EXPECT_TRUE(accepts(f32at16k));
+    gst_element_set_state(e, GST_STATE_NULL);
+    EXPECT_TRUE(accepts(f32at22k)) << "any rate once the model is released";
+    gst_object_unref(sink);
+    gst_object_unref(e);
 }
 
 TEST(Mfcc, ModelGivesSpeechPca)
