@@ -11,6 +11,7 @@ hierface_gst_sources += files(
   'src/landmarks_meta.cpp',
   'src/params_caps.cpp',
   'src/caps_query.cpp',
+  'src/model_element.cpp',
 )
 # The re-dub job of `hierface redub` (one pipeline in-process) and loading
 # the plugin into the command line's own process.
