@@ -50,6 +50,9 @@ if not dlib_dep.found()
   dlib_dep = cpp.find_library('dlib', required: true)
 endif
 threads_dep = dependency('threads')
+# Boost.Math (header-only): the F and binomial distributions of the McGurk
+# test's statistics (lib/eval rm_anova, binomial_test).
+boost_dep = dependency('boost', version: '>= 1.74', include_type: 'system')
 
 hierface_data_dir = get_option('prefix') / get_option('datadir') / 'hierface'
 
@@ -64,7 +67,7 @@ foreach m : ['core', 'stats', 'io', 'audio', 'shape', 'track', 'texture', 'model
 endforeach
 
 # No hdf5_dep here: lib/io's HDF5 code is the libhierface-hdf5 module below.
-hf_lib_deps = [eigen_dep, opencv_dep, sndfile_dep, dlib_dep, threads_dep, json_dep, dependency('dl')]
+hf_lib_deps = [eigen_dep, opencv_dep, sndfile_dep, dlib_dep, threads_dep, json_dep, boost_dep, dependency('dl')]
 libhierface = library('hierface', hf_lib_sources,
   include_directories: hf_lib_incdirs,
   dependencies: hf_lib_deps,
