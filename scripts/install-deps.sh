@@ -9,6 +9,8 @@ packages=(
   # core library
   libeigen3-dev libopencv-dev libsndfile1-dev libdlib-dev libdlib-data libhdf5-dev hdf5-tools
   libblas-dev liblapack-dev nlohmann-json3-dev
+  # F and binomial distributions of the McGurk statistics (header-only Boost.Math)
+  libboost-math-dev
   # PNG figures and synthetic frames (lib/png), instead of OpenCV imgcodecs's GDAL-laden stack
   libpng-dev
   # GStreamer and the plugins pipelines use (mpegpsdemux is in -bad, x264enc in -ugly)
@@ -17,11 +19,15 @@ packages=(
   gstreamer1.0-plugins-bad gstreamer1.0-plugins-ugly gstreamer1.0-libav
   # tests: GoogleTest, reference MFCCs, speech for the synthetic speaker, h5py round trip
   libgtest-dev libgmock-dev sphinxbase-utils espeak-ng python3-h5py python3-numpy valgrind
+  # browser test of the McGurk web runner (tests/web: playwright-core from npm drives chromium)
+  nodejs chromium
   # benchmarks: whole-process timings (bench/startup.sh)
   hyperfine
   # many re-dubs at once (pipelines/batch-redub.sh)
   parallel
 )
+# npm: Debian's nodejs leaves it to its own package; NodeSource's nodejs has it built in.
+command -v npm >/dev/null || packages+=(npm)
 
 missing=()
 for p in "${packages[@]}"; do
