@@ -7,7 +7,6 @@ json_dep = dependency('nlohmann_json', version: '>= 3.9', include_type: 'system'
 hf_lib_incdirs += include_directories('include')
 hf_lib_sources += files(
   'src/blink_schedule.cpp',
-  'src/json_lines.cpp',
   'src/keyframe_file.cpp',
   'src/keyframe_presets.cpp',
   'src/keyframe_player.cpp',

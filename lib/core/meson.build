@@ -2,6 +2,7 @@ hf_lib_incdirs += include_directories('include')
 hf_lib_sources += files(
   'src/corpus.cpp',
   'src/error.cpp',
+  'src/json_lines.cpp',
   'src/landmark_file.cpp',
   'src/landmark_playback.cpp',
   'src/landmark_scheme.cpp',

@@ -12,7 +12,6 @@ hf_lib_sources += files(
   'src/ssim.cpp',
   'src/judge.cpp',
   'src/judge_json.cpp',
-  'src/json_lines.cpp',
   'src/json_reader.cpp',
   'src/loudness_baseline.cpp',
   'src/mcgurk_analysis.cpp',

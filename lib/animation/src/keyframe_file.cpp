@@ -1,7 +1,7 @@
 // The JSON keyframe file (docs/file-formats.md, "Keyframe files") → Keyframes.
 #include "hierface/core/error.hpp"
 #include "hierface/animation/keyframes.hpp"
-#include "json_lines.hpp"
+#include "hierface/core/json_lines.hpp"
 
 #include <nlohmann/json.hpp>
 
@@ -92,7 +92,7 @@ public:
 
 private:
     std::string name_;
-    detail::JsonLines lines_;
+    JsonLines lines_;
 };
 
 // Runs a Keyframes call, turning its InvalidArgument into the file's FormatError.
@@ -245,7 +245,7 @@ Keyframes parseKeyframes(const std::string& text, const std::string& name, std::
         std::string what = e.what();
         const auto p = what.find("] ");
         if (p != std::string::npos) what = what.substr(p + 2);
-        throw FormatError(name + ":" + std::to_string(detail::lineOfOffset(text, e.byte > 0 ? e.byte - 1 : 0)) +
+        throw FormatError(name + ":" + std::to_string(lineOfOffset(text, e.byte > 0 ? e.byte - 1 : 0)) +
                           ": invalid JSON: " + what);
     }
     const FileReader r(name, text);

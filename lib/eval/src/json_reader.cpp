@@ -15,7 +15,7 @@ nlohmann::json parseOrThrow(const std::string& text, const std::string& name)
         const std::size_t at = e.byte > 0 ? e.byte - 1 : 0;
         std::string detail = e.what();
         if (const auto colon = detail.find(": "); colon != std::string::npos) detail = detail.substr(colon + 2);
-        throw FormatError(name + ":" + std::to_string(lineOfOffset(text, at)) + ": not valid JSON (" + detail + ").");
+        throw FormatError(name + ":" + std::to_string(::hf::lineOfOffset(text, at)) + ": not valid JSON (" + detail + ").");
     }
 }
 
@@ -31,9 +31,18 @@ JsonReader::JsonReader(const std::string& text, std::string name)
 {
 }
 
+int JsonReader::line(const std::string& pointer) const
+{
+    // A missing field is reported at the nearest value that exists: its object.
+    for (std::string p = pointer;; p = p.substr(0, p.rfind('/'))) {
+        if (const int l = lines_.line(p); l > 0) return l;
+        if (p.empty()) return 1;
+    }
+}
+
 FormatError JsonReader::error(const std::string& pointer, const std::string& message) const
 {
-    return FormatError(name_ + ":" + std::to_string(lines_.line(pointer)) + ": " + message);
+    return FormatError(name_ + ":" + std::to_string(line(pointer)) + ": " + message);
 }
 
 const nlohmann::json& JsonReader::object(const std::string& pointer) const

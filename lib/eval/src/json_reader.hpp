@@ -1,14 +1,13 @@
 // Typed field access to a parsed JSON document whose every error names the
-// file and the line of the offending value (json_lines.hpp), shared by the
+// file and the line of the offending value (hierface/core/json_lines.hpp), shared by the
 // McGurk manifest and results readers.
 //
 // Internal to lib/eval (not installed). Thread safety: none needed (a
 // reader is used by one parse).
 #pragma once
 
-#include "json_lines.hpp"
-
 #include "hierface/core/error.hpp"
+#include "hierface/core/json_lines.hpp"
 
 #include <nlohmann/json.hpp>
 
@@ -40,14 +39,14 @@ public:
     // True when the field is present and not null.
     bool has(const std::string& pointer, const char* key) const;
     // The line of `pointer`'s value (or its nearest ancestor's).
-    int line(const std::string& pointer) const { return lines_.line(pointer); }
+    int line(const std::string& pointer) const;
 
 private:
     const nlohmann::json* at(const std::string& pointer, const char* key) const;
 
     std::string name_;
     nlohmann::json root_;
-    JsonLines lines_;
+    ::hf::JsonLines lines_;
 };
 
 }  // namespace hf::eval::detail

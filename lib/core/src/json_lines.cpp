@@ -1,6 +1,6 @@
-#include "json_lines.hpp"
+#include "hierface/core/json_lines.hpp"
 
-namespace hf::animation::detail {
+namespace hf {
 
 namespace {
 
@@ -138,4 +138,4 @@ void JsonLines::value(const std::string& pointer, int depth)
     }
 }
 
-}  // namespace hf::animation::detail
+}  // namespace hf

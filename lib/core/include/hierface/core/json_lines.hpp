@@ -1,6 +1,7 @@
 // Line numbers of the values in a JSON text, keyed by JSON pointer
 // ("/tracks/0/keys/3"), so that validation errors found after parsing can
-// name FILE:LINE (nlohmann::json 3.11 keeps no positions in its values).
+// name FILE:LINE (nlohmann::json 3.11 keeps no positions in its values):
+// keyframe files (lib/animation) and the McGurk files (lib/eval).
 //
 // Thread safety: immutable after construction; reentrant.
 #pragma once
@@ -8,7 +9,7 @@
 #include <string>
 #include <unordered_map>
 
-namespace hf::animation::detail {
+namespace hf {
 
 class JsonLines {
 public:
@@ -32,4 +33,4 @@ private:
 // Line (1-based) of byte offset `pos` in `text`.
 int lineOfOffset(const std::string& text, size_t pos);
 
-}  // namespace hf::animation::detail
+}  // namespace hf
