@@ -1,27 +1,28 @@
 // hierface select MODEL -o DIR: the thesis's model selection for the
-// speech-driven part (model_selection.hpp) on a built model's own training
+// speech-driven part (hierface/speech2face/model_selection.hpp) on a built model's own training
 // frames — NLL over states / clusters and retained appearance energy,
 // restarts per fit, scored on sentences held out of the fit — written as
 // select.csv, select.md and select.png.
 #include "cli.hpp"
 #include "commands.hpp"
 #include "model_input.hpp"
-#include "model_selection.hpp"
 #include "plot.hpp"
 
 #include "hierface/core/error.hpp"
 #include "hierface/core/paths.hpp"
 #include "hierface/core/text.hpp"
+#include "hierface/speech2face/model_selection.hpp"
 #include "hierface/speech2face/synth_model.hpp"
-#include "hierface/speech2face/training_set.hpp"
 
-#include <cmath>
 #include <cstdio>
 #include <sstream>
 
 namespace hf::cli {
 
 namespace {
+
+using speech2face::SelectionChoice;
+using speech2face::SelectionRow;
 
 template <typename T>
 std::vector<T> parseList(const ArgParser& p, const std::string& name, T lo, T hi)
@@ -134,7 +135,7 @@ int runSelect(int argc, char** argv)
     p.positionals(1, 1);
     if (!p.parse(argc, argv)) return 0;
     if (!p.has("out")) throw UsageError("-o DIR is required");
-    SelectionGrid grid;
+    speech2face::SelectionGrid grid;
     grid.ks = parseList<int>(p, "states", 1, 100000);
     grid.energies = parseList<double>(p, "energies", 1e-6, 1.0);
     const auto models = splitCommas(p.get("models"), EmptyFields::Skip);
@@ -152,23 +153,11 @@ int runSelect(int argc, char** argv)
     const std::string path = p.args().front(), dir = p.get("out");
     const auto model = loadAppearanceModel(path);
     const std::vector<int> nodes = speech2face::speechDrivenNodes(*model);
-    const std::vector<Eigen::MatrixXd> c25 = speech2face::appearanceByClip(*model, nodes);
-    SelectionData data;
-    std::vector<std::string> heldIds;
-    const double fps = model->corpus.fps, rate = 50.0;
-    for (size_t i = 0; i < c25.size(); ++i) {
-        const int frames = static_cast<int>(std::floor(c25[i].rows() / fps * rate));
-        Eigen::MatrixXd c50 = speech2face::resampleToSpeechRate(c25[i], fps, frames, rate);
-        if (static_cast<int>(i % every) == every - 1) {
-            data.heldOut.push_back(std::move(c50));
-            heldIds.push_back(model->corpus.clipIds[i]);
-        } else {
-            data.fit.push_back(std::move(c50));
-        }
-    }
+    const speech2face::SelectionData data = speech2face::selectionDataOf(*model, nodes, every);
     if (data.heldOut.empty())
-        throw DataError("The model has " + std::to_string(c25.size()) + " training clips: too few to hold out one in " +
-                        std::to_string(every) + " (lower --holdout-every).");
+        throw DataError("The model has " + std::to_string(model->corpus.clipIds.size()) +
+                        " training clips: too few to hold out one in " + std::to_string(every) +
+                        " (lower --holdout-every).");
     plot::prepareOutputDir(dir);
     std::string names;
     for (int j : nodes) names += (names.empty() ? "" : "+") + model->nodes[static_cast<size_t>(j)].name;
@@ -176,10 +165,11 @@ int runSelect(int argc, char** argv)
                 path.c_str(), names.c_str(), data.fit.size(), data.heldOut.size(), every);
     std::fflush(stdout);
 
-    const auto rows = runSelection(data, grid, [](const std::string& line) { std::fprintf(stderr, "%s\n", line.c_str()); });
-    const auto choices = chooseFromSelection(rows);
+    const auto rows =
+        speech2face::runSelection(data, grid, [](const std::string& line) { std::fprintf(stderr, "%s\n", line.c_str()); });
+    const auto choices = speech2face::chooseFromSelection(rows);
     std::string held;
-    for (const auto& id : heldIds) held += (held.empty() ? "" : " ") + id;
+    for (const auto& id : data.heldOutIds) held += (held.empty() ? "" : " ") + id;
     const std::string header = "Model " + path + ", nodes " + names + "; " + std::to_string(data.fit.size()) +
                                " fit sentences, " + std::to_string(data.heldOut.size()) +
                                " held out (the clips at positions N, 2N, ... of the model's training list, N = " +

@@ -1,7 +1,7 @@
 # Speech-driven synthesis (thesis §5–§8): paired training data, speech
 # context, the speech-appearance model (SAM), the hidden Markov
-# coarticulation model (HMCM) with its trellis searches, the /synth group
-# and whole-utterance decoding.
+# coarticulation model (HMCM) with its trellis searches, the /synth group,
+# model selection and whole-utterance decoding.
 hf_lib_incdirs += include_directories('include')
 hf_lib_sources += files(
   'src/gaussian_io.cpp',
@@ -10,6 +10,7 @@ hf_lib_sources += files(
   'src/knn_regression.cpp',
   'src/mlp_io.cpp',
   'src/mlp_regression.cpp',
+  'src/model_selection.cpp',
   'src/sam.cpp',
   'src/sam_io.cpp',
   'src/speech_context.cpp',

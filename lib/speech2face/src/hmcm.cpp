@@ -1,5 +1,7 @@
 #include "hierface/speech2face/hmcm.hpp"
 
+#include "em_options.hpp"
+
 #include "hierface/core/error.hpp"
 
 #include <Eigen/Cholesky>
@@ -15,6 +17,14 @@ TrellisSearch parseSearch(const std::string& name)
     if (name == "thesis") return TrellisSearch::Thesis;
     if (name == "viterbi") return TrellisSearch::Viterbi;
     throw InvalidArgument("Unknown trellis search '" + name + "' (use thesis or viterbi).");
+}
+
+stats::HmmOptions HmcmOptions::hmmOptions() const
+{
+    auto o = detail::emOptionsOf<stats::HmmOptions>(*this);
+    o.states = states;
+    o.tolerance = tolerance;
+    return o;
 }
 
 void HmcmOptions::validate() const
@@ -40,30 +50,17 @@ HmcmModel HmcmModel::train(const std::vector<Utterance>& utterances, const HmcmO
     m.truncation_ = appearanceTruncation(appearance, options.energy);
     const Eigen::MatrixXd truncated = m.truncation_.project(appearance.transpose());  // p × N
 
-    // Contiguous runs of valid frames are the HMM's sequences; their
+    // Runs of consecutive valid frames are the HMM's sequences; their
     // concatenation is the stacked order, so γ's columns are the rows.
     std::vector<Eigen::MatrixXd> sequences;
     std::vector<int> next(static_cast<size_t>(n), -1);
-    Eigen::Index start = 0;
-    for (Eigen::Index r = 0; r < n; ++r) {
-        const bool continues = r + 1 < n && where[r + 1].utterance == where[r].utterance &&
-                               where[r + 1].frame == where[r].frame + 1;
-        if (continues) {
+    for (const FrameRun& run : consecutiveRuns(where)) {
+        for (Eigen::Index r = run.start; r + 1 < run.start + run.length; ++r)
             next[static_cast<size_t>(r)] = static_cast<int>(r + 1);
-            continue;
-        }
-        sequences.push_back(truncated.middleCols(start, r + 1 - start));
-        start = r + 1;
+        sequences.push_back(truncated.middleCols(run.start, run.length));
     }
 
-    stats::HmmOptions ho;
-    ho.states = options.states;
-    ho.maxIterations = options.iterations;
-    ho.tolerance = options.tolerance;
-    ho.restarts = options.restarts;
-    ho.seed = options.seed;
-    ho.regularisation = options.regularisation;
-    stats::HmmFit fit = stats::fitHmm(sequences, ho, progress);
+    stats::HmmFit fit = stats::fitHmm(sequences, options.hmmOptions(), progress);
     m.lambdaA_ = std::move(fit.model);
     m.logLikelihood_ = fit.logLikelihood;
 

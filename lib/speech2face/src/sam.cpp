@@ -1,5 +1,7 @@
 #include "hierface/speech2face/sam.hpp"
 
+#include "em_options.hpp"
+
 #include "hierface/core/error.hpp"
 #include "hierface/stats/gmm.hpp"
 
@@ -9,6 +11,13 @@
 #include <limits>
 
 namespace hf::speech2face {
+
+stats::GmmOptions SamOptions::gmmOptions() const
+{
+    auto o = detail::emOptionsOf<stats::GmmOptions>(*this);
+    o.k = clusters;
+    return o;
+}
 
 void SamOptions::validate() const
 {
@@ -33,13 +42,7 @@ SamModel SamModel::train(const std::vector<Utterance>& utterances, const SamOpti
     const stats::PcaModel truncation = appearanceTruncation(appearance, options.energy);
     const Eigen::MatrixXd truncated = truncation.project(appearance.transpose());
 
-    stats::GmmOptions go;
-    go.k = options.clusters;
-    go.maxIterations = options.iterations;
-    go.restarts = options.restarts;
-    go.seed = options.seed;
-    go.regularisation = options.regularisation;
-    const stats::GmmFit fit = stats::fitGmm(truncated, go, progress);
+    const stats::GmmFit fit = stats::fitGmm(truncated, options.gmmOptions(), progress);
     const Eigen::VectorXi label = fit.model.assign(truncated);
 
     const Eigen::MatrixXd speechCols = speech.transpose();

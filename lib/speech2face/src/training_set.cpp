@@ -101,6 +101,22 @@ void stackValidFrames(const std::vector<Utterance>& utterances, Eigen::MatrixXd*
     }
 }
 
+std::vector<FrameRun> consecutiveRuns(const std::vector<FrameIndex>& where)
+{
+    std::vector<FrameRun> runs;
+    const Eigen::Index n = static_cast<Eigen::Index>(where.size());
+    Eigen::Index start = 0;
+    for (Eigen::Index r = 0; r < n; ++r) {
+        const auto& here = where[static_cast<size_t>(r)];
+        const bool continues = r + 1 < n && where[static_cast<size_t>(r + 1)].utterance == here.utterance &&
+                               where[static_cast<size_t>(r + 1)].frame == here.frame + 1;
+        if (continues) continue;
+        runs.push_back({start, r + 1 - start});
+        start = r + 1;
+    }
+    return runs;
+}
+
 TrainingFrames trainingFrames(const std::vector<Utterance>& utterances, int minFrames, const std::string& model)
 {
     TrainingFrames f;

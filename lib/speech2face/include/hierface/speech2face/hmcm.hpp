@@ -53,6 +53,10 @@ struct HmcmOptions {
     double regularisation = 1e-3;  // covariance ridge relative to the data's mean variance
     std::uint64_t seed = 1;
     void validate() const;
+    // The Baum–Welch fit these options ask for (states, iterations,
+    // tolerance, restarts, seed, ridge), as train() and model selection
+    // (model_selection.hpp) make it.
+    stats::HmmOptions hmmOptions() const;
 };
 
 struct HmcmSearchOptions {

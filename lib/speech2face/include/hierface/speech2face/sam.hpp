@@ -18,6 +18,7 @@
 
 #include "hierface/speech2face/training_set.hpp"
 #include "hierface/stats/gaussian.hpp"
+#include "hierface/stats/gmm.hpp"
 #include "hierface/stats/pca.hpp"
 
 #include <Eigen/Core>
@@ -43,6 +44,10 @@ struct SamOptions {
     int medianWidth = 3;           // odd, >= 1 (1: no filter)
     std::uint64_t seed = 1;
     void validate() const;
+    // The EM fit of the appearance GMM these options ask for (clusters,
+    // iterations, restarts, seed, ridge), as train() and model selection
+    // (model_selection.hpp) make it.
+    stats::GmmOptions gmmOptions() const;
 };
 
 class SamModel {

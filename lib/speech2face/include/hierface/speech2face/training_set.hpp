@@ -59,6 +59,15 @@ struct FrameIndex {
 void stackValidFrames(const std::vector<Utterance>& utterances, Eigen::MatrixXd* speech, Eigen::MatrixXd* appearance,
                       std::vector<FrameIndex>* where = nullptr);
 
+// The runs of consecutive frames of one utterance in `where` (as
+// stackValidFrames gives it): the sequences an HMM is fitted on, since a
+// frame without speech or face breaks the chain. Each run is [start,
+// start + length) of the stacked rows, in order; together they cover all.
+struct FrameRun {
+    Eigen::Index start = 0, length = 0;
+};
+std::vector<FrameRun> consecutiveRuns(const std::vector<FrameIndex>& where);
+
 // The same for a model's training: throws hf::DataError naming `model`
 // when fewer than `minFrames` valid frames are left.
 struct TrainingFrames {

@@ -1,35 +1,52 @@
-#include "model_selection.hpp"
+#include "hierface/speech2face/model_selection.hpp"
 
 #include "hierface/core/error.hpp"
+#include "hierface/model/speaker_model.hpp"
+#include "hierface/speech2face/hmcm.hpp"
+#include "hierface/speech2face/sam.hpp"
 #include "hierface/speech2face/training_set.hpp"
 #include "hierface/stats/gmm.hpp"
 #include "hierface/stats/hmm.hpp"
-#include "hierface/speech2face/hmcm.hpp"
-#include "hierface/speech2face/sam.hpp"
 
 #include <algorithm>
 #include <chrono>
+#include <cmath>
 #include <cstdio>
 #include <limits>
 #include <map>
 
-namespace hf::cli {
+namespace hf::speech2face {
 
 namespace {
 
-// Contiguous runs of face frames of every sentence, truncated: p × T each.
-std::vector<Eigen::MatrixXd> validRuns(const std::vector<Eigen::MatrixXd>& sentences, const stats::PcaModel& truncation)
+// Every frame with a face of `sentences`, stacked (rows), and the runs of
+// consecutive ones: the HMM's sequences. The sentences are utterances
+// without speech here, since selection fits the appearance alone.
+struct FaceFrames {
+    Eigen::MatrixXd rows;
+    std::vector<FrameRun> runs;
+};
+
+FaceFrames faceFramesOf(const std::vector<Eigen::MatrixXd>& sentences)
+{
+    std::vector<Utterance> utterances(sentences.size());
+    for (size_t i = 0; i < sentences.size(); ++i) {
+        utterances[i].speech.resize(sentences[i].rows(), 0);
+        utterances[i].appearance = sentences[i];
+    }
+    FaceFrames f;
+    std::vector<FrameIndex> where;
+    stackValidFrames(utterances, nullptr, &f.rows, &where);
+    f.runs = consecutiveRuns(where);
+    return f;
+}
+
+// Each run truncated: p × T each.
+std::vector<Eigen::MatrixXd> truncatedRuns(const FaceFrames& frames, const stats::PcaModel& truncation)
 {
     std::vector<Eigen::MatrixXd> out;
-    for (const auto& c : sentences) {
-        Eigen::Index start = 0;
-        for (Eigen::Index t = 0; t <= c.rows(); ++t) {
-            const bool valid = t < c.rows() && c.row(t).allFinite();
-            if (valid) continue;
-            if (t > start) out.push_back(truncation.project(c.middleRows(start, t - start).transpose()));
-            start = t + 1;
-        }
-    }
+    for (const FrameRun& run : frames.runs)
+        out.push_back(truncation.project(frames.rows.middleRows(run.start, run.length).transpose()));
     return out;
 }
 
@@ -46,44 +63,46 @@ Eigen::MatrixXd stackColumns(const std::vector<Eigen::MatrixXd>& runs)
     return out;
 }
 
-Eigen::MatrixXd stackRows(const std::vector<Eigen::MatrixXd>& sentences)
-{
-    Eigen::Index n = 0;
-    for (const auto& s : sentences)
-        for (Eigen::Index t = 0; t < s.rows(); ++t) n += s.row(t).allFinite();
-    Eigen::MatrixXd out(n, sentences.empty() ? 0 : sentences.front().cols());
-    n = 0;
-    for (const auto& s : sentences)
-        for (Eigen::Index t = 0; t < s.rows(); ++t)
-            if (s.row(t).allFinite()) out.row(n++) = s.row(t);
-    return out;
-}
-
 }  // namespace
+
+SelectionData selectionDataOf(const model::SpeakerModel& model, const std::vector<int>& nodes, int holdoutEvery)
+{
+    if (holdoutEvery < 2) throw InvalidArgument("Model selection holds out every Nth clip, N >= 2.");
+    const std::vector<Eigen::MatrixXd> c25 = appearanceByClip(model, nodes);
+    SelectionData data;
+    const double fps = model.corpus.fps, rate = 50.0;
+    for (size_t i = 0; i < c25.size(); ++i) {
+        const int frames = static_cast<int>(std::floor(c25[i].rows() / fps * rate));
+        Eigen::MatrixXd c50 = resampleToSpeechRate(c25[i], fps, frames, rate);
+        if (static_cast<int>(i % holdoutEvery) == holdoutEvery - 1) {
+            data.heldOut.push_back(std::move(c50));
+            data.heldOutIds.push_back(model.corpus.clipIds[i]);
+        } else {
+            data.fit.push_back(std::move(c50));
+        }
+    }
+    return data;
+}
 
 std::vector<SelectionRow> runSelection(const SelectionData& data, const SelectionGrid& grid,
                                        const std::function<void(const std::string&)>& progress)
 {
-    const Eigen::MatrixXd fitRows = stackRows(data.fit);
-    const Eigen::Index heldFrames = stackRows(data.heldOut).rows();
-    if (heldFrames == 0) throw DataError("Model selection has no held-out frames with a face to score the fits on.");
+    const FaceFrames fitFrames = faceFramesOf(data.fit), heldFrames = faceFramesOf(data.heldOut);
+    const Eigen::MatrixXd& fitRows = fitFrames.rows;
+    if (heldFrames.rows.rows() == 0) throw DataError("Model selection has no held-out frames with a face to score the fits on.");
     int maxK = 0;
     for (int k : grid.ks) maxK = std::max(maxK, k);
     if (fitRows.rows() < std::max(2, maxK))
         throw DataError("Model selection has " + std::to_string(fitRows.rows()) + " fit frames, fewer than k = " +
                         std::to_string(maxK) + ".");
-    // The fits the models themselves make (hmcm.cpp, sam.cpp): same
-    // tolerance and ridge, only k, energy, restarts and iterations vary.
-    const speech2face::HmcmOptions hmcmDefaults;
-    const speech2face::SamOptions samDefaults;
     const int total = static_cast<int>(grid.energies.size() * grid.ks.size()) * (int(grid.hmm) + int(grid.gmm));
     int done = 0;
     std::vector<SelectionRow> rows;
     char line[256];
     for (double energy : grid.energies) {
-        const stats::PcaModel truncation = speech2face::appearanceTruncation(fitRows, energy);
-        const std::vector<Eigen::MatrixXd> fitRuns = validRuns(data.fit, truncation);
-        const std::vector<Eigen::MatrixXd> heldRuns = validRuns(data.heldOut, truncation);
+        const stats::PcaModel truncation = appearanceTruncation(fitRows, energy);
+        const std::vector<Eigen::MatrixXd> fitRuns = truncatedRuns(fitFrames, truncation);
+        const std::vector<Eigen::MatrixXd> heldRuns = truncatedRuns(heldFrames, truncation);
         const Eigen::MatrixXd fitCols = stackColumns(fitRuns), heldCols = stackColumns(heldRuns);
         for (const char* kind : {"hmm", "gmm"}) {
             const bool isHmm = std::string(kind) == "hmm";
@@ -107,24 +126,19 @@ std::vector<SelectionRow> runSelection(const SelectionData& data, const Selectio
                 stats::EmReport report;
                 double held = 0;
                 if (isHmm) {
-                    stats::HmmOptions o;
+                    HmcmOptions o;
                     o.states = k;
-                    o.maxIterations = grid.iterations;
+                    o.iterations = grid.iterations;
                     o.restarts = grid.restarts;
-                    o.tolerance = hmcmDefaults.tolerance;
-                    o.regularisation = hmcmDefaults.regularisation;
-                    o.seed = hmcmDefaults.seed;
-                    const stats::HmmFit fit = stats::fitHmm(fitRuns, o, onStep);
+                    const stats::HmmFit fit = stats::fitHmm(fitRuns, o.hmmOptions(), onStep);
                     for (const auto& r : heldRuns) held += fit.model.logLikelihood(r);
                     report = fit;
                 } else {
-                    stats::GmmOptions o;
-                    o.k = k;
-                    o.maxIterations = grid.iterations;
+                    SamOptions o;
+                    o.clusters = k;
+                    o.iterations = grid.iterations;
                     o.restarts = grid.restarts;
-                    o.regularisation = samDefaults.regularisation;
-                    o.seed = samDefaults.seed;
-                    const stats::GmmFit fit = stats::fitGmm(fitCols, o, onStep);
+                    const stats::GmmFit fit = stats::fitGmm(fitCols, o.gmmOptions(), onStep);
                     held = fit.model.logLikelihood(heldCols);
                     report = fit;
                 }
@@ -175,4 +189,4 @@ std::vector<SelectionChoice> chooseFromSelection(const std::vector<SelectionRow>
     return out;
 }
 
-}  // namespace hf::cli
+}  // namespace hf::speech2face

@@ -6,6 +6,10 @@
 // scored on held-out sentences (sentence-disjoint from the fit), since the
 // training NLL keeps falling with k.
 //
+// The fits are the ones the models make (HmcmOptions::hmmOptions,
+// SamOptions::gmmOptions with their default tolerance, ridge and seed):
+// only k, energy, restarts and iterations vary.
+//
 // Thread safety: free functions; reentrant.
 #pragma once
 
@@ -15,12 +19,25 @@
 #include <string>
 #include <vector>
 
-namespace hf::cli {
+namespace hf::model {
+class SpeakerModel;
+}
+
+namespace hf::speech2face {
 
 // Each sentence's c at 50 Hz (rows = frames, NaN rows = no face).
 struct SelectionData {
     std::vector<Eigen::MatrixXd> fit, heldOut;
+    std::vector<std::string> heldOutIds;  // the clips of heldOut, when known
 };
+
+// A model's own training frames: every training clip's c of `nodes`
+// (appearanceByClip) resampled to 50 Hz over the clip's length; the clips
+// at positions N, 2N, ... of the model's training list (N = holdoutEvery)
+// are held out, the others fitted. heldOut is empty when the model has
+// fewer than N clips. Requires holdoutEvery >= 2 and valid node indices
+// (hf::InvalidArgument otherwise).
+SelectionData selectionDataOf(const model::SpeakerModel& model, const std::vector<int>& nodes, int holdoutEvery);
 
 struct SelectionGrid {
     std::vector<int> ks;          // states / clusters, each >= 1
@@ -42,15 +59,16 @@ struct SelectionRow {
     double seconds = 0;
 };
 
-// Runs every (model, energy, k) fit; `progress` gets one line per restart
-// and per finished fit. Throws hf::DataError when there are fewer fit
-// frames than the largest k, or no held-out frames.
+// Runs every (model, energy, k) fit, in the order energy, then hmm before
+// gmm, then k as given; `progress` gets one line per restart and per
+// finished fit. Throws hf::DataError when there are fewer fit frames than
+// the largest k, or no held-out frames.
 std::vector<SelectionRow> runSelection(const SelectionData& data, const SelectionGrid& grid,
                                        const std::function<void(const std::string&)>& progress);
 
-// For each (model, energy): the k of the lowest held-out NLL, and the
-// plateau: the smallest k that gains 95 % of the held-out NLL fall from
-// the smallest k to the best one.
+// For each (model, energy), in the order of their first row: the k of the
+// lowest held-out NLL, and the plateau: the smallest k that gains 95 % of
+// the held-out NLL fall from the smallest k to the best one.
 struct SelectionChoice {
     std::string model;
     double energy = 0;
@@ -59,4 +77,4 @@ struct SelectionChoice {
 };
 std::vector<SelectionChoice> chooseFromSelection(const std::vector<SelectionRow>& rows);
 
-}  // namespace hf::cli
+}  // namespace hf::speech2face
