@@ -180,7 +180,7 @@ int runBuild(int argc, char** argv)
     const bool withSynth = !p.has("no-synth");
     if (!p.has("no-detail")) o.detail = parseDetailNodes(p.get("detail"), model::DetailOptions{});
     const speech2face::SynthTrainingOptions synthOptions = synthOptionsFrom(p);  // fail before any work
-    SpeechNormalisation norm;
+    speech2face::SpeechNormalisation norm;
     norm.cmn = audio::parseCmnMode(p.get("cmn"));
     norm.cvn = audio::resolveCvnMode(p.get("cvn"), norm.cmn);
     const texture::Layout layout = texture::resolveLayout(o.layout);  // fail before any tracking

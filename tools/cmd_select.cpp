@@ -165,8 +165,8 @@ int runSelect(int argc, char** argv)
                 path.c_str(), names.c_str(), data.fit.size(), data.heldOut.size(), every);
     std::fflush(stdout);
 
-    const auto rows =
-        speech2face::runSelection(data, grid, [](const std::string& line) { std::fprintf(stderr, "%s\n", line.c_str()); });
+    const auto printLine = [](const std::string& line) { std::fprintf(stderr, "%s\n", line.c_str()); };
+    const auto rows = speech2face::runSelection(data, grid, printLine);
     const auto choices = speech2face::chooseFromSelection(rows);
     std::string held;
     for (const auto& id : data.heldOutIds) held += (held.empty() ? "" : " ") + id;

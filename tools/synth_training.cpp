@@ -9,29 +9,42 @@
 
 #include <chrono>
 #include <cstdio>
-#include <map>
-#include <set>
+#include <memory>
 
 namespace hf::cli {
 
-std::vector<ClipEntry> trainingClipsOf(const model::SpeakerModel& model, const std::vector<ClipEntry>& clips)
-{
-    std::map<std::string, const ClipEntry*> byId;
-    for (const auto& c : clips) byId[c.id] = &c;
-    std::vector<ClipEntry> out;
-    for (const auto& id : model.corpus.clipIds) {
-        const auto it = byId.find(id);
-        if (it == byId.end())
-            throw DataError("The model was built on clip " + id + ", which is not among the clips given: pass the corpus "
-                            "it was built from.");
-        out.push_back(*it->second);
+namespace {
+
+// A bar for the clips the lib reads (ClipProgress): made at its first
+// report, so it times the reading only, and finished at the last clip.
+class ClipBar {
+public:
+    ClipBar(std::string label, bool countInSummary) : label_(std::move(label)), countInSummary_(countInSummary) {}
+    speech2face::ClipProgress callback()
+    {
+        return [this](long done, long total, const std::string& id) {
+            if (!bar_) bar_ = std::make_unique<ProgressBar>(label_, total, "clips");
+            if (done > 0) bar_->update(done, id);
+            if (done == total) bar_->finish(countInSummary_ ? std::to_string(total) + " clips" : "");
+        };
     }
-    return out;
+
+private:
+    std::string label_;
+    bool countInSummary_;
+    std::unique_ptr<ProgressBar> bar_;
+};
+
+}  // namespace
+
+speech2face::ClipAudio clipAudio(const std::string& command)
+{
+    return [command](const ClipEntry& clip, int sampleRate) { return readSpeech(clip.videoPath, sampleRate, command); };
 }
 
 Eigen::MatrixXf featuresOfClip(const ClipEntry& clip, const audio::SpeechModel& speech, const std::string& command)
 {
-    return speech.features(readSpeech(clip.videoPath, speech.mfccOptions().sampleRate, command));
+    return speech2face::clipFeatures(clip, speech, clipAudio(command));
 }
 
 std::vector<speech2face::Utterance> trainingUtterances(const model::SpeakerModel& model, const std::vector<int>& nodes,
@@ -39,61 +52,25 @@ std::vector<speech2face::Utterance> trainingUtterances(const model::SpeakerModel
                                                        const audio::SpeechModel& speech, const std::string& command,
                                                        std::vector<Eigen::MatrixXf>* featuresOut)
 {
-    const std::vector<Eigen::MatrixXd> c25 = speech2face::appearanceByClip(model, nodes);
-    std::map<std::string, size_t> corpusIndex;
-    for (size_t k = 0; k < model.corpus.clipIds.size(); ++k) corpusIndex[model.corpus.clipIds[k]] = k;
-    const double rate = 1000.0 / speech.mfccOptions().frameShiftMs;
-    std::vector<speech2face::Utterance> out;
-    ProgressBar bar(command + ": speech", static_cast<long>(trainingClips.size()), "clips");
-    for (size_t i = 0; i < trainingClips.size(); ++i) {
-        speech2face::Utterance u;
-        u.id = trainingClips[i].id;
-        Eigen::MatrixXf f = featuresOfClip(trainingClips[i], speech, command);
-        u.speech = speech.apply(f);
-        if (featuresOut) featuresOut->push_back(std::move(f));
-        const auto at = corpusIndex.find(u.id);
-        if (at == corpusIndex.end()) throw DataError("Clip " + u.id + " is not one of the model's training clips.");
-        u.appearance =
-            speech2face::resampleToSpeechRate(c25[at->second], model.corpus.fps, static_cast<int>(u.speech.rows()), rate);
-        out.push_back(std::move(u));
-        bar.update(static_cast<long>(i + 1), trainingClips[i].id);
-    }
-    bar.finish(std::to_string(out.size()) + " clips");
-    return out;
+    ClipBar bar(command + ": speech", true);
+    return speech2face::readTrainingUtterances(model, nodes, trainingClips, speech, clipAudio(command), bar.callback(),
+                                               featuresOut);
 }
 
 audio::SpeechModel speechModelFor(const std::string& modelPath, const std::vector<ClipEntry>& clips, bool* fitted,
-                                  const SpeechNormalisation* norm)
+                                  const speech2face::SpeechNormalisation* norm)
 {
-    const SpeechNormalisation want = norm ? *norm : SpeechNormalisation{};
-    {
-        io::ModelReader r(modelPath);
-        if (r.has(audio::kSpeechGroup)) {
-            if (fitted) *fitted = false;
-            audio::SpeechModel kept = audio::SpeechModel::load(r);
-            if (norm && (kept.cmnMode() != want.cmn || kept.cvnMode() != want.cvn))
-                std::fprintf(stderr, "warning: %s keeps its /speech (cmn=%s, cvn=%s); --cmn/--cvn only apply to a /speech "
-                                     "fitted now: refit it with `hierface speech`\n", modelPath.c_str(),
-                             audio::cmnModeName(kept.cmnMode()), audio::cvnModeName(kept.cvnMode()));
-            return kept;
-        }
-    }
-    audio::MfccOptions opt;
-    std::vector<Eigen::MatrixXf> features;
-    ProgressBar bar("speech model", static_cast<long>(clips.size()), "clips");
-    for (size_t i = 0; i < clips.size(); ++i) {
-        features.push_back(audio::speechFeatures(readSpeech(clips[i].videoPath, opt.sampleRate, "speech"), opt, want.cmn,
-                                                 audio::RunningCmn::kDefaultWindowFrames, want.cvn));
-        bar.update(static_cast<long>(i + 1), clips[i].id);
-    }
-    bar.finish("");
-    auto speech = audio::SpeechModel::fit(features, opt, want.cmn, 0.98, audio::RunningCmn::kDefaultWindowFrames, true,
-                                          want.cvn);
-    auto w = io::ModelWriter::update(modelPath);
-    speech.save(w);
-    w.commit();
-    if (fitted) *fitted = true;
-    return speech;
+    ClipBar bar("speech model", false);
+    const speech2face::SpeechNormalisation want = norm ? *norm : speech2face::SpeechNormalisation{};
+    speech2face::SpeechModelChoice choice =
+        speech2face::speechModelFor(modelPath, clips, want, clipAudio("speech"), bar.callback());
+    if (fitted) *fitted = choice.fitted;
+    const audio::SpeechModel& kept = choice.speech;
+    if (norm && !choice.fitted && (kept.cmnMode() != want.cmn || kept.cvnMode() != want.cvn))
+        std::fprintf(stderr, "warning: %s keeps its /speech (cmn=%s, cvn=%s); --cmn/--cvn only apply to a /speech "
+                             "fitted now: refit it with `hierface speech`\n", modelPath.c_str(),
+                     audio::cmnModeName(kept.cmnMode()), audio::cvnModeName(kept.cvnMode()));
+    return std::move(choice.speech);
 }
 
 void addSynthOptions(ArgParser& p)
@@ -154,31 +131,18 @@ speech2face::SynthModel trainSynthModelFor(const model::SpeakerModel& model, con
                                            const audio::SpeechModel& speech,
                                            const speech2face::SynthTrainingOptions& options, const std::string& command)
 {
-    const std::vector<int> nodes = speech2face::speechDrivenNodes(model);
-    std::vector<std::string> names;
-    std::vector<int> dims;
-    for (int j : nodes) {
-        names.push_back(model.nodes[static_cast<size_t>(j)].name);
-        dims.push_back(model.nodes[static_cast<size_t>(j)].appearance.modes());
-    }
-    const auto utterances = trainingUtterances(model, nodes, trainingClips, speech, command);
-    return speech2face::trainSynthModel(utterances, names, dims, speech, options,
-                                        [](const std::string& line) { std::fprintf(stderr, "%s\n", line.c_str()); });
+    ClipBar bar(command + ": speech", true);
+    return speech2face::trainSynthModelFor(model, trainingClips, speech, options, clipAudio(command), bar.callback(),
+                                           [](const std::string& line) { std::fprintf(stderr, "%s\n", line.c_str()); });
 }
 
 void trainSynthInto(const std::string& modelPath, const model::SpeakerModel& model, const std::vector<ClipEntry>& clips,
-                    const speech2face::SynthTrainingOptions& options, bool subset, const SpeechNormalisation* norm)
+                    const speech2face::SynthTrainingOptions& options, bool subset,
+                    const speech2face::SpeechNormalisation* norm)
 {
     const auto t0 = std::chrono::steady_clock::now();
-    std::vector<ClipEntry> training;
-    if (subset) {
-        const std::set<std::string> ids(model.corpus.clipIds.begin(), model.corpus.clipIds.end());
-        for (const auto& c : clips)
-            if (ids.count(c.id)) training.push_back(c);
-        if (training.empty()) throw DataError("None of the clips given is one of the model's training clips.");
-    } else {
-        training = trainingClipsOf(model, clips);
-    }
+    const std::vector<ClipEntry> training =
+        subset ? speech2face::trainingClipsAmong(model, clips) : speech2face::trainingClipsOf(model, clips);
     bool fitted = false;
     const audio::SpeechModel speech = speechModelFor(modelPath, training, &fitted, norm);
     if (fitted)

@@ -1,9 +1,10 @@
 # Speech-driven synthesis (thesis §5–§8): paired training data, speech
 # context, the speech-appearance model (SAM), the hidden Markov
 # coarticulation model (HMCM) with its trellis searches, the /synth group,
-# model selection and whole-utterance decoding.
+# its training from clips, model selection and whole-utterance decoding.
 hf_lib_incdirs += include_directories('include')
 hf_lib_sources += files(
+  'src/clip_training.cpp',
   'src/gaussian_io.cpp',
   'src/hmcm.cpp',
   'src/hmcm_io.cpp',
