@@ -2,6 +2,7 @@
 // against a stream: lookup by time, rescaling, seeks), atomic writes, the
 // comma splitter.
 #include "hierface/core/error.hpp"
+#include "hierface/core/enum_names.hpp"
 #include "hierface/core/landmark_cache.hpp"
 #include "hierface/core/landmark_file.hpp"
 #include "hierface/core/landmark_playback.hpp"
@@ -369,4 +370,28 @@ TEST(LandmarkCache, KnownTrackFindsTheFileOfTheOlderCacheFolder)
     fsys::last_write_time(legacy, fsys::last_write_time(clip.videoPath) + std::chrono::seconds(5));
     ASSERT_TRUE(hf::knownTrack(clip).has_value());
     EXPECT_EQ(hf::knownTrack(clip)->frames.size(), 4u);
+}
+
+namespace {
+enum class Colour { Red, Green, Blue };
+constexpr hf::EnumName<Colour> kColours[] = {{Colour::Red, "red"}, {Colour::Green, "green"}, {Colour::Blue, "blue"}};
+}  // namespace
+
+// One table prints and parses an enum; a wrong name is refused with every
+// accepted name listed, in order.
+TEST(EnumNames, OneTableNamesParsesAndListsTheChoices)
+{
+    EXPECT_STREQ(hf::enumName(kColours, Colour::Green), "green");
+    EXPECT_STREQ(hf::enumName(kColours, static_cast<Colour>(7)), "red");
+    EXPECT_EQ(hf::parseEnum(kColours, "blue", "colour"), Colour::Blue);
+    EXPECT_EQ(hf::enumChoices(kColours), "red, green or blue");
+    Colour c = Colour::Red;
+    EXPECT_FALSE(hf::tryParseEnum(kColours, "Blue", c));  // names are exact
+    EXPECT_EQ(c, Colour::Red);
+    try {
+        hf::parseEnum(kColours, "mauve", "colour");
+        FAIL() << "no error";
+    } catch (const hf::InvalidArgument& e) {
+        EXPECT_STREQ(e.what(), "Unknown colour 'mauve' (use red, green or blue).");
+    }
 }

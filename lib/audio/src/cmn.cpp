@@ -1,4 +1,5 @@
 #include "hierface/audio/mfcc.hpp"
+#include "hierface/core/enum_names.hpp"
 #include "hierface/core/error.hpp"
 
 #include <cmath>
@@ -79,25 +80,19 @@ void RunningCmn::apply(float* frame)
     x -= (sum_ / double(history_.size())).cast<float>();
 }
 
+namespace {
+constexpr EnumName<CmnMode> kCmnNames[] = {
+    {CmnMode::None, "none"}, {CmnMode::Utterance, "utterance"}, {CmnMode::Running, "running"}};
+}  // namespace
+
 CmnMode parseCmnMode(const std::string& name)
 {
-    if (name == "none")
-        return CmnMode::None;
-    if (name == "utterance")
-        return CmnMode::Utterance;
-    if (name == "running")
-        return CmnMode::Running;
-    throw InvalidArgument("Unknown CMN mode '" + name + "'; expected none, utterance or running.");
+    return parseEnum(kCmnNames, name, "CMN mode");
 }
 
 const char* cmnModeName(CmnMode mode)
 {
-    switch (mode) {
-    case CmnMode::None: return "none";
-    case CmnMode::Utterance: return "utterance";
-    case CmnMode::Running: return "running";
-    }
-    return "none";
+    return enumName(kCmnNames, mode);
 }
 
 void applyCmn(Eigen::MatrixXf& features, CmnMode mode, int windowFrames)

@@ -1,6 +1,7 @@
 #include "hierface/audio/cvn.hpp"
 #include "hierface/audio/mfcc.hpp"
 
+#include "hierface/core/enum_names.hpp"
 #include "hierface/core/error.hpp"
 
 #include <algorithm>
@@ -9,22 +10,19 @@
 
 namespace hf::audio {
 
+namespace {
+constexpr EnumName<CvnMode> kCvnNames[] = {
+    {CvnMode::None, "none"}, {CvnMode::Utterance, "utterance"}, {CvnMode::Running, "running"}};
+}  // namespace
+
 CvnMode parseCvnMode(const std::string& name)
 {
-    if (name == "none") return CvnMode::None;
-    if (name == "utterance") return CvnMode::Utterance;
-    if (name == "running") return CvnMode::Running;
-    throw InvalidArgument("Unknown CVN mode '" + name + "'; expected none, utterance or running.");
+    return parseEnum(kCvnNames, name, "CVN mode");
 }
 
 const char* cvnModeName(CvnMode mode)
 {
-    switch (mode) {
-    case CvnMode::None: return "none";
-    case CvnMode::Utterance: return "utterance";
-    case CvnMode::Running: return "running";
-    }
-    return "none";
+    return enumName(kCvnNames, mode);
 }
 
 void checkCvnMode(CmnMode cmn, CvnMode cvn)

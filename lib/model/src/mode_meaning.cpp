@@ -1,5 +1,6 @@
 #include "hierface/model/mode_meaning.hpp"
 
+#include "hierface/core/enum_names.hpp"
 #include "hierface/core/error.hpp"
 
 #include <algorithm>
@@ -27,21 +28,19 @@ Eigen::Vector2d meanOf(const Landmarks& p, int from, int to)
 
 }  // namespace
 
+namespace {
+constexpr EnumName<Feature> kFeatureNames[] = {
+    {Feature::EyeOpen, "eye-open"}, {Feature::BrowRaise, "brow-raise"}, {Feature::MouthOpen, "mouth-open"}};
+}  // namespace
+
 const char* featureName(Feature f)
 {
-    switch (f) {
-    case Feature::EyeOpen: return "eye-open";
-    case Feature::BrowRaise: return "brow-raise";
-    case Feature::MouthOpen: return "mouth-open";
-    }
-    return "?";
+    return enumName(kFeatureNames, f);
 }
 
 Feature parseFeature(const std::string& s)
 {
-    for (Feature f : {Feature::EyeOpen, Feature::BrowRaise, Feature::MouthOpen})
-        if (s == featureName(f)) return f;
-    throw InvalidArgument("unknown mode feature '" + s + "' (eye-open, brow-raise or mouth-open).");
+    return parseEnum(kFeatureNames, s, "mode feature");
 }
 
 std::vector<Feature> measurableFeatures(const std::vector<int>& pts)

@@ -1,5 +1,6 @@
 #include "hierface/shape/piecewise_affine.hpp"
 
+#include "hierface/core/enum_names.hpp"
 #include "hierface/core/error.hpp"
 #include "hierface/shape/catmull_rom.hpp"
 
@@ -107,17 +108,19 @@ inline float cubicRead(const cv::Mat& img, const Taps& tx, const Taps& ty, int c
 
 }  // namespace
 
+namespace {
+constexpr EnumName<Interpolation> kInterpolationNames[] = {{Interpolation::Bilinear, "bilinear"},
+                                                           {Interpolation::Cubic, "cubic"}};
+}  // namespace
+
 const char* interpolationName(Interpolation interpolation)
 {
-    return interpolation == Interpolation::Cubic ? "cubic" : "bilinear";
+    return enumName(kInterpolationNames, interpolation);
 }
 
 bool parseInterpolation(const std::string& text, Interpolation& out)
 {
-    if (text == "bilinear") out = Interpolation::Bilinear;
-    else if (text == "cubic") out = Interpolation::Cubic;
-    else return false;
-    return true;
+    return tryParseEnum(kInterpolationNames, text, out);
 }
 
 ReferenceFrame fitReferenceFrame(const Shape2d& shape, int margin)

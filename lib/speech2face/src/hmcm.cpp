@@ -2,6 +2,7 @@
 
 #include "em_options.hpp"
 
+#include "hierface/core/enum_names.hpp"
 #include "hierface/core/error.hpp"
 
 #include <Eigen/Cholesky>
@@ -10,13 +11,15 @@
 
 namespace hf::speech2face {
 
-const char* searchName(TrellisSearch s) { return s == TrellisSearch::Thesis ? "thesis" : "viterbi"; }
+namespace {
+constexpr EnumName<TrellisSearch> kSearchNames[] = {{TrellisSearch::Thesis, "thesis"}, {TrellisSearch::Viterbi, "viterbi"}};
+}  // namespace
+
+const char* searchName(TrellisSearch s) { return enumName(kSearchNames, s); }
 
 TrellisSearch parseSearch(const std::string& name)
 {
-    if (name == "thesis") return TrellisSearch::Thesis;
-    if (name == "viterbi") return TrellisSearch::Viterbi;
-    throw InvalidArgument("Unknown trellis search '" + name + "' (use thesis or viterbi).");
+    return parseEnum(kSearchNames, name, "trellis search");
 }
 
 stats::HmmOptions HmcmOptions::hmmOptions() const

@@ -1,5 +1,6 @@
 #include "hierface/speech2face/synth_model.hpp"
 
+#include "hierface/core/enum_names.hpp"
 #include "hierface/core/error.hpp"
 #include "hierface/core/text.hpp"
 #include "hierface/io/model_file.hpp"
@@ -11,24 +12,19 @@
 
 namespace hf::speech2face {
 
+namespace {
+constexpr EnumName<Method> kMethodNames[] = {
+    {Method::Hmcm, "hmcm"}, {Method::Sam, "sam"}, {Method::Nn, "nn"}, {Method::Mlp, "mlp"}};
+}  // namespace
+
 const char* methodName(Method m)
 {
-    switch (m) {
-    case Method::Sam: return "sam";
-    case Method::Nn: return "nn";
-    case Method::Mlp: return "mlp";
-    case Method::Hmcm: break;
-    }
-    return "hmcm";
+    return enumName(kMethodNames, m);
 }
 
 Method parseMethod(const std::string& name)
 {
-    if (name == "hmcm") return Method::Hmcm;
-    if (name == "sam") return Method::Sam;
-    if (name == "nn") return Method::Nn;
-    if (name == "mlp") return Method::Mlp;
-    throw InvalidArgument("Unknown synthesis method '" + name + "' (use hmcm, sam, nn or mlp).");
+    return parseEnum(kMethodNames, name, "synthesis method");
 }
 
 std::vector<int> speechDrivenNodes(const model::SpeakerModel& model)

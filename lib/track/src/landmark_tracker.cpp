@@ -1,6 +1,7 @@
 // Method dispatch over the dlib bootstrap and the thesis tracker.
 #include "hierface/track/landmark_tracker.hpp"
 
+#include "hierface/core/enum_names.hpp"
 #include "hierface/core/error.hpp"
 #include "hierface/core/model_cache.hpp"
 
@@ -15,22 +16,19 @@
 
 namespace hf::track {
 
+namespace {
+constexpr EnumName<TrackMethod> kMethodNames[] = {
+    {TrackMethod::Dlib, "dlib"}, {TrackMethod::Dsm, "dsm"}, {TrackMethod::Hybrid, "hybrid"}};
+}  // namespace
+
 const char* methodName(TrackMethod method)
 {
-    switch (method) {
-    case TrackMethod::Dlib: return "dlib";
-    case TrackMethod::Dsm: return "dsm";
-    case TrackMethod::Hybrid: return "hybrid";
-    }
-    return "dlib";
+    return enumName(kMethodNames, method);
 }
 
 TrackMethod parseTrackMethod(const std::string& name)
 {
-    if (name == "dlib") return TrackMethod::Dlib;
-    if (name == "dsm") return TrackMethod::Dsm;
-    if (name == "hybrid") return TrackMethod::Hybrid;
-    throw InvalidArgument("Unknown tracking method '" + name + "' (use dlib, dsm or hybrid).");
+    return parseEnum(kMethodNames, name, "tracking method");
 }
 
 
