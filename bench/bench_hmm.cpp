@@ -9,6 +9,7 @@
 //   taskset -c 0 build-rel/bench/bench_hmm [states dims sequences frames iterations]
 #include "hierface/stats/gaussian.hpp"
 #include "hierface/stats/hmm.hpp"
+#include "hierface/stats/summary.hpp"
 
 // Internal: the Baum–Welch parts, timed one by one.
 #include "../lib/stats/src/gaussian_internal.hpp"
@@ -122,11 +123,7 @@ struct Samples {
     }
 };
 
-double median(std::vector<double> v)
-{
-    std::sort(v.begin(), v.end());
-    return v.empty() ? 0.0 : v[v.size() / 2];
-}
+double median(const std::vector<double>& v) { return v.empty() ? 0.0 : hf::stats::summarise(v).upperMedian; }
 
 void print(const char* what, const Samples& s, double unit = 1.0, const char* unitName = "s")
 {

@@ -4,6 +4,7 @@
 
 #include "hierface/core/error.hpp"
 #include "hierface/core/paths.hpp"
+#include "hierface/stats/summary.hpp"
 
 #include <nlohmann/json.hpp>
 
@@ -15,19 +16,7 @@ namespace hf::cli {
 
 namespace {
 
-struct Stat {
-    double mean = NAN, sd = NAN;
-};
-
-Stat stat(const std::vector<double>& v)
-{
-    double n = 0, s = 0, ss = 0;
-    for (double x : v)
-        if (std::isfinite(x)) n += 1, s += x, ss += x * x;
-    if (n == 0) return {};
-    const double m = s / n;
-    return {m, n > 1 ? std::sqrt(std::max(0.0, (ss - n * m * m) / (n - 1))) : 0.0};
-}
+using stats::summarise;
 
 template <class F>
 std::vector<double> collect(const std::vector<eval::TrajectoryScores>& s, F f)
@@ -89,7 +78,7 @@ std::string EvalReport::summaryLine(const std::string& name) const
         if (c.name != name) continue;
         std::ostringstream s;
         for (const auto& [m, f] : metrics()) {
-            const Stat st = stat(collect(c.scores, f));
+            const stats::Summary st = summarise(collect(c.scores, f));
             s << m << " " << fmt(st.mean) << "  ";
         }
         if (c.silence.frames > 0)
@@ -108,7 +97,7 @@ void EvalReport::write(const std::vector<std::string>& ids, const std::vector<Ei
         o["description"] = c.description;
         for (const auto& [m, f] : metrics()) {
             const auto v = collect(c.scores, f);
-            const Stat st = stat(v);
+            const stats::Summary st = summarise(v);
             o["mean"][m] = std::isfinite(st.mean) ? nlohmann::json(st.mean) : nlohmann::json(nullptr);
             o["sd"][m] = std::isfinite(st.sd) ? nlohmann::json(st.sd) : nlohmann::json(nullptr);
             auto& per = o["per_sentence"][m];
@@ -122,11 +111,11 @@ void EvalReport::write(const std::vector<std::string>& ids, const std::vector<Ei
                             {"mean_offset_sd", sl.meanOffset()}, {"calm", sl.calm()}};
         }
         if (!c.judgeR0.empty()) {
-            o["judge"]["r0"] = stat(c.judgeR0).mean;
-            o["judge"]["lmd"] = stat(c.judgeLmd).mean;
+            o["judge"]["r0"] = summarise(c.judgeR0).mean;
+            o["judge"]["lmd"] = summarise(c.judgeLmd).mean;
             std::vector<double> lags;
             for (int l : c.judgeLag) lags.push_back(std::abs(l));
-            o["judge"]["abs_lag"] = stat(lags).mean;
+            o["judge"]["abs_lag"] = summarise(lags).mean;
             o["judge"]["per_sentence_r0"] = c.judgeR0;
             o["judge"]["per_sentence_lag"] = c.judgeLag;
             o["judge"]["per_sentence_lmd"] = c.judgeLmd;
@@ -195,7 +184,7 @@ void EvalReport::write(const std::vector<std::string>& ids, const std::vector<Ei
         h << "<tr><td><b>" << plot::htmlEscape(c.name) << "</b><br><small>" << plot::htmlEscape(c.description)
           << "</small></td>";
         for (const auto& [m, f] : metrics()) {
-            const Stat st = stat(collect(c.scores, f));
+            const stats::Summary st = summarise(collect(c.scores, f));
             h << "<td>" << fmt(st.mean) << " ± " << fmt(st.sd) << "</td>";
         }
         h << "<td>" << fmt(c.silence.sdRatio(), 2) << "</td><td>" << fmt(c.silence.meanOffset(), 2) << "</td>";
@@ -204,8 +193,8 @@ void EvalReport::write(const std::vector<std::string>& ids, const std::vector<Ei
         } else {
             std::vector<double> lags;
             for (int l : c.judgeLag) lags.push_back(std::abs(l));
-            h << "<td>" << fmt(stat(c.judgeR0).mean) << "</td><td>" << fmt(stat(c.judgeLmd).mean, 4) << "</td><td>"
-              << fmt(stat(lags).mean, 2) << "</td>";
+            h << "<td>" << fmt(summarise(c.judgeR0).mean) << "</td><td>" << fmt(summarise(c.judgeLmd).mean, 4) << "</td><td>"
+              << fmt(summarise(lags).mean, 2) << "</td>";
         }
         h << "</tr>";
     }

@@ -1,5 +1,6 @@
 // The report of `hierface eval`: per configuration and sentence the
-// trajectory scores (lib/eval trajectory.hpp), their means and s.d.,
+// trajectory scores (lib/eval trajectory.hpp), their means and s.d.
+// (stats::summarise),
 // summary.json, index.html, and one PNG per sentence with the first modes
 // and the mouth opening of the truth and the main configurations.
 #pragma once

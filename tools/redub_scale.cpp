@@ -9,6 +9,7 @@
 
 #include "hierface/render/compositor.hpp"
 #include "hierface/render/reconstructor.hpp"
+#include "hierface/stats/summary.hpp"
 
 #include <algorithm>
 #include <cmath>
@@ -31,8 +32,7 @@ cv::Size redubFaceSize(const std::shared_ptr<const model::SpeakerModel>& appeara
     for (const Landmarks& l : background)
         if (l.allFinite()) scales.push_back(render::pasteScale(mean, l, co));
     if (scales.empty()) return {};
-    std::nth_element(scales.begin(), scales.begin() + long(scales.size() / 2), scales.end());
-    const double s = std::clamp(scales[scales.size() / 2], kMinRedubFaceScale, kMaxRedubFaceScale);
+    const double s = std::clamp(stats::summarise(scales).upperMedian, kMinRedubFaceScale, kMaxRedubFaceScale);
     if (scaleOut) *scaleOut = s;
     // Within the PDM's own size variation the face is drawn as the model's
     // footage was, so GRID-sized footage is re-dubbed exactly as before.

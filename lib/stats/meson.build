@@ -12,4 +12,5 @@ hf_lib_sources += files(
   'src/nelder_mead.cpp',
   'src/pca.cpp',
   'src/pca_merge.cpp',
+  'src/summary.cpp',
 )

@@ -1,9 +1,11 @@
 // Tests for lib/stats: PCA (direct, Turk–Pentland, merging, block-wise),
-// k-means and Nelder–Mead. All data is synthetic with fixed seeds.
+// k-means, Nelder–Mead and summary statistics. All data is synthetic with
+// fixed seeds.
 #include "hierface/core/error.hpp"
 #include "hierface/stats/kmeans.hpp"
 #include "hierface/stats/nelder_mead.hpp"
 #include "hierface/stats/pca.hpp"
+#include "hierface/stats/summary.hpp"
 
 #include <gtest/gtest.h>
 
@@ -549,6 +551,59 @@ TEST(NelderMead, RepeatedCallsDoNotAllocate)
     EXPECT_EQ(v.size(), 1000);
 }
 #endif
+
+// Summary statistics: known values, NaN and inf skipped and counted, and an
+// s.d. that survives a large mean where the one-pass formula cancels.
+TEST(Summary, KnownValuesOfAnOddAndAnEvenCount)
+{
+    const Summary odd = summarise({4.0, 1.0, 3.0, 2.0, 10.0});
+    EXPECT_EQ(odd.count, 5u);
+    EXPECT_EQ(odd.skipped, 0u);
+    EXPECT_DOUBLE_EQ(odd.mean, 4.0);
+    EXPECT_DOUBLE_EQ(odd.sd, std::sqrt(12.5));  // deviations 0,-3,-1,-2,6: 50 / 4
+    EXPECT_EQ(odd.median, 3.0);
+    EXPECT_EQ(odd.upperMedian, 3.0);
+    EXPECT_EQ(odd.min, 1.0);
+    EXPECT_EQ(odd.max, 10.0);
+
+    const Summary even = summarise({4.0, 1.0, 3.0, 2.0});
+    EXPECT_EQ(even.median, 2.5);       // the mean of the two middle values
+    EXPECT_EQ(even.upperMedian, 3.0);  // the upper of them: one of the values
+}
+
+TEST(Summary, NonFiniteValuesAreSkippedAndCounted)
+{
+    const double nan = std::numeric_limits<double>::quiet_NaN(), inf = std::numeric_limits<double>::infinity();
+    const Summary s = summarise({nan, 2.0, inf, 4.0, -inf, nan});
+    EXPECT_EQ(s.count, 2u);
+    EXPECT_EQ(s.skipped, 4u);
+    EXPECT_EQ(s.mean, 3.0);
+    EXPECT_DOUBLE_EQ(s.sd, std::sqrt(2.0));
+    EXPECT_EQ(s.median, 3.0);
+    EXPECT_EQ(s.min, 2.0);
+    EXPECT_EQ(s.max, 4.0);
+
+    const Summary none = summarise({nan, nan});
+    EXPECT_EQ(none.count, 0u);
+    EXPECT_EQ(none.skipped, 2u);
+    for (double v : {none.mean, none.sd, none.median, none.upperMedian, none.min, none.max}) EXPECT_TRUE(std::isnan(v));
+    EXPECT_TRUE(std::isnan(summarise({}).mean));
+
+    const Summary one = summarise({7.0, nan});
+    EXPECT_EQ(one.mean, 7.0);
+    EXPECT_EQ(one.sd, 0.0);  // one value: no spread (not NaN), as the reports have always printed
+}
+
+TEST(Summary, SdOfValuesNearALargeMeanIsExact)
+{
+    const std::vector<double> v = {1e9 + 1, 1e9 + 2, 1e9 + 3};
+    EXPECT_EQ(summarise(v).sd, 1.0);
+    // The one-pass formula the eval report used before gets it wrong here.
+    double n = 0, sum = 0, squares = 0;
+    for (double x : v) n += 1, sum += x, squares += x * x;
+    const double m = sum / n, onePass = std::sqrt(std::max(0.0, (squares - n * m * m) / (n - 1)));
+    EXPECT_GT(std::abs(onePass - 1.0), 0.1) << "the example no longer shows the cancellation";
+}
 
 }  // namespace
 }  // namespace hf::stats

@@ -1,6 +1,7 @@
 #include "hierface/eval/blinks.hpp"
 
 #include "hierface/core/error.hpp"
+#include "hierface/stats/summary.hpp"
 
 #include <algorithm>
 #include <cmath>
@@ -13,14 +14,9 @@ namespace {
 
 constexpr double kNaN = std::numeric_limits<double>::quiet_NaN();
 
-// The upper median (v[n/2] of the sorted values); NaN when empty.
-double median(std::vector<double> v)
-{
-    if (v.empty()) return kNaN;
-    const size_t h = v.size() / 2;
-    std::nth_element(v.begin(), v.begin() + static_cast<std::ptrdiff_t>(h), v.end());
-    return v[h];
-}
+// The upper median (v[n/2] of the sorted values: a frame count stays
+// one); NaN when empty.
+double median(const std::vector<double>& v) { return stats::summarise(v).upperMedian; }
 
 }  // namespace
 

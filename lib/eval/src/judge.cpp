@@ -1,6 +1,7 @@
 #include "hierface/eval/judge.hpp"
 
 #include "hierface/core/error.hpp"
+#include "hierface/stats/summary.hpp"
 
 #include <algorithm>
 #include <cmath>
@@ -15,16 +16,6 @@ constexpr double kNaN = std::numeric_limits<double>::quiet_NaN();
 constexpr int kMouthFirst = 48;
 constexpr int kMouthCount = 20;  // points 48..67
 constexpr int kMinFrames = 3;
-
-double median(std::vector<double> v)
-{
-    const std::size_t mid = v.size() / 2;
-    std::nth_element(v.begin(), v.begin() + mid, v.end());
-    const double hi = v[mid];
-    if (v.size() % 2) return hi;
-    const double lo = *std::max_element(v.begin(), v.begin() + mid);
-    return 0.5 * (lo + hi);
-}
 
 // Mean distance between the two mouths once each is centred on its own
 // centroid, so head translation does not count, only mouth shape.
@@ -79,7 +70,7 @@ JudgeResult judge(const std::vector<Landmarks>& truth, const std::vector<Landmar
     for (const auto& p : truth)
         if (hasFace(p)) eyes.push_back(eyeDistance(p));
     if (eyes.empty()) throw DataError("the judge's TRUTH series has no frame with a face.");
-    r.eyePx = median(std::move(eyes));
+    r.eyePx = stats::summarise(eyes).median;
     if (!(r.eyePx > 0.0))
         throw DataError("the judge's TRUTH series has a zero median eye distance (points 36 and 45 coincide).");
 

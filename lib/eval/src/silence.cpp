@@ -1,6 +1,7 @@
 #include "hierface/eval/silence.hpp"
 
 #include "hierface/core/error.hpp"
+#include "hierface/stats/summary.hpp"
 
 #include <cmath>
 
@@ -31,24 +32,14 @@ void SilenceAccumulator::merge(const SilenceAccumulator& other)
     truth_.insert(truth_.end(), other.truth_.begin(), other.truth_.end());
 }
 
-namespace {
-void meanSd(const std::vector<double>& v, double& mean, double& sd)
-{
-    double s = 0, ss = 0;
-    for (double x : v) s += x;
-    mean = s / double(v.size());
-    for (double x : v) ss += (x - mean) * (x - mean);
-    sd = v.size() > 1 ? std::sqrt(ss / double(v.size() - 1)) : 0.0;
-}
-}  // namespace
-
 SilenceScores SilenceAccumulator::result() const
 {
     SilenceScores s;
     s.frames = static_cast<int>(synth_.size());
     if (s.frames == 0) return s;
-    meanSd(synth_, s.synthMean, s.synthSd);
-    meanSd(truth_, s.truthMean, s.truthSd);
+    const stats::Summary synth = stats::summarise(synth_), truth = stats::summarise(truth_);
+    s.synthMean = synth.mean, s.synthSd = synth.sd;
+    s.truthMean = truth.mean, s.truthSd = truth.sd;
     return s;
 }
 
