@@ -204,4 +204,23 @@ void EvalReport::write(const std::vector<std::string>& ids, const std::vector<Ei
     writeTextAtomically(dir_ + "/index.html", h.str());
 }
 
+void writeEvalReport(const eval::EvalResult& result, const std::string& dir)
+{
+    plot::prepareOutputDir(dir);
+    EvalReport report(dir);
+    for (const auto& c : result.configs) {
+        report.addConfig(c.name, c.description, c.scores, c.trajectories);
+        report.addSilence(c.name, c.silence.result());
+    }
+    report.write(result.ids, result.truths);
+}
+
+std::string summaryLine(const eval::ConfigResult& config)
+{
+    EvalReport report("");
+    report.addConfig(config.name, config.description, config.scores, config.trajectories);
+    report.addSilence(config.name, config.silence.result());
+    return report.summaryLine(config.name);
+}
+
 }  // namespace hf::cli

@@ -6,6 +6,7 @@
 #pragma once
 
 #include "hierface/eval/silence.hpp"
+#include "hierface/eval/synthesis_eval.hpp"
 #include "hierface/eval/trajectory.hpp"
 
 #include <Eigen/Core>
@@ -45,5 +46,11 @@ private:
     std::string dir_;
     std::vector<Config> configs_;
 };
+
+// The report of an evaluation (every configuration with its silence
+// figures) written into `dir` (made if missing).
+void writeEvalReport(const eval::EvalResult& result, const std::string& dir);
+// One configuration's means on one line (EvalReport::summaryLine).
+std::string summaryLine(const eval::ConfigResult& config);
 
 }  // namespace hf::cli

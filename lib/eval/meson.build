@@ -1,10 +1,12 @@
 # Evaluation: the lip-sync judge (judge.hpp), blinks in eye-open
 # trajectories (blinks.hpp), face-region PSNR (face_psnr.hpp) and SSIM
 # (ssim.hpp), picture sharpness and flicker against the original
-# (sharpness.hpp, detail_meter.hpp).
+# (sharpness.hpp, detail_meter.hpp); the speech-driven synthesis evaluation
+# (synthesis_eval.hpp, synthesis_configs.hpp, cross_validation.hpp).
 hf_lib_incdirs += include_directories('include')
 hf_lib_sources += files(
   'src/blinks.cpp',
+  'src/cross_validation.cpp',
   'src/detail_meter.cpp',
   'src/face_psnr.cpp',
   'src/ssim.cpp',
@@ -13,5 +15,7 @@ hf_lib_sources += files(
   'src/loudness_baseline.cpp',
   'src/sharpness.cpp',
   'src/silence.cpp',
+  'src/synthesis_configs.cpp',
+  'src/synthesis_eval.cpp',
   'src/trajectory.cpp',
 )

@@ -1,6 +1,6 @@
 # One GoogleTest executable per lib module: tests/lib/test_<module>.cpp.
 foreach m : ['core', 'stats', 'gmm', 'hmm', 'mlp', 'io', 'audio', 'synthetic', 'shape', 'track', 'texture', 'warp',
-     'model', 'eval', 'animation', 'params_timeline', 'speech2face', 'streaming_decoder', 'render', 'compositor_region', 'footage',
+     'model', 'eval', 'eval_synthesis', 'animation', 'params_timeline', 'speech2face', 'streaming_decoder', 'render', 'compositor_region', 'footage',
      'reconstruct', 'png', 'detail', 'knn_regression', 'cvn']
   src = 'test_' + m + '.cpp'
   # test_png decodes with OpenCV's imgcodecs, the independent reference.
