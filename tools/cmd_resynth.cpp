@@ -10,6 +10,7 @@
 //      run of consecutive frames with a face;
 //   2. per frame: compose, Compositor onto the frame at its own landmarks,
 //      face-region PSNR against the original, encode (with the clip's audio).
+#include "before_after_strip.hpp"
 #include "cli.hpp"
 #include "commands.hpp"
 #include "plot.hpp"
@@ -20,12 +21,15 @@
 #include "hierface/core/progress.hpp"
 #include "hierface/core/text.hpp"
 #include "hierface/eval/face_psnr.hpp"
+#include "hierface/eval/resynth_figures.hpp"
 #include "hierface/eval/ssim.hpp"
 #include "hierface/gst/media_reader.hpp"
 #include "hierface/render/colour_filter.hpp"
 #include "hierface/render/compositor.hpp"
 #include "hierface/render/footage_scale.hpp"
+#include "hierface/render/frame_analysis.hpp"
 #include "hierface/render/reconstructor.hpp"
+#include "hierface/stats/summary.hpp"
 #include "hierface/track/landmark_tracker.hpp"
 
 #include <algorithm>
@@ -33,7 +37,6 @@
 #include <cmath>
 #include <cstdio>
 #include <fstream>
-#include <limits>
 #include <memory>
 #include <utility>
 
@@ -43,74 +46,22 @@ namespace {
 
 constexpr int kStripFrames = 6;
 
+// A frame's analysis: with a face, every node's c (render::analyseFrame);
+// its colours are kept beside, per frame, for render::filterColourRuns.
 struct FrameParams {
     bool face = false;
-    std::vector<Eigen::VectorXd> c;             // per node
-    std::vector<render::NodeColour> colours;    // per node
+    std::vector<Eigen::VectorXd> c;  // per node
 };
-
-// Mean and minimum of finite values (NaN, NaN when there are none).
-std::pair<double, double> meanAndMin(const std::vector<double>& v)
-{
-    if (v.empty()) return {std::numeric_limits<double>::quiet_NaN(), std::numeric_limits<double>::quiet_NaN()};
-    double sum = 0;
-    for (const double x : v) sum += x;
-    return {sum / static_cast<double>(v.size()), *std::min_element(v.begin(), v.end())};
-}
 
 // Another video of the same clip (a re-encode, a dub) measured over the
 // same face masks as the resynthesis, so baselines share its yardstick.
 struct Comparison {
-    std::string path;
     std::unique_ptr<gst::VideoReader> reader;
     cv::Mat frame;
-    std::vector<double> psnr;
 };
 
-// Original row over resynthesised row, cropped to the faces' common box.
-cv::Mat beforeAfterStrip(const std::vector<cv::Mat>& before, const std::vector<cv::Mat>& after,
-                         const std::vector<Landmarks>& shapes)
-{
-    const cv::Size full = before.front().size();
-    cv::Rect box(0, 0, full.width, full.height);
-    double x0 = 1e18, y0 = 1e18, x1 = -1e18, y1 = -1e18;
-    for (const auto& s : shapes) {
-        if (!s.allFinite()) continue;
-        x0 = std::min(x0, s.col(0).minCoeff());
-        y0 = std::min(y0, s.col(1).minCoeff());
-        x1 = std::max(x1, s.col(0).maxCoeff());
-        y1 = std::max(y1, s.col(1).maxCoeff());
-    }
-    if (x1 > x0 && y1 > y0) {
-        // Room for the virtual forehead above the brows and a margin around.
-        const double w = x1 - x0, h = y1 - y0;
-        box = cv::Rect(cv::Point(static_cast<int>(x0 - 0.25 * w), static_cast<int>(y0 - 0.45 * h)),
-                       cv::Point(static_cast<int>(x1 + 0.25 * w), static_cast<int>(y1 + 0.15 * h))) &
-              box;
-    }
-    constexpr int kGap = 4;
-    const int n = static_cast<int>(before.size());
-    cv::Mat strip(2 * box.height + kGap, n * box.width + (n - 1) * kGap, CV_8UC3, cv::Scalar::all(255));
-    for (int k = 0; k < n; ++k) {
-        const int x = k * (box.width + kGap);
-        before[static_cast<size_t>(k)](box).copyTo(strip(cv::Rect(x, 0, box.width, box.height)));
-        after[static_cast<size_t>(k)](box).copyTo(strip(cv::Rect(x, box.height + kGap, box.width, box.height)));
-    }
-    return strip;
-}
-
-std::string jsonString(const std::string& s)
-{
-    std::string o = "\"";
-    for (const char ch : s) {
-        if (ch == '"' || ch == '\\') o += '\\';
-        if (static_cast<unsigned char>(ch) < 0x20) continue;
-        o += ch;
-    }
-    return o + "\"";
-}
-
-std::string jsonNumber(double v)
+// A figure as the messages print it: 3 decimals, "null" when undefined.
+std::string figure(double v)
 {
     if (!std::isfinite(v)) return "null";
     char buf[32];
@@ -216,70 +167,42 @@ int runResynth(int argc, char** argv)
     const auto faceScale = [&](const Landmarks& at) { return render::pasteScale(meanFace, at, co); };
 
     // Pass 1: parameters and colours.
-    const size_t nodes = model->nodes.size();
     std::vector<FrameParams> frames;
-    long unusable = 0, corrupted = 0;
+    std::vector<std::vector<render::NodeColour>> colours;  // per frame, per node (empty: no face)
+    eval::ResynthFigures figures;
+    long unusable = 0;
+    const render::FrameAnalysisOptions analysis{p.has("mean-face"), photometric == "own"};
     {
         gst::VideoReader reader(clip.videoPath);
-        cv::Mat bgr, analysed;
-        Landmarks analysedPoints;
+        cv::Mat bgr;
         double pts = 0;
-        std::vector<double> ownAlpha(nodes), ownBeta(nodes);  // the frame's own photometric normalisation
         // The landmark file knows the frame count; the container's guess can be
         // far off (GRID's program streams).
         ProgressBar bar("analyse", static_cast<long>(landmarks.size()), "frames");
         while (reader.next(bgr, pts)) {
             FrameParams f;
+            std::vector<render::NodeColour> fc;
             const size_t i = frames.size();
             if (reader.lastFrameCorrupted()) {
-                ++corrupted;  // grey before the first key frame: no face to replace
+                ++figures.undecodable;  // grey before the first key frame: no face to replace
             } else if (i < landmarks.size() && landmarks[i].allFinite()) {
                 try {
-                    render::toModelScale(bgr, landmarks[i], faceScale(landmarks[i]), analysed, analysedPoints);
-                    const shape::Shape2d ext = model::extendedShape(analysedPoints);
-                    f.c.resize(nodes);
-                    for (size_t k = 0; k < nodes; ++k) {
-                        const model::NodeAnalysis a = model->nodes[k].analyse(analysed, ext, model->sampling);
-                        f.c[k] = p.has("mean-face") ? Eigen::VectorXd() : a.c;
-                        ownAlpha[k] = a.alpha;
-                        ownBeta[k] = a.beta;
-                    }
-                    f.colours = recon.chooseColours(f.c);
-                    if (photometric == "own")
-                        for (size_t k = 0; k < nodes; ++k) {
-                            f.colours[k].alpha = ownAlpha[k];
-                            f.colours[k].beta = ownBeta[k];
-                        }
-                    f.face = true;
+                    render::FrameAnalysis a = render::analyseFrame(recon, bgr, landmarks[i], faceScale(landmarks[i]), analysis);
+                    f = {true, std::move(a.c)};
+                    fc = std::move(a.colours);
                 } catch (const DataError&) {
-                    f = FrameParams();  // the frame does not resemble the model: copied through
-                    ++unusable;
+                    ++unusable;  // the frame does not resemble the model: copied through
                 }
             }
             frames.push_back(std::move(f));
+            colours.push_back(std::move(fc));
             if (frames.size() % 25 == 0) bar.update(static_cast<long>(frames.size()));
         }
         bar.finish();
         for (const auto& w : reader.warnings()) std::fprintf(stderr, "warning: %s\n", w.c_str());
     }
     if (frames.empty()) throw FormatError(withPath(clip.videoPath, "has no video frames."));
-    if (!p.has("no-filter")) {
-        for (size_t b = 0; b < frames.size();) {
-            if (!frames[b].face) {
-                ++b;
-                continue;
-            }
-            size_t e = b;
-            while (e < frames.size() && frames[e].face) ++e;
-            std::vector<render::NodeColour> track(e - b);
-            for (size_t k = 0; k < nodes; ++k) {
-                for (size_t r = b; r < e; ++r) track[r - b] = std::move(frames[r].colours[k]);
-                render::filterColourTrajectory(track);
-                for (size_t r = b; r < e; ++r) frames[r].colours[k] = std::move(track[r - b]);
-            }
-            b = e;
-        }
-    }
+    if (!p.has("no-filter")) render::filterColourRuns(colours);
 
     // Pass 2: compose, composite, measure, encode.
     std::vector<size_t> stripAt;
@@ -289,16 +212,14 @@ int runResynth(int argc, char** argv)
     std::vector<Landmarks> stripShapes;
     render::Compositor compositor(co);
     render::FaceRender face;
-    std::vector<double> psnr, upperSsim;
-    std::vector<Comparison> compare;
+    std::vector<Comparison> compare;  // as figures.compared
     for (const auto& path : splitCommas(p.get("compare"), EmptyFields::Skip)) {
-        compare.push_back({path, std::make_unique<gst::VideoReader>(path), {}, {}});
+        compare.push_back({std::make_unique<gst::VideoReader>(path), {}});
+        figures.compared.push_back({path, {}});
         if (compare.back().reader->width() != info.width || compare.back().reader->height() != info.height)
             throw DataError(withPath(path, "is not the size of " + clip.videoPath + ", so it cannot be compared with it."));
     }
-    long noFace = 0, read = 0;
-    double detailDistance = 0, detailWeight = 0;  // over nodes and frames that looked detail up
-    long detailUses = 0;
+    long read = 0;
     {
         gst::VideoReader reader(clip.videoPath);
         cv::Mat bgr, composed, alpha, mask;
@@ -307,30 +228,27 @@ int runResynth(int argc, char** argv)
         for (size_t i = 0; reader.next(bgr, pts); ++i) {
             ++read;
             const cv::Mat* outFrame = &bgr;
-            for (auto& c : compare)
-                if (!c.reader->next(c.frame, pts))
-                    throw DataError(withPath(c.path, "has fewer frames than " + clip.videoPath + "."));
+            for (size_t v = 0; v < compare.size(); ++v)
+                if (!compare[v].reader->next(compare[v].frame, pts))
+                    throw DataError(withPath(figures.compared[v].path, "has fewer frames than " + clip.videoPath + "."));
             if (i < frames.size() && frames[i].face) {
                 recon.setRenderScale(faceScale(landmarks[i]));
-                recon.compose(frames[i].c, frames[i].colours, face);
+                recon.compose(frames[i].c, colours[i], face);
                 for (const auto& u : recon.detailUse())
-                    if (u.trainingFrame >= 0) {
-                        detailDistance += u.distance;
-                        detailWeight += u.weight;
-                        ++detailUses;
-                    }
+                    if (u.trainingFrame >= 0) figures.addDetailUse(u.distance, u.weight);
                 const render::ComposeResult r = compositor.compose(bgr, landmarks[i], face.rgba, face.shape, composed);
                 eval::replacedFaceMask(face.rgba, r, bgr.size(), alpha, mask);
                 const double db = eval::maskedPsnr(bgr, composed, mask);
                 if (std::isfinite(db)) {
-                    psnr.push_back(db);
+                    figures.psnr.push_back(db);
                     const double s = eval::ssim(bgr, composed, eval::upperFaceBox(landmarks[i], bgr.size()));
-                    if (std::isfinite(s)) upperSsim.push_back(s);
-                    for (auto& c : compare) c.psnr.push_back(eval::maskedPsnr(bgr, c.frame, mask));
+                    if (std::isfinite(s)) figures.upperSsim.push_back(s);
+                    for (size_t v = 0; v < compare.size(); ++v)
+                        figures.compared[v].psnr.push_back(eval::maskedPsnr(bgr, compare[v].frame, mask));
                 }
                 outFrame = &composed;
             } else {
-                ++noFace;
+                ++figures.noFace;
             }
             writer.write(*outFrame);
             if (p.has("strip") && std::find(stripAt.begin(), stripAt.end(), i) != stripAt.end()) {
@@ -348,42 +266,31 @@ int runResynth(int argc, char** argv)
     writer.finish();
     if (p.has("strip") && !stripBefore.empty()) plot::writePng(p.get("strip"), beforeAfterStrip(stripBefore, stripAfter, stripShapes));
 
-    const auto [mean, minimum] = meanAndMin(psnr);
-    const auto [ssimMean, ssimMin] = meanAndMin(upperSsim);
-    std::string compared;
-    for (const auto& c : compare) {
-        const auto [m, lo] = meanAndMin(c.psnr);
-        compared += std::string(compared.empty() ? "" : ",") + "{\"video\":" + jsonString(c.path) +
-                    ",\"psnr_mean\":" + jsonNumber(m) + ",\"psnr_min\":" + jsonNumber(lo) + "}";
+    figures.frames = static_cast<long>(frames.size());
+    for (const auto& c : figures.compared) {
+        const stats::Summary psnr = stats::summarise(c.psnr);
         std::printf("compare: %s: face PSNR mean %s dB, min %s dB over the same masks\n", c.path.c_str(),
-                    jsonNumber(m).c_str(), jsonNumber(lo).c_str());
+                    figure(psnr.mean).c_str(), figure(psnr.min).c_str());
     }
     const double wall = std::chrono::duration<double>(std::chrono::steady_clock::now() - t0).count();
-    if (detailUses)
+    if (figures.detailUses)
         std::printf("detail: %ld look-ups, mean distance to the nearest stored frame %.2f s.d., mean weight %.2f\n",
-                    detailUses, detailDistance / detailUses, detailWeight / detailUses);
+                    figures.detailUses, figures.meanDetailDistance(), figures.meanDetailWeight());
     if (p.has("psnr")) {
-        const std::string line = std::string("{\"clip\":") + jsonString(clip.videoPath) + ",\"output\":" + jsonString(out) +
-                                 ",\"frames\":" + std::to_string(frames.size()) + ",\"face_frames\":" +
-                                 std::to_string(psnr.size()) + ",\"no_face\":" + std::to_string(noFace) +
-                                 ",\"undecodable\":" + std::to_string(corrupted) +
-                                 ",\"psnr_mean\":" + jsonNumber(mean) + ",\"psnr_min\":" + jsonNumber(minimum) +
-                                 ",\"upper_ssim_mean\":" + jsonNumber(ssimMean) + ",\"upper_ssim_min\":" + jsonNumber(ssimMin) +
-                                 ",\"parent\":" + (ro.parentApproximation ? "true" : "false") + ",\"filter\":" +
-                                 (p.has("no-filter") ? "false" : "true") + ",\"photometric\":" + jsonString(photometric) +
-                                 ",\"scale_fit\":" + (co.scaleFit ? "true" : "false") +
-                                 ",\"colour_match\":" + (co.matchColour ? "true" : "false") +
-                                 ",\"mean_face\":" + (p.has("mean-face") ? "true" : "false") + ",\"seconds\":" +
-                                 jsonNumber(wall) + (compare.empty() ? "" : ",\"compare\":[" + compared + "]") + "}\n";
+        const eval::ResynthSettings settings{clip.videoPath, out,  photometric,      ro.parentApproximation, !p.has("no-filter"),
+                                             co.scaleFit,    co.matchColour, p.has("mean-face"), wall};
         std::ofstream f(p.get("psnr"), std::ios::app);
-        if (!(f << line) || !f.flush()) throw IoError(withPath(p.get("psnr"), "cannot append the PSNR line."));
+        if (!(f << eval::toJsonLine(figures, settings) << "\n") || !f.flush())
+            throw IoError(withPath(p.get("psnr"), "cannot append the PSNR line."));
     }
+    const stats::Summary psnr = stats::summarise(figures.psnr), ssim = stats::summarise(figures.upperSsim);
     std::printf("resynth: %s: %zu frames (%ld without a usable face copied through, %ld of them not like the model, "
                 "%ld not decodable; "
                 "%lld background warps skipped as folding); face PSNR mean %s dB, min %s dB; upper-face SSIM mean %s; "
                 "%.1f s (%.1f ms/frame) -> %s\n",
-                clip.videoPath.c_str(), frames.size(), noFace, unusable, corrupted, static_cast<long long>(compositor.foldedFrames()),
-                jsonNumber(mean).c_str(), jsonNumber(minimum).c_str(), jsonNumber(ssimMean).c_str(), wall, 1e3 * wall / frames.size(), out.c_str());
+                clip.videoPath.c_str(), frames.size(), figures.noFace, unusable, figures.undecodable,
+                static_cast<long long>(compositor.foldedFrames()), figure(psnr.mean).c_str(), figure(psnr.min).c_str(),
+                figure(ssim.mean).c_str(), wall, 1e3 * wall / frames.size(), out.c_str());
     return 0;
 }
 

@@ -2,6 +2,8 @@
 # per subcommand; every command is a thin layer over lib/ and plugins/common.
 tool_sources = files('main.cpp', 'cli.cpp', 'audio_input.cpp', 'feature_output.cpp', 'landmark_cache.cpp', 'model_input.cpp', 'plot.cpp',
   'synth_training.cpp', 'eval_report.cpp', 'video_output.cpp', 'model_selection.cpp', 'detail_stage.cpp')
+# hierface resynth's before/after strip.
+tool_sources += files('before_after_strip.cpp')
 # hierface redub: the model side, the pipeline, the plugin in-process.
 tool_sources += files('redub_model.cpp', 'redub_pipeline.cpp', 'redub_scale.cpp', 'hierface_elements.cpp')
 foreach c : ['features', 'speech', 'synthetic', 'track', 'build', 'inspect', 'modes', 'analyse',

@@ -2,7 +2,8 @@
 # trajectories (blinks.hpp), face-region PSNR (face_psnr.hpp) and SSIM
 # (ssim.hpp), picture sharpness and flicker against the original
 # (sharpness.hpp, detail_meter.hpp); the speech-driven synthesis evaluation
-# (synthesis_eval.hpp, synthesis_configs.hpp, cross_validation.hpp).
+# (synthesis_eval.hpp, synthesis_configs.hpp, cross_validation.hpp) and the
+# figures of a resynthesised clip (resynth_figures.hpp).
 hf_lib_incdirs += include_directories('include')
 hf_lib_sources += files(
   'src/blinks.cpp',
@@ -13,6 +14,7 @@ hf_lib_sources += files(
   'src/judge.cpp',
   'src/judge_json.cpp',
   'src/loudness_baseline.cpp',
+  'src/resynth_figures.cpp',
   'src/sharpness.cpp',
   'src/silence.cpp',
   'src/synthesis_configs.cpp',

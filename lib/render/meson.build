@@ -10,6 +10,7 @@ hf_lib_sources += files(
   'src/compositor_paste.cpp',
   'src/antialias.cpp',
   'src/footage_scale.cpp',
+  'src/frame_analysis.cpp',
   'src/reconstructor.cpp',
   'src/temporal_filter.cpp',
 )

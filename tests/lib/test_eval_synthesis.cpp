@@ -3,11 +3,12 @@
 // synthesis scores exactly 0 and a shifted one has a known lag), sampling at
 // video frames, the mouth opening of a node's shape, the loudness and k-NN
 // baselines, the list of configurations (through a fake synthesiser), the
-// protocol, cross-validation folds and pooling.
+// protocol, cross-validation folds and pooling, and the resynthesis line.
 #include "hierface/core/error.hpp"
 #include "hierface/eval/cross_validation.hpp"
 #include "hierface/eval/judge.hpp"
 #include "hierface/eval/loudness_baseline.hpp"
+#include "hierface/eval/resynth_figures.hpp"
 #include "hierface/eval/synthesis_configs.hpp"
 #include "hierface/eval/synthesis_eval.hpp"
 #include "hierface/eval/trajectory.hpp"
@@ -15,6 +16,7 @@
 #include "synthetic_frames.hpp"
 
 #include <gtest/gtest.h>
+#include <nlohmann/json.hpp>
 
 #include <cmath>
 #include <limits>
@@ -483,6 +485,58 @@ TEST(Evaluate, ScoresEveryConfigurationOnEverySentenceAndPoolsSilence)
     EXPECT_EQ(silence.frames, 10) << "5 still frames per sentence";
     EXPECT_NEAR(silence.sdRatio(), 1.0, 1e-12);
     EXPECT_NEAR(silence.meanOffset(), 0.0, 1e-12);
+}
+
+// ---- the resynthesis line ----
+
+TEST(ResynthFigures, JsonLineHasItsFieldsInOrderRoundedAndEscaped)
+{
+    ResynthFigures f;
+    f.frames = 10;
+    f.noFace = 2;
+    f.undecodable = 1;
+    f.psnr = {30.0, 36.12349, 33.0};
+    f.compared.push_back({"re\"encode.mp4", {20.0, 21.0, 22.0}});
+    f.compared.push_back({"empty.mp4", {}});
+    f.addDetailUse(1.0, 0.5);
+    f.addDetailUse(3.0, 0.25);
+    EXPECT_EQ(f.meanDetailDistance(), 2.0);
+    EXPECT_EQ(f.meanDetailWeight(), 0.375);
+    EXPECT_TRUE(std::isnan(ResynthFigures().meanDetailDistance()));
+
+    ResynthSettings s;
+    s.clip = "dir/a\nb\x01.mpg";  // control characters are escaped, not dropped
+    s.output = "out\xff.mp4";    // not UTF-8: replaced, not an exception
+    s.photometric = "lut";
+    s.filter = false;
+    s.seconds = 1.23456;
+    const std::string line = toJsonLine(f, s);
+    EXPECT_EQ(line.find('\n'), std::string::npos);
+    const auto j = nlohmann::ordered_json::parse(line);
+    std::vector<std::string> keys;
+    for (auto it = j.begin(); it != j.end(); ++it) keys.push_back(it.key());
+    EXPECT_EQ(keys, (std::vector<std::string>{"clip", "output", "frames", "face_frames", "no_face", "undecodable", "psnr_mean",
+                                              "psnr_min", "upper_ssim_mean", "upper_ssim_min", "parent", "filter",
+                                              "photometric", "scale_fit", "colour_match", "mean_face", "seconds", "compare"}));
+    EXPECT_EQ(j["clip"], "dir/a\nb\x01.mpg");
+    EXPECT_EQ(j["frames"], 10);
+    EXPECT_EQ(j["face_frames"], 3);
+    EXPECT_EQ(j["no_face"], 2);
+    EXPECT_EQ(j["undecodable"], 1);
+    EXPECT_DOUBLE_EQ(j["psnr_mean"].get<double>(), 33.041);  // 99.12349 / 3 to 3 decimals
+    EXPECT_EQ(j["psnr_min"], 30.0);
+    EXPECT_TRUE(j["upper_ssim_mean"].is_null()) << "no SSIM measured";
+    EXPECT_EQ(j["filter"], false);
+    EXPECT_EQ(j["parent"], true);
+    EXPECT_DOUBLE_EQ(j["seconds"].get<double>(), 1.235);
+    ASSERT_EQ(j["compare"].size(), 2u);
+    EXPECT_EQ(j["compare"][0]["video"], "re\"encode.mp4");
+    EXPECT_EQ(j["compare"][0]["psnr_mean"], 21.0);
+    EXPECT_EQ(j["compare"][0]["psnr_min"], 20.0);
+    EXPECT_TRUE(j["compare"][1]["psnr_mean"].is_null());
+
+    f.compared.clear();
+    EXPECT_FALSE(nlohmann::json::parse(toJsonLine(f, s)).contains("compare")) << "only when videos were compared";
 }
 
 }  // namespace

@@ -10,6 +10,7 @@
 #include "hierface/eval/ssim.hpp"
 #include "hierface/render/compositor.hpp"
 #include "hierface/render/footage_scale.hpp"
+#include "hierface/render/frame_analysis.hpp"
 #include "hierface/render/reconstructor.hpp"
 #include "hierface/texture/yiq.hpp"
 
@@ -179,6 +180,58 @@ TEST(FootageClippedLight, ClippedSkinDoesNotBiasTheMatch)
                 matched.fit.colourGain / native.fit.colourGain, gain, matched.psnr, native.psnr);
     EXPECT_NEAR(matched.fit.colourGain / native.fit.colourGain, gain, 0.06);
     EXPECT_GE(matched.psnr, native.psnr - 2.0) << "native " << native.psnr << ", clipped share " << clippedShare;
+}
+
+// hierface resynth's pass 1: every node's c at the model's scale, the
+// colours chosen for them; the mean face keeps c empty, "own" light takes
+// the frame's α, β.
+TEST(FrameAnalysis, EveryNodesParametersAndTheirColours)
+{
+    const Frame f = syntheticFrame(0, 20);
+    cv::Mat big;
+    cv::resize(f.bgr, big, f.bgr.size() * 2, 0, 0, cv::INTER_CUBIC);
+    const Landmarks at = rescaleLandmarks(f.points, f.bgr.cols, f.bgr.rows, big.cols, big.rows);
+    Reconstructor recon(model1());
+    const double scale = pasteScale(recon.meanFaceShape(), at, {});
+    ASSERT_NEAR(scale, 2.0, 0.2);
+
+    cv::Mat analysed;
+    Landmarks points;
+    toModelScale(big, at, scale, analysed, points);
+    const shape::Shape2d ext = model::extendedShape(points);
+    const auto& nodes = recon.model().nodes;
+    std::vector<Eigen::VectorXd> c;
+    std::vector<model::NodeAnalysis> direct;
+    for (const auto& n : nodes) {
+        direct.push_back(n.analyse(analysed, ext, recon.model().sampling));
+        c.push_back(direct.back().c);
+    }
+    Reconstructor reference(model1());
+    const std::vector<NodeColour> colours = reference.chooseColours(c);
+
+    const FrameAnalysis a = analyseFrame(recon, big, at, scale);
+    ASSERT_EQ(a.c.size(), nodes.size());
+    ASSERT_EQ(a.colours.size(), nodes.size());
+    for (size_t k = 0; k < nodes.size(); ++k) {
+        EXPECT_EQ(a.c[k], c[k]) << nodes[k].name << ": analysed at the model's scale";
+        EXPECT_EQ(a.colours[k].lutRow, colours[k].lutRow) << nodes[k].name;
+        EXPECT_EQ(a.colours[k].alpha, colours[k].alpha) << nodes[k].name;
+    }
+
+    const FrameAnalysis mean = analyseFrame(recon, big, at, scale, {true, false});
+    const std::vector<NodeColour> meanColours = reference.chooseColours(std::vector<Eigen::VectorXd>(nodes.size()));
+    for (size_t k = 0; k < nodes.size(); ++k) {
+        EXPECT_EQ(mean.c[k].size(), 0) << nodes[k].name;
+        EXPECT_EQ(mean.colours[k].lutRow, meanColours[k].lutRow) << nodes[k].name;
+    }
+
+    const FrameAnalysis own = analyseFrame(recon, big, at, scale, {false, true});
+    for (size_t k = 0; k < nodes.size(); ++k) {
+        EXPECT_EQ(own.colours[k].alpha, direct[k].alpha) << nodes[k].name;
+        EXPECT_EQ(own.colours[k].beta, direct[k].beta) << nodes[k].name;
+        EXPECT_EQ(own.colours[k].lutRow, colours[k].lutRow) << "the LUT row is still chosen";
+    }
+    EXPECT_NE(own.colours[0].alpha, colours[0].alpha) << "the example must tell the frame's light from the LUT's";
 }
 
 }  // namespace

@@ -429,4 +429,37 @@ TEST(ColourFilter, ShortTrajectoriesStayAndMixedLengthsAreRefused)
     EXPECT_THROW(hf::render::filterColourTrajectory(mixed), hf::InvalidArgument);
 }
 
+// A clip's colours are filtered run by run: a frame without a face ends a
+// run, so each run comes out as if filtered alone, node by node.
+TEST(ColourFilter, RunsOfFramesWithAFaceAreFilteredApart)
+{
+    using hf::render::NodeColour;
+    const std::vector<NodeColour> a0 = randomColours(5, 21), a1 = randomColours(5, 22), b0 = randomColours(4, 23),
+                                  b1 = randomColours(4, 24);
+    std::vector<std::vector<NodeColour>> frames;
+    for (size_t r = 0; r < 5; ++r) frames.push_back({a0[r], a1[r]});
+    frames.emplace_back();  // no face
+    for (size_t r = 0; r < 4; ++r) frames.push_back({b0[r], b1[r]});
+    std::vector<std::vector<NodeColour>> want0 = {a0, a1, b0, b1};
+    for (auto& w : want0) hf::render::filterColourTrajectory(w);
+
+    hf::render::filterColourRuns(frames);
+    ASSERT_EQ(frames.size(), 10u);
+    EXPECT_TRUE(frames[5].empty());
+    for (size_t r = 0; r < 5; ++r) {
+        EXPECT_EQ(frames[r][0].iCoefficients, want0[0][r].iCoefficients) << r;
+        EXPECT_EQ(frames[r][1].beta, want0[1][r].beta) << r;
+    }
+    for (size_t r = 0; r < 4; ++r) {
+        EXPECT_EQ(frames[6 + r][0].qCoefficients, want0[2][r].qCoefficients) << r;
+        EXPECT_EQ(frames[6 + r][1].alpha, want0[3][r].alpha) << r;
+    }
+
+    std::vector<std::vector<NodeColour>> none(3);
+    hf::render::filterColourRuns(none);
+    EXPECT_EQ(none.size(), 3u);
+    std::vector<std::vector<NodeColour>> uneven = {{a0[0], a1[0]}, {a0[1]}};
+    EXPECT_THROW(hf::render::filterColourRuns(uneven), hf::InvalidArgument);
+}
+
 }  // namespace

@@ -33,4 +33,27 @@ void filterColourTrajectory(std::vector<NodeColour>& colours)
     }
 }
 
+void filterColourRuns(std::vector<std::vector<NodeColour>>& frames)
+{
+    for (size_t b = 0; b < frames.size();) {
+        if (frames[b].empty()) {
+            ++b;
+            continue;
+        }
+        const size_t nodes = frames[b].size();
+        size_t e = b;
+        for (; e < frames.size() && !frames[e].empty(); ++e)
+            if (frames[e].size() != nodes)
+                throw InvalidArgument("Frame " + std::to_string(e) + " has colours for " + std::to_string(frames[e].size()) +
+                                      " nodes, the run it belongs to " + std::to_string(nodes) + ".");
+        std::vector<NodeColour> track(e - b);
+        for (size_t k = 0; k < nodes; ++k) {
+            for (size_t r = b; r < e; ++r) track[r - b] = std::move(frames[r][k]);
+            filterColourTrajectory(track);
+            for (size_t r = b; r < e; ++r) frames[r][k] = std::move(track[r - b]);
+        }
+        b = e;
+    }
+}
+
 }  // namespace hf::render
