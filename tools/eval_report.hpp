@@ -1,10 +1,12 @@
 // The report of `hierface eval`: per configuration and sentence the
-// trajectory scores (lib/eval trajectory.hpp), their means and s.d.,
+// trajectory scores (lib/eval trajectory.hpp), their means and s.d.
+// (stats::summarise),
 // summary.json, index.html, and one PNG per sentence with the first modes
 // and the mouth opening of the truth and the main configurations.
 #pragma once
 
 #include "hierface/eval/silence.hpp"
+#include "hierface/eval/synthesis_eval.hpp"
 #include "hierface/eval/trajectory.hpp"
 
 #include <Eigen/Core>
@@ -44,5 +46,11 @@ private:
     std::string dir_;
     std::vector<Config> configs_;
 };
+
+// The report of an evaluation (every configuration with its silence
+// figures) written into `dir` (made if missing).
+void writeEvalReport(const eval::EvalResult& result, const std::string& dir);
+// One configuration's means on one line (EvalReport::summaryLine).
+std::string summaryLine(const eval::ConfigResult& config);
 
 }  // namespace hf::cli

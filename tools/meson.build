@@ -2,6 +2,8 @@
 # per subcommand; every command is a thin layer over lib/ and plugins/common.
 tool_sources = files('main.cpp', 'cli.cpp', 'audio_input.cpp', 'feature_output.cpp', 'clip_tracking.cpp', 'model_input.cpp', 'plot.cpp',
   'synth_training.cpp', 'eval_report.cpp', 'video_output.cpp', 'detail_stage.cpp')
+# hierface resynth's before/after strip.
+tool_sources += files('before_after_strip.cpp')
 foreach c : ['features', 'speech', 'synthetic', 'track', 'build', 'inspect', 'modes', 'analyse',
           'judge', 'render', 'resynth', 'synth', 'select', 'eval', 'redub', 'detail', 'upgrade']
   tool_sources += files('cmd_' + c + '.cpp')
