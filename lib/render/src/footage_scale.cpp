@@ -3,6 +3,7 @@
 #include "hierface/core/error.hpp"
 #include "hierface/core/landmark_playback.hpp"
 #include "hierface/render/compositor.hpp"
+#include "hierface/stats/summary.hpp"
 
 #include <opencv2/imgproc.hpp>
 
@@ -35,8 +36,8 @@ cv::Size streamFaceSize(const Landmarks& meanFace, cv::Size canvas, const std::v
     for (const Landmarks& l : background)
         if (l.allFinite()) scales.push_back(pasteScale(meanFace, l, options));
     if (scales.empty()) return {};
-    std::nth_element(scales.begin(), scales.begin() + long(scales.size() / 2), scales.end());
-    const double s = std::clamp(scales[scales.size() / 2], kMinRenderScale, kMaxRenderScale);
+    // The upper median: always one frame's own scale.
+    const double s = std::clamp(stats::summarise(scales).upperMedian, kMinRenderScale, kMaxRenderScale);
     if (scaleOut) *scaleOut = s;
     if (std::abs(s - 1.0) <= kAnalyseAsIsWithin) return {};
     return {std::max(1, int(std::lround(canvas.width * s))), std::max(1, int(std::lround(canvas.height * s)))};
