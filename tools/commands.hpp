@@ -22,5 +22,9 @@ int runSynth(int argc, char** argv);
 int runSelect(int argc, char** argv);
 int runEval(int argc, char** argv);
 int runRedub(int argc, char** argv);
+int runMcgurk(int argc, char** argv);
+// hierface mcgurk's subcommands (cmd_mcgurk.cpp dispatches)
+int runMcgurkStimuli(int argc, char** argv);
+int runMcgurkAnalyse(int argc, char** argv);
 
 }  // namespace hf::cli

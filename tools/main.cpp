@@ -32,6 +32,7 @@ const Command kCommands[] = {
     {"select", "model selection: NLL of the HMCM's HMM and SAM's GMM over k and retained energy (table + plot)", hf::cli::runSelect},
     {"eval", "evaluate speech-driven synthesis on held-out sentences against baselines (HTML report)", hf::cli::runEval},
     {"redub", "re-dub footage with new speech: the model's mouth driven by it, pasted in, encoded with it", hf::cli::runRedub},
+    {"mcgurk", "the McGurk perceptual test: make its stimuli, serve them, analyse the answers", hf::cli::runMcgurk},
     {"judge", "lip-sync judge: mouth-opening correlation, lag and landmark distance of two videos", hf::cli::runJudge},
     {"synthetic", "generate a synthetic speaker corpus with exact landmarks", hf::cli::runSynthetic},
 };

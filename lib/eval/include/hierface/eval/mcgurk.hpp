@@ -268,4 +268,15 @@ struct Analysis {
 // the table lacks or a practice tuple.
 Analysis analyse(const TupleTable& table, const std::vector<Results>& results, const Manifest* manifest = nullptr);
 
+// ---- Report ---------------------------------------------------------------
+
+// The analysis as JSON (docs/file-formats.md "McGurk analysis"): what
+// reports/mcgurk.py plots and tabulates. Rates are fractions, NaN as null;
+// `table` adds each tuple's words and source.
+std::string analysisJson(const Analysis& analysis, const TupleTable& table);
+// One row per tuple x type x size, and per participant x type, with the
+// counts and McGurk rates of both schemes (RFC 4180, LF line ends).
+std::string tupleRatesCsv(const Analysis& analysis);
+std::string participantRatesCsv(const Analysis& analysis);
+
 }  // namespace hf::eval::mcgurk
