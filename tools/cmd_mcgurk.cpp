@@ -14,6 +14,7 @@
 #include <sys/socket.h>
 #include <unistd.h>
 
+#include <csignal>
 #include <cstdio>
 #include <cstring>
 #include <filesystem>
@@ -62,7 +63,7 @@ int runMcgurkServe(int argc, char** argv)
     const int rc = runProgram({"/usr/bin/python3", "-m", "http.server", std::to_string(port), "--bind", "127.0.0.1",
                                "--directory", dir});
     // Ctrl-C reaches the server too (same process group): a normal end.
-    return rc == 0 || rc == 128 + 2 ? 0 : 1;
+    return rc == 0 || rc == 128 + SIGINT || rc == 128 + SIGTERM ? 0 : 1;
 }
 
 }  // namespace

@@ -141,7 +141,16 @@ int runMcgurkStimuli(int argc, char** argv)
     }
     if (sentences.empty()) throw DataError(p.get("corpus") + ": no clip has a word alignment (<id>.align).");
     const std::vector<TupleCut> cuts = planStimuli(table, sentences, cut);
-    const gst::RedubModel model = gst::loadRedubModel(p.get("model"));
+    const gst::RedubModel model = [&] {
+        try {
+            return gst::loadRedubModel(p.get("model"));
+        } catch (const FormatError& e) {
+            std::string why = e.what();
+            if (!why.empty() && why.back() == '.') why.pop_back();
+            throw FormatError(why + "; the synthetic clips need a model with /speech and /synth (hierface build "
+                                    "trains both, hierface synth adds /synth).");
+        }
+    }();
 
     const std::string out = p.get("out");
     for (const char* sub : {"clips", "sentences"}) {
