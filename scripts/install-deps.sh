@@ -19,6 +19,8 @@ packages=(
   gstreamer1.0-plugins-bad gstreamer1.0-plugins-ugly gstreamer1.0-libav
   # tests: GoogleTest, reference MFCCs, speech for the synthetic speaker, h5py round trip
   libgtest-dev libgmock-dev sphinxbase-utils espeak-ng python3-h5py python3-numpy valgrind
+  # HTML reports' figures (reports/*.py run by /usr/bin/python3)
+  python3-matplotlib
   # browser test of the McGurk web runner (tests/web: playwright-core from npm drives chromium)
   nodejs chromium
   # benchmarks: whole-process timings (bench/startup.sh)
