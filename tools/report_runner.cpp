@@ -33,8 +33,8 @@ void makeReport(const std::string& name, const std::string& dir)
 {
     const std::string script = reportScript(name);
     const std::string missing = " (install python3-matplotlib, scripts/install-deps.sh; " + dir +
-                                " holds the report's JSON, and hierface can write the report later by running "
-                                "/usr/bin/python3 " + script + " " + dir + ").";
+                                " holds the report's JSON: write the report later with /usr/bin/python3 " + script +
+                                " " + dir + ").";
     if (access(kPython, X_OK) != 0) throw IoError(std::string("cannot write the report: ") + kPython + " is missing" + missing);
     const int rc = runProgram({kPython, script, dir});
     if (rc == kNoMatplotlib) throw IoError("cannot write the report: python3 cannot import matplotlib" + missing);
