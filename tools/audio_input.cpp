@@ -14,7 +14,10 @@ std::vector<float> readSpeech(const std::string& path, int sampleRate, const std
 {
     std::vector<std::string> warnings;
     std::vector<float> samples;
-    if (audio::isReadableAudioFile(path)) {
+    // libsndfile only when no resampling is needed: every resampled path
+    // (training clips, the mfcc element's pipelines, live input) goes through
+    // GStreamer's audioresample, so one filter makes every feature.
+    if (audio::isReadableAudioFile(path) && audio::audioFileInfo(path).sampleRate == sampleRate) {
         samples = audio::readAudioFile(path, sampleRate);
     } else {
         std::error_code ec;

@@ -1,9 +1,10 @@
 // Reading speech for the CLI, with checks for unusable audio. Audio files
-// libsndfile reads (WAV, FLAC, Ogg, ...) go straight to lib/audio's reader
-// and resampler, so `hierface features x.wav` never starts GStreamer (its
-// initialisation and registry cost more than the analysis); anything else
-// (video clips) goes through the media reader (GStreamer decodebin,
-// audioresample).
+// libsndfile reads (WAV, FLAC, Ogg, ...) at the analysis rate go straight to
+// lib/audio's reader, so `hierface features x.wav` never starts GStreamer
+// (its initialisation and registry cost more than the analysis); anything
+// that needs resampling, and anything else (video clips), goes through the
+// media reader (GStreamer decodebin, audioresample) — the one resampler of
+// every feature path, the mfcc element's pipelines and live input included.
 #pragma once
 
 #include <string>

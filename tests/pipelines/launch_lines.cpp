@@ -8,9 +8,16 @@
 #include <gst/gst.h>
 #include <gtest/gtest.h>
 
+#include <algorithm>
 #include <cmath>
+#include <cstdio>
 #include <cstdlib>
+#include <cstring>
 #include <filesystem>
+#include <fstream>
+#include <iterator>
+#include <string>
+#include <vector>
 
 namespace {
 
@@ -83,3 +90,57 @@ TEST(FeaturesScript, WritesOneFrameOf13FloatsPer20ms)
 }
 
 }  // namespace
+
+namespace {
+
+// A .npy file of float32 (version 1.0), as hierface features writes it.
+std::vector<float> readNpy(const std::string& path)
+{
+    std::ifstream in(path, std::ios::binary);
+    std::string bytes((std::istreambuf_iterator<char>(in)), std::istreambuf_iterator<char>());
+    if (bytes.size() < 10 || bytes.compare(0, 6, "\x93NUMPY") != 0) return {};
+    const size_t header = 10 + (unsigned char)bytes[8] + 256u * (unsigned char)bytes[9];
+    std::vector<float> v((bytes.size() - header) / sizeof(float));
+    std::memcpy(v.data(), bytes.data() + header, v.size() * sizeof(float));
+    return v;
+}
+
+std::vector<float> readF32(const std::string& path)
+{
+    std::ifstream in(path, std::ios::binary);
+    std::string bytes((std::istreambuf_iterator<char>(in)), std::istreambuf_iterator<char>());
+    std::vector<float> v(bytes.size() / sizeof(float));
+    std::memcpy(v.data(), bytes.data(), v.size() * sizeof(float));
+    return v;
+}
+
+}  // namespace
+
+// One resampler on every feature path: a WAV at 22.05 kHz gives the same
+// features through `hierface features` (the file path) as through the mfcc
+// element behind audioresample (pipelines/features.sh, the path of training
+// clips and live input).
+TEST(FeaturesScript, AResampledWavGivesTheFeaturesOfTheCommandLine)
+{
+    HF_REQUIRE_PROGRAM("gst-launch-1.0");
+    const char* root = std::getenv("HIERFACE_SOURCE_ROOT");
+    ASSERT_NE(root, nullptr);
+    const std::string dir = hf::test::scratchDir("features-resampled");
+    const std::string wav = dir + "/speech-22k.wav";
+    const std::string make = "gst-launch-1.0 -q filesrc location=" + hf::test::testDataDir() +
+                             "/mfcc/lj001-0001_1.0-2.5s_16k.wav ! wavparse ! audioconvert ! audioresample ! "
+                             "audio/x-raw,rate=22050,format=S16LE ! wavenc ! filesink location=" + wav;
+    ASSERT_EQ(std::system(make.c_str()), 0) << make;
+    const std::string element = dir + "/element.f32", tool = dir + "/tool.npy";
+    const std::string script = std::string(root) + "/pipelines/features.sh " + wav + " " + element + " cmn=none cvn=none";
+    ASSERT_EQ(std::system(script.c_str()), 0) << script;
+    const auto r = hf::test::runTool("features " + wav + " --cmn none --cvn none -o " + tool, dir);
+    ASSERT_EQ(r.status, 0) << r.err;
+    const std::vector<float> a = readF32(element), b = readNpy(tool);
+    ASSERT_GT(a.size(), 13u * 50);
+    ASSERT_EQ(a.size(), b.size());
+    float worst = 0.0f;
+    for (size_t i = 0; i < a.size(); ++i) worst = std::max(worst, std::fabs(a[i] - b[i]));
+    std::printf("resampled WAV: %zu frames, largest difference %.3g\n", a.size() / 13, double(worst));
+    EXPECT_LE(worst, 1e-5f);
+}
