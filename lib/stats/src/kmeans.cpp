@@ -1,6 +1,7 @@
 // k-means++ seeding followed by Lloyd iterations, best of several restarts.
 #include "hierface/stats/kmeans.hpp"
 
+#include "hierface/core/checks.hpp"
 #include "hierface/core/error.hpp"
 
 #include <algorithm>
@@ -72,14 +73,9 @@ double assign(const Eigen::MatrixXd& data, const Eigen::MatrixXd& centres, Eigen
 
 KMeansResult kmeans(const Eigen::MatrixXd& data, const KMeansOptions& options)
 {
-    if (options.k < 1)
-        throw InvalidArgument("k-means k " + std::to_string(options.k) + " must be at least 1.");
-    if (options.maxIterations < 1)
-        throw InvalidArgument("k-means maxIterations " + std::to_string(options.maxIterations) +
-                              " must be at least 1.");
-    if (options.restarts < 1)
-        throw InvalidArgument("k-means restarts " + std::to_string(options.restarts) +
-                              " must be at least 1.");
+    requireAtLeast(options.k, 1, "k-means k");
+    requireAtLeast(options.maxIterations, 1, "k-means maxIterations");
+    requireAtLeast(options.restarts, 1, "k-means restarts");
     if (data.rows() < 1) throw InvalidArgument("k-means data has zero dimensions.");
     if (!data.allFinite()) throw InvalidArgument("k-means data has a non-finite value.");
     if (data.cols() < options.k)

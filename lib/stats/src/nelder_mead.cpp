@@ -2,6 +2,7 @@
 // only reads and writes them.
 #include "hierface/stats/nelder_mead.hpp"
 
+#include "hierface/core/checks.hpp"
 #include "hierface/core/error.hpp"
 
 #include <algorithm>
@@ -20,12 +21,8 @@ constexpr double kShrink = 0.5;
 
 void validate(const NelderMeadOptions& o)
 {
-    if (o.maxIterations < 1)
-        throw InvalidArgument("Nelder–Mead maxIterations " + std::to_string(o.maxIterations) +
-                              " must be at least 1.");
-    if (o.maxEvaluations < 1)
-        throw InvalidArgument("Nelder–Mead maxEvaluations " + std::to_string(o.maxEvaluations) +
-                              " must be at least 1.");
+    requireAtLeast(o.maxIterations, 1, "Nelder–Mead maxIterations");
+    requireAtLeast(o.maxEvaluations, 1, "Nelder–Mead maxEvaluations");
     if (!(o.fTolerance >= 0.0) || !(o.xTolerance >= 0.0))
         throw InvalidArgument("Nelder–Mead tolerances must be non-negative numbers.");
     for (Eigen::Index i = 0; i < o.initialStep.size(); ++i)

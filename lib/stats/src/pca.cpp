@@ -1,6 +1,7 @@
 // PcaModel and the direct fits (SVD, Turk–Pentland).
 #include "hierface/stats/pca.hpp"
 
+#include "hierface/core/checks.hpp"
 #include "hierface/core/error.hpp"
 #include "pca_internal.hpp"
 
@@ -17,21 +18,11 @@ namespace detail {
 
 void validateOptions(const PcaOptions& options)
 {
-    if (!(options.energy > 0.0 && options.energy <= 1.0))
-        throw InvalidArgument("PCA energy " + std::to_string(options.energy) +
-                              " is outside (0, 1].");
-    if (!(options.workingEnergy > 0.0 && options.workingEnergy <= 1.0))
-        throw InvalidArgument("PCA workingEnergy " + std::to_string(options.workingEnergy) +
-                              " is outside (0, 1].");
-    if (options.maxModes < 0)
-        throw InvalidArgument("PCA maxModes " + std::to_string(options.maxModes) +
-                              " is negative.");
-    if (options.maxWorkingModes < 0)
-        throw InvalidArgument("PCA maxWorkingModes " + std::to_string(options.maxWorkingModes) +
-                              " is negative.");
-    if (options.blockSize < 1)
-        throw InvalidArgument("PCA blockSize " + std::to_string(options.blockSize) +
-                              " must be at least 1.");
+    requireFraction(options.energy, "PCA energy");
+    requireFraction(options.workingEnergy, "PCA workingEnergy");
+    requireAtLeast(options.maxModes, 0, "PCA maxModes");
+    requireAtLeast(options.maxWorkingModes, 0, "PCA maxWorkingModes");
+    requireAtLeast(options.blockSize, 1, "PCA blockSize");
 }
 
 void validateFinite(const Eigen::Ref<const Eigen::MatrixXd>& data, const char* what)
@@ -283,26 +274,27 @@ Eigen::MatrixXd centredCopy(const Eigen::MatrixXd& data, Eigen::VectorXd& mean)
     return g;
 }
 
+// The checked, centred data through one eigenspace solver.
+template <class Solver>
+PcaModel fitCentred(const Eigen::MatrixXd& data, const PcaOptions& options, Solver solve)
+{
+    detail::validateOptions(options);
+    detail::requireSamples(data, "the PCA data matrix");
+    Eigen::VectorXd mean;
+    const Eigen::MatrixXd g = centredCopy(data, mean);
+    return detail::toModel(solve(g, std::move(mean), options.energy, options.maxModes));
+}
+
 }  // namespace
 
 PcaModel fitPcaSvd(const Eigen::MatrixXd& data, const PcaOptions& options)
 {
-    detail::validateOptions(options);
-    detail::requireSamples(data, "the PCA data matrix");
-    Eigen::VectorXd mean;
-    const Eigen::MatrixXd g = centredCopy(data, mean);
-    return detail::toModel(
-        detail::eigenspaceSvd(g, std::move(mean), options.energy, options.maxModes));
+    return fitCentred(data, options, detail::eigenspaceSvd);
 }
 
 PcaModel fitPcaTurkPentland(const Eigen::MatrixXd& data, const PcaOptions& options)
 {
-    detail::validateOptions(options);
-    detail::requireSamples(data, "the PCA data matrix");
-    Eigen::VectorXd mean;
-    const Eigen::MatrixXd g = centredCopy(data, mean);
-    return detail::toModel(
-        detail::eigenspaceTurkPentland(g, std::move(mean), options.energy, options.maxModes));
+    return fitCentred(data, options, detail::eigenspaceTurkPentland);
 }
 
 PcaModel fitPca(const Eigen::MatrixXd& data, const PcaOptions& options)

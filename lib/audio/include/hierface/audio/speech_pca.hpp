@@ -25,15 +25,11 @@
 #pragma once
 
 #include "hierface/audio/mfcc.hpp"
+#include "hierface/io/model_file_fwd.hpp"
 #include "hierface/stats/pca.hpp"
 
 #include <Eigen/Core>
 #include <vector>
-
-namespace hf::io {
-class ModelWriter;
-class ModelReader;
-}  // namespace hf::io
 
 namespace hf::audio {
 

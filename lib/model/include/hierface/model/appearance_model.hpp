@@ -7,15 +7,11 @@
 // Thread safety: immutable value type; const methods are reentrant.
 #pragma once
 
+#include "hierface/io/model_file_fwd.hpp"
 #include "hierface/stats/pca.hpp"
 
 #include <Eigen/Core>
 #include <string>
-
-namespace hf::io {
-class ModelWriter;
-class ModelReader;
-}  // namespace hf::io
 
 namespace hf::model {
 

@@ -18,14 +18,10 @@
 #pragma once
 
 #include "hierface/io/lazy_table.hpp"
+#include "hierface/io/model_file_fwd.hpp"
 
 #include <Eigen/Core>
 #include <string>
-
-namespace hf::io {
-class ModelWriter;
-class ModelReader;
-}  // namespace hf::io
 
 namespace hf::model {
 

@@ -20,6 +20,7 @@
 #pragma once
 
 #include "hierface/core/landmark_scheme.hpp"
+#include "hierface/io/model_file_fwd.hpp"
 #include "hierface/model/appearance_model.hpp"
 #include "hierface/model/colour_lut.hpp"
 #include "hierface/model/detail_layer.hpp"
@@ -34,11 +35,6 @@
 #include <memory>
 #include <string>
 #include <vector>
-
-namespace hf::io {
-class ModelWriter;
-class ModelReader;
-}  // namespace hf::io
 
 namespace hf::model {
 

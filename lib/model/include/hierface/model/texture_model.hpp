@@ -10,17 +10,13 @@
 #pragma once
 
 #include "hierface/io/lazy_table.hpp"
+#include "hierface/io/model_file_fwd.hpp"
 #include "hierface/stats/pca.hpp"
 
 #include <Eigen/Core>
 
 #include <cstdint>
 #include <string>
-
-namespace hf::io {
-class ModelWriter;
-class ModelReader;
-}  // namespace hf::io
 
 namespace hf::model {
 

@@ -8,16 +8,12 @@
 // called from several threads at once.
 #pragma once
 
+#include "hierface/io/model_file_fwd.hpp"
 #include "hierface/shape/procrustes.hpp"
 #include "hierface/stats/pca.hpp"
 
 #include <string>
 #include <vector>
-
-namespace hf::io {
-class ModelWriter;
-class ModelReader;
-}  // namespace hf::io
 
 namespace hf::shape {
 

@@ -21,6 +21,7 @@
 // and reentrant.
 #pragma once
 
+#include "hierface/io/model_file_fwd.hpp"
 #include "hierface/speech2face/trellis.hpp"
 #include "hierface/stats/gaussian.hpp"
 #include "hierface/stats/hmm.hpp"
@@ -32,11 +33,6 @@
 #include <functional>
 #include <string>
 #include <vector>
-
-namespace hf::io {
-class ModelWriter;
-class ModelReader;
-}  // namespace hf::io
 
 namespace hf::speech2face {
 

@@ -22,6 +22,7 @@
 // reentrant.
 #pragma once
 
+#include "hierface/io/model_file_fwd.hpp"
 #include "hierface/speech2face/speech_context.hpp"
 #include "hierface/speech2face/training_set.hpp"
 #include "hierface/stats/mlp.hpp"
@@ -31,11 +32,6 @@
 #include <functional>
 #include <string>
 #include <vector>
-
-namespace hf::io {
-class ModelWriter;
-class ModelReader;
-}  // namespace hf::io
 
 namespace hf::speech2face {
 

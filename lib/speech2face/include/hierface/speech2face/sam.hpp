@@ -16,6 +16,7 @@
 // and reentrant.
 #pragma once
 
+#include "hierface/io/model_file_fwd.hpp"
 #include "hierface/speech2face/training_set.hpp"
 #include "hierface/stats/gaussian.hpp"
 #include "hierface/stats/gmm.hpp"
@@ -26,11 +27,6 @@
 #include <functional>
 #include <string>
 #include <vector>
-
-namespace hf::io {
-class ModelWriter;
-class ModelReader;
-}  // namespace hf::io
 
 namespace hf::speech2face {
 

@@ -9,6 +9,7 @@
 #pragma once
 
 #include "hierface/core/landmark_scheme.hpp"
+#include "hierface/io/model_file_fwd.hpp"
 
 #include <opencv2/core.hpp>
 
@@ -16,11 +17,6 @@
 #include <memory>
 #include <string>
 #include <vector>
-
-namespace hf::io {
-class ModelWriter;
-class ModelReader;
-}  // namespace hf::io
 
 namespace hf::track {
 
