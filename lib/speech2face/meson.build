@@ -4,6 +4,7 @@
 # and whole-utterance decoding.
 hf_lib_incdirs += include_directories('include')
 hf_lib_sources += files(
+  'src/fixed_lag_decoder.cpp',
   'src/gaussian_io.cpp',
   'src/hmcm.cpp',
   'src/hmcm_io.cpp',

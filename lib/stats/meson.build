@@ -1,6 +1,7 @@
 hf_lib_incdirs += include_directories('include')
 hf_lib_sources += files(
   'src/block_pca.cpp',
+  'src/fixed_lag_viterbi.cpp',
   'src/gaussian.cpp',
   'src/gaussian_batch.cpp',
   'src/gmm.cpp',

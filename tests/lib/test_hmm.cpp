@@ -2,6 +2,7 @@
 // from a known model, forward–backward against brute-force enumeration,
 // Viterbi with built-in and external emissions. Fixed seeds throughout.
 #include "hierface/core/error.hpp"
+#include "hierface/stats/fixed_lag_viterbi.hpp"
 #include "hierface/stats/gaussian.hpp"
 #include "hierface/stats/hmm.hpp"
 
@@ -561,6 +562,47 @@ TEST(Hmm, InvalidInputsThrow)
     EXPECT_THROW(Hmm(m.logPrior, m.logTransition, known.emissions), InvalidArgument);  // 3 ≠ 2
     EXPECT_THROW(known.model().viterbi(MatrixXd::Zero(3, 4)), InvalidArgument);
     EXPECT_THROW(known.model().withEmissions({known.emissions[0]}), InvalidArgument);
+}
+
+// Fixed-lag Viterbi (live decoding): without early commits the states
+// are viterbi()'s exactly, pushed in any batches; with a lag of 5 frames
+// on well-separated emissions they stay within a few frames of the
+// offline path, every committed path is a possible one, and frames where
+// all survivors agree do not change when committed.
+TEST(Hmm, FixedLagViterbiMatchesViterbiAndCommitsConsistently)
+{
+    const Known known;
+    const Hmm truth = known.model();
+    const Sampled data = sampleKnown(2, 300, 5);
+    const MatrixXd logE = truth.logEmission(data.sequences[0]);
+    const VectorXi offline = truth.viterbi(data.sequences[0]).states;
+    FixedLagViterbi whole(truth.logPrior(), truth.logTransition());
+    whole.push(logE.leftCols(7));
+    whole.push(logE.middleCols(7, 100));
+    whole.push(logE.rightCols(logE.cols() - 107));
+    const std::vector<int> all = whole.commit(whole.pushed());
+    ASSERT_EQ(all.size(), size_t(offline.size()));
+    for (size_t t = 0; t < all.size(); ++t) EXPECT_EQ(all[t], offline(Eigen::Index(t))) << t;
+
+    FixedLagViterbi lagged(truth.logPrior(), truth.logTransition());
+    std::vector<int> got;
+    for (Eigen::Index t = 0; t < logE.cols(); ++t) {
+        lagged.push(logE.col(t));
+        const long converged = lagged.converged();
+        EXPECT_GE(converged, lagged.committed());
+        const long upTo = std::max(converged, lagged.pushed() - 5);
+        for (int q : lagged.commit(std::max(upTo, lagged.committed()))) got.push_back(q);
+        EXPECT_LE(lagged.held(), 5);
+    }
+    for (int q : lagged.commit(lagged.pushed())) got.push_back(q);
+    ASSERT_EQ(got.size(), all.size());
+    int same = 0;
+    for (size_t t = 0; t < got.size(); ++t) {
+        same += got[t] == all[t];
+        if (t > 0) EXPECT_GT(truth.logTransition()(got[t - 1], got[t]), -kInf) << "an impossible step at " << t;
+    }
+    EXPECT_GE(same, int(got.size()) - 6);
+    EXPECT_THROW(lagged.commit(lagged.pushed() + 1), InvalidArgument);
 }
 
 }  // namespace

@@ -9,6 +9,7 @@
 // every method a finite mouth at rest.
 #include "hierface/audio/speech_pca.hpp"
 #include "hierface/core/error.hpp"
+#include "hierface/speech2face/fixed_lag_decoder.hpp"
 #include "hierface/speech2face/streaming_decoder.hpp"
 #include "hierface/speech2face/synth_model.hpp"
 
@@ -237,4 +238,157 @@ TEST(Synthesiser, SilenceAndClippedSpeechGiveAFiniteMouthAtRest)
             EXPECT_LT((still.rowwise() - still.colwise().mean()).cwiseAbs().maxCoeff(), 1e-9) << name;
         }
     }
+}
+
+// ---- fixed-lag decoding (live input, issue 19) ------------------------------
+
+namespace {
+
+// Pushes every row; checks that frame t is out once frame t + L (+1 for
+// the post-filter's first window) is in, and the memory bound.
+Eigen::MatrixXd fixedLag(FixedLagDecoder& dec, const Eigen::MatrixXf& input, int heldBound = -1)
+{
+    Eigen::MatrixXd out(input.rows(), dec.outputDims());
+    Eigen::Index done = 0;
+    const Eigen::Matrix<float, Eigen::Dynamic, Eigen::Dynamic, Eigen::RowMajor> rows = input;
+    for (Eigen::Index t = 0; t < input.rows(); ++t) {
+        dec.push(input.row(t).allFinite() ? rows.row(t).data() : nullptr);
+        if (dec.lookahead() < FixedLagDecoder::kWholeStream)
+            EXPECT_GE(dec.emitted(), t + 1 - dec.lookahead() - 1) << "frame " << t;
+        if (heldBound >= 0) EXPECT_LE(dec.held(), heldBound) << "frame " << t;
+        const Eigen::MatrixXd c = dec.take();
+        out.middleRows(done, c.rows()) = c;
+        done += c.rows();
+    }
+    dec.finish();
+    const Eigen::MatrixXd c = dec.take();
+    EXPECT_EQ(done + c.rows(), input.rows());
+    out.middleRows(done, c.rows()) = c;
+    return out;
+}
+
+double correlation(const Eigen::MatrixXd& a, const Eigen::MatrixXd& b)
+{
+    const Eigen::ArrayXd x = Eigen::Map<const Eigen::ArrayXd>(a.data(), a.size()) - a.mean();
+    const Eigen::ArrayXd y = Eigen::Map<const Eigen::ArrayXd>(b.data(), b.size()) - b.mean();
+    return (x * y).sum() / std::sqrt(x.square().sum() * y.square().sum());
+}
+
+}  // namespace
+
+// Offline decoding is the fixed-lag decoder with the whole utterance as
+// horizon: bit-equal for every method and search, with GAP frames, for a
+// lookahead of exactly T frames and for an unbounded one.
+TEST(FixedLagDecoder, EqualsOfflineWhenTheLookaheadCoversTheUtterance)
+{
+    for (const int context : {0, 3}) {
+        const Trained& t = trained(context);
+        for (const Method method : {Method::Hmcm, Method::Sam, Method::Mlp, Method::Nn})
+            for (const TrellisSearch search : {TrellisSearch::Viterbi, TrellisSearch::Thesis})
+                for (const bool post : {true, false}) {
+                    SynthesisOptions so = t.synth.defaults;
+                    so.method = method;
+                    so.hmcm.search = search;
+                    so.postFilter = post;
+                    Synthesiser syn(t.synth, t.speech, so);
+                    Eigen::MatrixXf f;
+                    Eigen::MatrixXd m;
+                    phoneStream(200, 7, f, m);
+                    f.row(0).setConstant(std::numeric_limits<float>::quiet_NaN());
+                    f.row(77).setConstant(std::numeric_limits<float>::quiet_NaN());
+                    const Eigen::MatrixXd whole = syn.fromFeatures(f);
+                    for (const int lag : {200, FixedLagDecoder::kWholeStream}) {
+                        FixedLagDecoder dec(syn, SpeechInput::Features, int(f.cols()), lag);
+                        const Eigen::MatrixXd got = fixedLag(dec, f);
+                        EXPECT_TRUE(got == whole) << "context " << context << " " << methodName(method) << " "
+                                                  << searchName(search) << " post " << post << " lag " << lag
+                                                  << ": max difference " << (got - whole).cwiseAbs().maxCoeff();
+                    }
+                }
+    }
+    const Trained& t = trained(2);
+    Synthesiser syn(t.synth, t.speech, t.synth.defaults);
+    Eigen::MatrixXf f;
+    Eigen::MatrixXd m;
+    phoneStream(120, 9, f, m);
+    const Eigen::MatrixXf bm = t.speech.apply(f).cast<float>();
+    FixedLagDecoder dec(syn, SpeechInput::SpeechPca, int(bm.cols()), 120);
+    EXPECT_TRUE(fixedLag(dec, bm) == syn.fromSpeechPca(bm.cast<double>()));
+}
+
+// Memory per stream does not grow with the speech: ten minutes (30 000
+// frames) at a 150 ms lookahead keep at most lookahead + both sides'
+// context + the filters' windows, and every frame is out L frames after it.
+TEST(FixedLagDecoder, MemoryIsBoundedForTenMinutes)
+{
+    const Trained& t = trained(3);
+    for (const Method method : {Method::Mlp, Method::Hmcm}) {
+        SynthesisOptions so = t.synth.defaults;
+        so.method = method;
+        Synthesiser syn(t.synth, t.speech, so);
+        Eigen::MatrixXf f;
+        Eigen::MatrixXd m;
+        phoneStream(30000, 21, f, m);
+        const int lag = lookaheadFrames(150, 50);
+        EXPECT_EQ(lag, 7);
+        FixedLagDecoder dec(syn, SpeechInput::Features, int(f.cols()), lag);
+        const int bound = lag + 2 * syn.contextFrames() + 4;
+        const Eigen::MatrixXd got = fixedLag(dec, f, bound);
+        EXPECT_TRUE(got.allFinite());
+        EXPECT_EQ(dec.emitted(), 30000);
+    }
+}
+
+// At 150 ms the fixed-lag output stays close to offline decoding on the
+// synthetic speaker (measured: see the printed figures; bounds below them
+// with a margin).
+TEST(FixedLagDecoder, CloseToOfflineAt150Ms)
+{
+    const Trained& t = trained(3);
+    Eigen::MatrixXf f;
+    Eigen::MatrixXd m;
+    phoneStream(1000, 31, f, m);
+    for (const Method method : {Method::Mlp, Method::Hmcm, Method::Sam}) {
+        SynthesisOptions so = t.synth.defaults;
+        so.method = method;
+        Synthesiser syn(t.synth, t.speech, so);
+        const Eigen::MatrixXd whole = syn.fromFeatures(f);
+        for (const int ms : {60, 100, 150, 300}) {
+            FixedLagDecoder dec(syn, SpeechInput::Features, int(f.cols()), lookaheadFrames(ms, 50));
+            const Eigen::MatrixXd got = fixedLag(dec, f);
+            const double r = correlation(got, whole), rTruth = correlation(got, m), rOffline = correlation(whole, m);
+            const double rms = std::sqrt((got - whole).squaredNorm() / double(got.size()));
+            std::printf("%-4s %3d ms: r(offline) %.4f  rms(offline) %.4f  r(truth) %.4f  offline r(truth) %.4f\n",
+                        methodName(method), ms, r, rms, rTruth, rOffline);
+            if (ms == 150) {
+                EXPECT_GT(r, method == Method::Hmcm ? 0.90 : 0.97) << methodName(method);
+                EXPECT_GT(rTruth, rOffline - 0.05) << methodName(method);
+            }
+        }
+    }
+}
+
+TEST(FixedLagDecoder, ResetStartsAgainAndBadSettingsAreRefused)
+{
+    const Trained& t = trained(0);
+    Synthesiser syn(t.synth, t.speech, t.synth.defaults);
+    Eigen::MatrixXf f;
+    Eigen::MatrixXd m;
+    phoneStream(60, 5, f, m);
+    FixedLagDecoder dec(syn, SpeechInput::Features, int(f.cols()), 7);
+    const Eigen::MatrixXd first = fixedLag(dec, f);
+    const Eigen::Matrix<float, Eigen::Dynamic, Eigen::Dynamic, Eigen::RowMajor> rows = f;
+    for (int r = 0; r < 20; ++r) dec.push(rows.row(r).data());
+    dec.reset();
+    EXPECT_EQ(dec.held(), 0);
+    EXPECT_EQ(dec.ready(), 0);
+    EXPECT_FALSE(dec.anyValid());
+    EXPECT_TRUE(fixedLag(dec, f) == first);
+    // All GAP: the mean mouth, on time.
+    dec.reset();
+    const Eigen::MatrixXf gaps = Eigen::MatrixXf::Constant(30, f.cols(), std::numeric_limits<float>::quiet_NaN());
+    EXPECT_TRUE(fixedLag(dec, gaps).isZero(0.0));
+    EXPECT_FALSE(dec.anyValid());
+    EXPECT_THROW(FixedLagDecoder(syn, SpeechInput::Features, int(f.cols()) + 1, 7), InvalidArgument);
+    EXPECT_THROW(FixedLagDecoder(syn, SpeechInput::Features, int(f.cols()), 0), InvalidArgument);  // post-filter needs 1
 }

@@ -112,6 +112,28 @@ void HmcmModel::prepare()
     joins_.next = candidateNext_;
 }
 
+TrellisColumn HmcmModel::column(int q, const Eigen::VectorXd& logEm, const Eigen::VectorXd& speech, int* state,
+                                const Eigen::MatrixXd** precision) const
+{
+    if (stateCandidates_[static_cast<size_t>(q)].empty()) {
+        // A state without candidates: the most likely state that has some.
+        double best = -std::numeric_limits<double>::infinity();
+        for (int j = 0; j < states(); ++j)
+            if (!stateCandidates_[static_cast<size_t>(j)].empty() && logEm(j) > best) best = logEm(j), q = j;
+    }
+    TrellisColumn col;
+    col.ids = stateCandidates_[static_cast<size_t>(q)];
+    // Speech Mahalanobis distance of every candidate to s_t under Σ_q:
+    // ‖L⁻¹ (s_j − s_t)‖² = ‖L⁻¹ s_j − L⁻¹ s_t‖² with Σ_q = L Lᵀ.
+    const auto& g = speechStates_[static_cast<size_t>(q)];
+    Eigen::VectorXd w = speech;
+    g.choleskyFactor().triangularView<Eigen::Lower>().solveInPlace(w);
+    col.target = (whitenedSpeech_[static_cast<size_t>(q)].colwise() - w).colwise().squaredNorm().transpose();
+    *precision = &appearancePrecision_[static_cast<size_t>(q)];
+    *state = q;
+    return col;
+}
+
 Eigen::MatrixXd HmcmModel::synthesise(const Eigen::MatrixXd& speech, const HmcmSearchOptions& search,
                                       std::vector<int>* statesOut) const
 {
@@ -119,39 +141,75 @@ Eigen::MatrixXd HmcmModel::synthesise(const Eigen::MatrixXd& speech, const HmcmS
         throw InvalidArgument("The HMCM takes speech vectors of " + std::to_string(speechDims()) + " values, got " +
                               std::to_string(speech.cols()) + ".");
     const Eigen::Index T = speech.rows();
-    Eigen::MatrixXd out(T, appearanceDims());
-    if (T == 0) return out;
+    if (T == 0) return Eigen::MatrixXd(0, appearanceDims());
+    // The whole utterance is the decoder's horizon: nothing is committed
+    // before every frame is in.
+    HmcmDecoder decoder(*this, search);
+    decoder.push(speech);
+    return decoder.advance(T, T, statesOut);
+}
+
+HmcmDecoder::HmcmDecoder(const HmcmModel& model, const HmcmSearchOptions& search)
+    : model_(model), search_(search), viterbi_(model.lambdaA_.logPrior(), model.lambdaA_.logTransition()),
+      trellis_(model.joins_, search.viterbi)
+{
+}
+
+void HmcmDecoder::reset()
+{
+    viterbi_.reset();
+    pending_.clear();
+    trellis_.reset();
+    previous_ = TrellisColumn{};
+    chosen_.clear();
+    committed_ = 0;
+}
+
+void HmcmDecoder::push(const Eigen::MatrixXd& speech)
+{
+    if (speech.cols() != model_.speechDims())
+        throw InvalidArgument("The HMCM takes speech vectors of " + std::to_string(model_.speechDims()) +
+                              " values, got " + std::to_string(speech.cols()) + ".");
+    if (speech.rows() == 0) return;
     if (!speech.allFinite()) throw InvalidArgument("The HMCM was given non-finite speech values.");
+    const Eigen::MatrixXd logEm = stats::logDensityMatrix(model_.speechStates_, speech.transpose());
+    viterbi_.push(logEm);
+    for (Eigen::Index t = 0; t < speech.rows(); ++t) pending_.push_back({speech.row(t).transpose(), logEm.col(t)});
+}
 
-    const Eigen::MatrixXd logEm = stats::logDensityMatrix(speechStates_, speech.transpose());
-    const stats::ViterbiPath path = stats::viterbi(lambdaA_.logPrior(), lambdaA_.logTransition(), logEm);
-
-    std::vector<TrellisColumn> columns(static_cast<size_t>(T));
-    std::vector<const Eigen::MatrixXd*> precision(static_cast<size_t>(T));
-    for (Eigen::Index t = 0; t < T; ++t) {
-        int q = path.states(t);
-        if (stateCandidates_[static_cast<size_t>(q)].empty()) {
-            // A state without candidates: the most likely state that has some.
-            double best = -std::numeric_limits<double>::infinity();
-            for (int j = 0; j < states(); ++j)
-                if (!stateCandidates_[static_cast<size_t>(j)].empty() && logEm(j, t) > best) best = logEm(j, t), q = j;
-        }
-        auto& col = columns[static_cast<size_t>(t)];
-        col.ids = stateCandidates_[static_cast<size_t>(q)];
-        // Speech Mahalanobis distance of every candidate to s_t under Σ_q:
-        // ‖L⁻¹ (s_j − s_t)‖² = ‖L⁻¹ s_j − L⁻¹ s_t‖² with Σ_q = L Lᵀ.
-        const auto& g = speechStates_[static_cast<size_t>(q)];
-        Eigen::VectorXd w = speech.row(t).transpose();
-        g.choleskyFactor().triangularView<Eigen::Lower>().solveInPlace(w);
-        col.target = (whitenedSpeech_[static_cast<size_t>(q)].colwise() - w).colwise().squaredNorm().transpose();
-        precision[static_cast<size_t>(t)] = &appearancePrecision_[static_cast<size_t>(q)];
+Eigen::MatrixXd HmcmDecoder::advance(long statesUpTo, long outputUpTo, std::vector<int>* statesOut)
+{
+    if (outputUpTo < committed_ || outputUpTo > statesUpTo || statesUpTo > pushed() || statesUpTo < statesCommitted())
+        throw InvalidArgument("HMCM decoder: frames " + std::to_string(committed_) + ".." + std::to_string(pushed()) +
+                              " are open; cannot commit states to " + std::to_string(statesUpTo) + " and output to " +
+                              std::to_string(outputUpTo) + ".");
+    const bool thesis = search_.search == TrellisSearch::Thesis;
+    for (const int q0 : viterbi_.commit(statesUpTo)) {
+        const Pending& f = pending_.front();
+        int q = q0;
+        const Eigen::MatrixXd* precision = nullptr;
+        TrellisColumn col = model_.column(q0, f.logEmission, f.speech, &q, &precision);
+        pending_.pop_front();
         if (statesOut) statesOut->push_back(q);
+        if (thesis) {
+            const bool first = previous_.ids.empty();
+            chosen_.push_back(col.ids[static_cast<size_t>(
+                thesisChoice(first ? nullptr : &previous_, col, model_.candidateTruncated_, precision))]);
+            previous_ = std::move(col);
+        } else {
+            trellis_.push(std::move(col));
+        }
     }
-
-    const std::vector<int> chosen = search.search == TrellisSearch::Thesis
-                                        ? thesisSearch(columns, candidateTruncated_, precision)
-                                        : viterbiSearch(columns, joins_, search.viterbi);
-    for (Eigen::Index t = 0; t < T; ++t) out.row(t) = candidateC_.row(chosen[static_cast<size_t>(t)]).cast<double>();
+    std::vector<int> ids;
+    if (thesis) {
+        for (long t = committed_; t < outputUpTo; ++t) ids.push_back(chosen_.front()), chosen_.pop_front();
+    } else {
+        ids = trellis_.commit(outputUpTo);
+    }
+    Eigen::MatrixXd out(static_cast<Eigen::Index>(ids.size()), model_.appearanceDims());
+    for (size_t t = 0; t < ids.size(); ++t)
+        out.row(static_cast<Eigen::Index>(t)) = model_.candidateC_.row(ids[t]).cast<double>();
+    committed_ = outputUpTo;
     return out;
 }
 

@@ -82,6 +82,11 @@ void SamModel::prepare()
 
 Eigen::MatrixXd SamModel::synthesise(const Eigen::MatrixXd& speech) const
 {
+    return medianFilter(synthesiseFrames(speech), options_.medianWidth);
+}
+
+Eigen::MatrixXd SamModel::synthesiseFrames(const Eigen::MatrixXd& speech) const
+{
     if (speech.cols() != speechDims_)
         throw InvalidArgument("The SAM takes speech vectors of " + std::to_string(speechDims_) + " values, got " +
                               std::to_string(speech.cols()) + ".");
@@ -98,7 +103,7 @@ Eigen::MatrixXd SamModel::synthesise(const Eigen::MatrixXd& speech) const
         const Eigen::VectorXd b = c.speechSolve * (speech.row(t).transpose() - c.jointMean.tail(speechDims_));
         out.row(t) = (c.jointMean.head(appearanceDims_) + c.jointBasis.topRows(appearanceDims_) * b).transpose();
     }
-    return medianFilter(out, options_.medianWidth);
+    return out;
 }
 
 Eigen::MatrixXd medianFilter(const Eigen::MatrixXd& x, int width)

@@ -1,6 +1,7 @@
 #include "hierface/speech2face/streaming_decoder.hpp"
 
 #include "hierface/core/error.hpp"
+#include "row_buffer.hpp"
 
 #include <algorithm>
 #include <cmath>
@@ -70,23 +71,13 @@ void StreamingDecoder::decodeHead(int cut)
     const Eigen::MatrixXd c = input_ == SpeechInput::Features
                                   ? synth_.fromFeatures(Eigen::MatrixXf(window), core)
                                   : synth_.fromSpeechPca(Eigen::MatrixXf(window).cast<double>(), core);
-    const size_t before = out_.size();
-    out_.resize(before + size_t(c.size()));
-    Eigen::Map<Eigen::Matrix<double, Eigen::Dynamic, Eigen::Dynamic, Eigen::RowMajor>>(out_.data() + before, c.rows(),
-                                                                                        c.cols()) = c;
+    detail::appendRows(out_, c);
     // The last context frames before the new first held frame.
     const int keep = std::min(synth_.contextFrames(), h + cut);
     history_.assign(window.data() + size_t(h + cut - keep) * size_t(dims_), window.data() + size_t(h + cut) * size_t(dims_));
     held_.erase(held_.begin(), held_.begin() + std::ptrdiff_t(size_t(cut) * size_t(dims_)));
 }
 
-Eigen::MatrixXd StreamingDecoder::take()
-{
-    const int rows = ready();
-    Eigen::MatrixXd c = Eigen::Map<const Eigen::Matrix<double, Eigen::Dynamic, Eigen::Dynamic, Eigen::RowMajor>>(
-        out_.data(), rows, outputDims());
-    out_.clear();
-    return c;
-}
+Eigen::MatrixXd StreamingDecoder::take() { return detail::takeRows(out_, outputDims()); }
 
 }  // namespace hf::speech2face

@@ -17,11 +17,16 @@
 // (trellis.hpp) or a Viterbi search over the trellis picks one candidate
 // per column; its c is the output.
 //
+// Live input: HmcmDecoder runs both searches a batch of frames at a time
+// and commits their decisions after a fixed lag; synthesise() is an
+// HmcmDecoder given the whole utterance before anything is committed.
+//
 // Thread safety: immutable after training/loading; synthesise() is const
-// and reentrant.
+// and reentrant. An HmcmDecoder is one per stream.
 #pragma once
 
 #include "hierface/speech2face/trellis.hpp"
+#include "hierface/stats/fixed_lag_viterbi.hpp"
 #include "hierface/stats/gaussian.hpp"
 #include "hierface/stats/hmm.hpp"
 #include "hierface/stats/pca.hpp"
@@ -29,6 +34,7 @@
 
 #include <Eigen/Core>
 
+#include <deque>
 #include <functional>
 #include <string>
 #include <vector>
@@ -61,6 +67,8 @@ struct HmcmSearchOptions {
 };
 
 class HmcmModel {
+    friend class HmcmDecoder;
+
 public:
     using Progress = std::function<void(int restart, int iteration, double logLikelihood)>;
 
@@ -91,6 +99,12 @@ public:
 
 private:
     void prepare();  // derived tables after train/load
+    // The trellis column of a frame whose λ_M state is q (a state without
+    // candidates: the most likely one with some, by `logEmission`, the
+    // frame's k log-densities), its target costs against `speech`; sets
+    // *state to the state used and *precision to its Σ_A⁻¹.
+    TrellisColumn column(int q, const Eigen::VectorXd& logEmission, const Eigen::VectorXd& speech, int* state,
+                         const Eigen::MatrixXd** precision) const;
 
     HmcmOptions options_;
     stats::PcaModel truncation_;            // c -> c'
@@ -111,6 +125,56 @@ private:
     std::vector<Eigen::MatrixXd> whitenedSpeech_;
     std::vector<Eigen::MatrixXd> appearancePrecision_;  // per state, p × p
     CandidateJoins joins_;
+};
+
+// HMCM synthesis of a stream, a batch of frames at a time, with its
+// decisions committed early (fixed lag): the λ_M Viterbi over the states
+// (stats::FixedLagViterbi) and the trellis search over the candidates
+// (TrellisViterbi, or the thesis's choice, which needs only the column
+// before). push() adds speech vectors; advance(s, u) commits the states of
+// frames < s (their trellis columns are then built) and the candidates of
+// frames < u. Committing nothing until the stream ends gives exactly
+// HmcmModel::synthesise.
+//
+// Memory: the speech vectors, emission scores and back-pointers of the
+// frames whose state is not committed, and the trellis's partial paths of
+// the frames whose candidate is not: bounded by the lags the caller keeps.
+class HmcmDecoder {
+public:
+    // Keeps a reference to `model` (must outlive it). Throws
+    // hf::InvalidArgument for bad Viterbi options.
+    HmcmDecoder(const HmcmModel& model, const HmcmSearchOptions& search);
+
+    // speech: n × model.speechDims(), finite (hf::InvalidArgument).
+    void push(const Eigen::MatrixXd& speech);
+    // Requires committed() <= outputUpTo <= statesUpTo <= pushed() and
+    // statesUpTo >= statesCommitted() (hf::InvalidArgument). Returns the c
+    // of frames [committed(), outputUpTo) (rows × model.appearanceDims());
+    // `states` receives the λ_M state of each frame whose state is
+    // committed now.
+    Eigen::MatrixXd advance(long statesUpTo, long outputUpTo, std::vector<int>* states = nullptr);
+    // The first frame whose λ_M state is still open to change (all
+    // surviving state paths agree before it).
+    long statesConverged() const { return viterbi_.converged(); }
+
+    long pushed() const { return viterbi_.pushed(); }
+    long statesCommitted() const { return viterbi_.committed(); }
+    long committed() const { return committed_; }  // frames whose c is final
+    int held() const { return static_cast<int>(pushed() - committed_); }
+    void reset();
+
+private:
+    struct Pending {
+        Eigen::VectorXd speech, logEmission;
+    };
+    const HmcmModel& model_;
+    HmcmSearchOptions search_;
+    stats::FixedLagViterbi viterbi_;
+    std::deque<Pending> pending_;  // frames [statesCommitted(), pushed())
+    TrellisViterbi trellis_;       // search Viterbi
+    TrellisColumn previous_;       // search thesis: the last column built
+    std::deque<int> chosen_;       // search thesis: ids of frames [committed_, statesCommitted())
+    long committed_ = 0;
 };
 
 }  // namespace hf::speech2face

@@ -57,8 +57,13 @@ public:
     int speechDims() const { return speechDims_; }          // S
     const SamOptions& options() const { return options_; }
 
-    // speech: T × S (finite). Returns T × d (median-filtered).
+    // speech: T × S (finite). Returns T × d (median-filtered):
+    // medianFilter(synthesiseFrames(speech), options().medianWidth).
     Eigen::MatrixXd synthesise(const Eigen::MatrixXd& speech) const;
+    // The same before the median filter: each row depends only on its own
+    // speech row (so a live decoder filters the rows itself, with a lag of
+    // medianWidth / 2 frames).
+    Eigen::MatrixXd synthesiseFrames(const Eigen::MatrixXd& speech) const;
 
     void save(io::ModelWriter& writer, const std::string& group) const;
     static SamModel load(const io::ModelReader& reader, const std::string& group);

@@ -29,12 +29,15 @@ struct Segment {
 std::vector<Segment> segmentAtSilences(const Eigen::VectorXd& energy, int maxFrames);
 
 class Synthesiser {
+    friend class FixedLagDecoder;  // the same stages, frame by frame
+
 public:
     // Keeps references: both must outlive the Synthesiser. Throws
     // hf::InvalidArgument when `options` asks for a method the model lacks.
     Synthesiser(const SynthModel& model, const audio::SpeechModel& speech, SynthesisOptions options);
 
     const SynthesisOptions& options() const { return options_; }
+    const SynthModel& model() const { return model_; }
     int outputDims() const { return model_.outputDims(); }
 
     // features: T × D speech features (MFCC after the model's CMN, as from
