@@ -8,6 +8,7 @@
 #include "hierface/audio/speech_pca.hpp"
 #include "hierface/gst/features_caps.hpp"
 #include "hierface/gst/model_element.hpp"
+#include "hierface/speech2face/fixed_lag_decoder.hpp"
 #include "hierface/speech2face/streaming_decoder.hpp"
 #include "hierface/speech2face/synth_model.hpp"
 
@@ -24,6 +25,10 @@ enum class HmcmSynthSearch { Default = 0, Thesis = 1, Viterbi = 2 };
 enum class HmcmSynthPostFilter { Default = 0, On = 1, Off = 2 };
 constexpr double kHmcmSynthModelJoinWeight = -1.0;  // join-weight: the model's
 constexpr int kHmcmSynthModelBeam = 0;               // beam: the model's
+// latency= (ms): the range a live face is useful in (below 60 ms the
+// filters' own lags leave the speech no future; above 300 ms speech and
+// face drift apart visibly), and the target as default.
+constexpr int kHmcmSynthMinLatencyMs = 60, kHmcmSynthMaxLatencyMs = 300, kHmcmSynthDefaultLatencyMs = 150;
 
 struct HmcmSynthSettings {
     std::string model;
@@ -33,6 +38,8 @@ struct HmcmSynthSettings {
     double joinWeight = kHmcmSynthModelJoinWeight;
     int beam = kHmcmSynthModelBeam;
     int maxSegment = hf::speech2face::Synthesiser::kDefaultMaxSegmentFrames;
+    int latencyMs = kHmcmSynthDefaultLatencyMs;
+    bool latencySet = false;  // latency= given: fixed-lag even when upstream is not live
 };
 
 // One input frame's timing, kept until its output goes out.
@@ -57,7 +64,10 @@ struct HmcmSynthPrivate {
     // Stream state (streaming thread).
     hf::gst::FeaturesFormat format;
     bool haveFormat = false;
-    std::unique_ptr<hf::speech2face::StreamingDecoder> decoder;  // built at caps
+    // Built at caps: a StreamingDecoder (offline), or a FixedLagDecoder
+    // when upstream is live or latency= was set.
+    std::unique_ptr<hf::speech2face::FrameDecoder> decoder;
+    bool fixedLag = false;
     std::deque<HmcmSynthStamp> stamps;  // one per input frame not output yet
     GstSegment segment;
     bool discont = true;
@@ -71,6 +81,11 @@ struct _GstHmcmSynth {
     GstPad* srcpad;
     HmcmSynthPrivate* priv;
 };
+
+// Whether the decoding is fixed-lag: latency= set, or upstream answers
+// LATENCY live. Sets *lookahead (frames) and *added (what hmcmsynth adds to
+// upstream's latency) from the settings and the model's frame rate.
+bool hmcm_synth_fixed_lag(GstHmcmSynth* self, bool upstreamLive, int* lookahead, GstClockTime* added);
 
 // Stream state back to "nothing received" (start, stop, FLUSH_STOP).
 void hmcm_synth_reset_stream(HmcmSynthPrivate* p);

@@ -27,8 +27,14 @@
  * refused with a CORE NEGOTIATION error naming both values.
  *
  * The latency query answers `max-segment` frames (the longest hold) as the
- * minimum and no maximum: this is an offline element. Behind a tee, give
- * the other branches unbounded queues (docs/platform.md).
+ * minimum and no maximum when decoding offline. Behind a tee, give the
+ * other branches unbounded queues (docs/platform.md).
+ *
+ * Live input (upstream answers LATENCY live, or `latency` set): fixed-lag
+ * decoding (hf::speech2face::FixedLagDecoder): each output frame is pushed
+ * as soon as it is final, once the input `latency` ms (whole frames) after
+ * it has arrived; the latency query then answers that lookahead, bounded.
+ * Models with utterance CMN/CVN also take running CMN/CVN features.
  *
  * ## Example launch lines
  * |[
@@ -36,6 +42,8 @@
  *     hmcmsynth model=s.hface ! hierrecon model=s.hface ! videoconvert ! autovideosink
  * gst-launch-1.0 filesrc location=speech.wav ! wavparse ! audioconvert ! audioresample ! mfcc ! \
  *     hmcmsynth model=s.hface method=sam ! fakesink dump=true
+ * gst-launch-1.0 autoaudiosrc ! audioconvert ! audioresample ! mfcc cmn=running cvn=running ! \
+ *     hmcmsynth model=s.hface latency=150 ! hierrecon model=s.hface ! videoconvert ! autovideosink
  * ]|
  */
 #include "gsthmcmsynth-private.h"
@@ -53,7 +61,7 @@ namespace {
 namespace s2f = hf::speech2face;
 
 enum { PROP_0, PROP_MODEL, PROP_METHOD, PROP_SEARCH, PROP_POST_FILTER, PROP_JOIN_WEIGHT, PROP_BEAM,
-       PROP_MAX_SEGMENT, PROP_FRAMES_IN, PROP_FRAMES_OUT };
+       PROP_MAX_SEGMENT, PROP_LATENCY, PROP_FRAMES_IN, PROP_FRAMES_OUT };
 
 GstStaticPadTemplate sink_template =
     GST_STATIC_PAD_TEMPLATE("sink", GST_PAD_SINK, GST_PAD_ALWAYS, GST_STATIC_CAPS(HF_FEATURES_CAPS_TEMPLATE));
@@ -101,6 +109,15 @@ GstCaps* accepted_features(const HmcmSynthPrivate* p)
     pca.cvn = "none";
     pca.modelId = p->modelId;
     GstCaps* caps = hf::gst::makeFeaturesCaps(mfcc);
+    if (p->speech->cmnMode() == hf::audio::CmnMode::Utterance) {
+        // Running normalisation estimates the utterance's causally: live
+        // input for the same model (docs/elements.md, hmcmsynth).
+        hf::gst::FeaturesFormat running = mfcc;
+        running.cmn = "running";
+        if (p->speech->cvnMode() == hf::audio::CvnMode::Utterance) running.cvn = "running";
+        GstCaps* live = hf::gst::makeFeaturesCaps(running);
+        gst_caps_append(caps, live);
+    }
     GstCaps* second = hf::gst::makeFeaturesCaps(pca);
     gst_structure_remove_fields(gst_caps_get_structure(second, 0), "cmn", "cvn", nullptr);  // not checked
     gst_caps_append(caps, second);
@@ -242,6 +259,10 @@ static void gst_hmcm_synth_set_property(GObject* object, guint id, const GValue*
         case PROP_JOIN_WEIGHT: s.joinWeight = g_value_get_double(v); break;
         case PROP_BEAM: s.beam = g_value_get_int(v); break;
         case PROP_MAX_SEGMENT: s.maxSegment = g_value_get_int(v); break;
+        case PROP_LATENCY:
+            s.latencyMs = g_value_get_int(v);
+            s.latencySet = true;
+            break;
         default: G_OBJECT_WARN_INVALID_PROPERTY_ID(object, id, pspec); break;
         }
     });
@@ -259,6 +280,7 @@ static void gst_hmcm_synth_get_property(GObject* object, guint id, GValue* v, GP
         case PROP_JOIN_WEIGHT: g_value_set_double(v, s.joinWeight); break;
         case PROP_BEAM: g_value_set_int(v, s.beam); break;
         case PROP_MAX_SEGMENT: g_value_set_int(v, s.maxSegment); break;
+        case PROP_LATENCY: g_value_set_int(v, s.latencyMs); break;
         case PROP_FRAMES_IN: g_value_set_uint64(v, p->framesIn.load()); break;
         case PROP_FRAMES_OUT: g_value_set_uint64(v, p->framesOut.load()); break;
         default: G_OBJECT_WARN_INVALID_PROPERTY_ID(object, id, pspec); break;
@@ -312,6 +334,10 @@ static void gst_hmcm_synth_class_init(GstHmcmSynthClass* klass)
     add(PROP_MAX_SEGMENT, g_param_spec_int("max-segment", "Maximum segment",
         "Frames held before a segment is decoded (cut at the quietest frame of its last quarter); bounds memory "
         "and is the element's latency", 8, G_MAXINT, d.maxSegment, flags));
+    add(PROP_LATENCY, g_param_spec_int("latency", "Latency",
+        "Fixed-lag decoding: each output frame is final and pushed once the speech this many ms after it has "
+        "arrived. Used when upstream is live (LATENCY query) or when set; otherwise decoding is offline "
+        "(max-segment)", kHmcmSynthMinLatencyMs, kHmcmSynthMaxLatencyMs, d.latencyMs, flags));
     add(PROP_FRAMES_IN, g_param_spec_uint64("frames-in", "Frames in", "Feature frames received (since READY→PAUSED)",
         0, G_MAXUINT64, 0, readOnly));
     add(PROP_FRAMES_OUT, g_param_spec_uint64("frames-out", "Frames out", "Parameter frames pushed (since READY→PAUSED)",
@@ -321,7 +347,7 @@ static void gst_hmcm_synth_class_init(GstHmcmSynthClass* klass)
     gst_element_class_add_static_pad_template(element, &src_template);
     gst_element_class_set_static_metadata(element, "Speech-driven face synthesis", "Filter/Converter",
         "Turns speech features into the appearance parameters of a speaker model's speech-driven nodes "
-        "(SAM or HMCM, decoded offline per utterance)", "hierface project");
+        "(SAM, HMCM, nn or MLP; offline per utterance, or fixed-lag for live input)", "hierface project");
     gst_type_mark_as_plugin_api(GST_TYPE_HMCM_SYNTH_METHOD, GstPluginAPIFlags(0));
     gst_type_mark_as_plugin_api(GST_TYPE_HMCM_SYNTH_SEARCH, GstPluginAPIFlags(0));
     gst_type_mark_as_plugin_api(GST_TYPE_HMCM_SYNTH_POST_FILTER, GstPluginAPIFlags(0));

@@ -30,10 +30,14 @@ static std::string caps_mismatch(const HmcmSynthPrivate* p, const hf::gst::Featu
         if (f.dims != p->speech->featureDims())
             return "The features have " + std::to_string(f.dims) + " values per frame, but the model's speech features "
                    "have " + std::to_string(p->speech->featureDims()) + ".";
-        if (f.cmn != cmn)
+        // Running CMN/CVN is the causal estimate of the utterance's: a model
+        // trained on utterance normalisation takes it (live input).
+        const bool running = cmn == "utterance" && f.cmn == "running";
+        if (f.cmn != cmn && !running)
             return "The features were normalised with cmn=" + f.cmn + ", but the model's speech PCA expects cmn=" + cmn +
                    ".";
-        const std::string cvn = hf::audio::cvnModeName(p->speech->cvnMode());
+        std::string cvn = hf::audio::cvnModeName(p->speech->cvnMode());
+        if (running && cvn == "utterance") cvn = "running";
         if (f.cvn != cvn)
             return "The features were normalised with cvn=" + f.cvn + ", but the model's speech PCA expects cvn=" + cvn +
                    ".";
@@ -54,6 +58,26 @@ static std::string caps_mismatch(const HmcmSynthPrivate* p, const hf::gst::Featu
 
 static GstFlowReturn drain(GstHmcmSynth* self);
 
+bool hmcm_synth_fixed_lag(GstHmcmSynth* self, bool upstreamLive, int* lookahead, GstClockTime* added)
+{
+    HmcmSynthPrivate* p = self->priv;
+    const HmcmSynthSettings s = p->settings.copy();
+    const double fps = double(p->rateNum) / double(p->rateDen);
+    *lookahead = s2f::lookaheadFrames(s.latencyMs, fps);
+    *added = gst_util_uint64_scale(guint64(*lookahead), GST_SECOND * guint64(p->rateDen), guint64(p->rateNum));
+    return s.latencySet || upstreamLive;
+}
+
+// Whether upstream answers LATENCY live (false when it does not answer).
+static bool upstream_live(GstHmcmSynth* self)
+{
+    GstQuery* q = gst_query_new_latency();
+    gboolean live = FALSE;
+    if (gst_pad_peer_query(self->sinkpad, q)) gst_query_parse_latency(q, &live, nullptr, nullptr);
+    gst_query_unref(q);
+    return live;
+}
+
 static gboolean set_sink_caps(GstHmcmSynth* self, GstCaps* caps)
 {
     HmcmSynthPrivate* p = self->priv;
@@ -71,9 +95,21 @@ static gboolean set_sink_caps(GstHmcmSynth* self, GstCaps* caps)
     if (p->haveFormat) drain(self);  // the old format's frames first
     p->format = f;
     p->haveFormat = true;
-    p->decoder = std::make_unique<s2f::StreamingDecoder>(
-        *p->synthesiser, f.kind == hf::gst::FeatureKind::Mfcc ? s2f::SpeechInput::Features : s2f::SpeechInput::SpeechPca,
-        f.dims);
+    const s2f::SpeechInput input =
+        f.kind == hf::gst::FeatureKind::Mfcc ? s2f::SpeechInput::Features : s2f::SpeechInput::SpeechPca;
+    int lookahead = 0;
+    GstClockTime added = 0;
+    p->fixedLag = hmcm_synth_fixed_lag(self, upstream_live(self), &lookahead, &added);
+    try {
+        if (p->fixedLag)
+            p->decoder = std::make_unique<s2f::FixedLagDecoder>(*p->synthesiser, input, f.dims, lookahead);
+        else
+            p->decoder = std::make_unique<s2f::StreamingDecoder>(*p->synthesiser, input, f.dims);
+    } catch (const std::exception& e) {
+        GST_ELEMENT_ERROR(self, CORE, NEGOTIATION, ("%s", e.what()), ("%" GST_PTR_FORMAT, caps));
+        return FALSE;
+    }
+    GST_INFO_OBJECT(self, "%s decoding (lookahead %d frames)", p->fixedLag ? "fixed-lag" : "offline", lookahead);
     p->stamps.clear();
     GstCaps* out = p->answers.srcCaps();
     if (!out) return FALSE;
@@ -120,7 +156,7 @@ static GstFlowReturn push_ready(GstHmcmSynth* self)
 static GstFlowReturn drain(GstHmcmSynth* self)
 {
     HmcmSynthPrivate* p = self->priv;
-    if (!p->decoder || p->decoder->held() == 0) return GST_FLOW_OK;
+    if (!p->decoder || (p->decoder->held() == 0 && p->decoder->ready() == 0)) return GST_FLOW_OK;
     GST_DEBUG_OBJECT(self, "decoding the %d frames held", p->decoder->held());
     try {
         p->decoder->finish();
@@ -252,14 +288,32 @@ gboolean hmcm_synth_src_query(GstPad* pad, GstObject* parent, GstQuery* query)
 {
     auto* self = GST_HMCM_SYNTH(parent);
     HmcmSynthPrivate* p = self->priv;
-    // The latency is read from `answers` under its lock (stop() clears it
-    // before it frees the synthesiser); before the model is loaded it is
-    // the longest hold at the usual 50 Hz. Never bounded: offline.
+    if (GST_QUERY_TYPE(query) == GST_QUERY_LATENCY) {
+        // Fixed-lag (upstream live, or latency= set): the lookahead, bounded.
+        // Offline: the answer stored at start (the longest hold; before the
+        // model, max-segment frames at the usual 50 Hz), never bounded.
+        if (!gst_pad_peer_query(self->sinkpad, query)) return FALSE;
+        gboolean live;
+        GstClockTime min, max;
+        gst_query_parse_latency(query, &live, &min, &max);
+        hf::gst::Latency ours;
+        ours.unbounded = true;
+        int lookahead = 0;
+        GstClockTime added = 0;
+        if (hmcm_synth_fixed_lag(self, live, &lookahead, &added)) {
+            ours = {added, added, false};
+        } else if (!p->answers.latency(ours)) {
+            const int frames = p->settings.with([](const HmcmSynthSettings& s) { return s.maxSegment; });
+            ours.min = gst_util_uint64_scale(guint64(frames), GST_SECOND, 50);
+        }
+        min += ours.min;
+        max = ours.unbounded ? GST_CLOCK_TIME_NONE : GST_CLOCK_TIME_IS_VALID(max) ? max + ours.max : max;
+        gst_query_set_latency(query, live, min, max);
+        GST_DEBUG_OBJECT(self, "latency: live %d, min %" GST_TIME_FORMAT ", max %" GST_TIME_FORMAT, live,
+                         GST_TIME_ARGS(min), GST_TIME_ARGS(max));
+        return TRUE;
+    }
     hf::gst::Latency before;
     before.unbounded = true;
-    if (GST_QUERY_TYPE(query) == GST_QUERY_LATENCY) {
-        const int frames = p->settings.with([](const HmcmSynthSettings& s) { return s.maxSegment; });
-        before.min = gst_util_uint64_scale(guint64(frames), GST_SECOND, 50);
-    }
     return hf::gst::answerFilterSrcQuery(pad, parent, query, p->answers, self->sinkpad, before);
 }

@@ -14,9 +14,11 @@
 #include "hierface/gst/media_reader.hpp"
 #include "hierface/gst/params_caps.hpp"
 #include "hierface/io/model_file.hpp"
+#include "hierface/speech2face/fixed_lag_decoder.hpp"
 #include "hierface/speech2face/synthesiser.hpp"
 #include "test_support.hpp"
 
+#include <gst/audio/audio.h>
 #include <gst/check/gstharness.h>
 #include <gst/gst.h>
 #include <gtest/gtest.h>
@@ -114,9 +116,12 @@ struct Synth {
     GstBus* bus;
     bool playing = false;
     // The harness starts playing (gst_harness_play aborts when the model fails: see ModelErrors).
-    explicit Synth(const std::string& props)
+    // `live`: the harness answers LATENCY live (GstHarness's default; off
+    // here, so that the input is a file's unless a test says otherwise).
+    explicit Synth(const std::string& props, bool live = false)
         : h(gst_harness_new_parse(("hmcmsynth model=" + model().path + " " + props).c_str())), bus(gst_bus_new())
     {
+        gst_harness_set_live(h, live);
         gst_element_set_bus(h->element, bus);
         playing = gst_element_set_state(h->element, GST_STATE_PLAYING) != GST_STATE_CHANGE_FAILURE;
     }
@@ -190,6 +195,22 @@ struct Synth {
     }
 };
 
+// The LATENCY answer of the harness's last element `name` (its src pad:
+// the bin's ghost pad folds non-live answers to 0); returns the live flag.
+bool latencyOf(GstHarness* h, GstClockTime* min, GstClockTime* max, const char* name = "hmcmsynth")
+{
+    GstElement* e = gst_harness_find_element(h, name);
+    GstPad* src = gst_element_get_static_pad(e, "src");
+    GstQuery* q = gst_query_new_latency();
+    gboolean live = FALSE;
+    EXPECT_TRUE(gst_pad_query(src, q));
+    gst_query_parse_latency(q, &live, min, max);
+    gst_query_unref(q);
+    gst_object_unref(src);
+    gst_object_unref(e);
+    return live;
+}
+
 // Output buffers as rows (float), checking one frame per buffer.
 Eigen::MatrixXf rowsOf(const std::vector<GstBuffer*>& bufs, int dims)
 {
@@ -241,7 +262,10 @@ TEST(HmcmSynth, OutputCapsAreTheModelsSpeechDrivenNodesAt50Hz)
     EXPECT_EQ(f.rateDen, 1);
     EXPECT_EQ(f.modelId, model().id);
     // Offline: the latency is the longest hold, with no upper bound.
-    EXPECT_GE(gst_harness_query_latency(t.h), GstClockTime(s2f::Synthesiser::kDefaultMaxSegmentFrames) * GST_SECOND / 50);
+    GstClockTime min = 0, max = 0;
+    EXPECT_FALSE(latencyOf(t.h, &min, &max));
+    EXPECT_GE(min, GstClockTime(s2f::Synthesiser::kDefaultMaxSegmentFrames) * GST_SECOND / 50);
+    EXPECT_FALSE(GST_CLOCK_TIME_IS_VALID(max));
 }
 
 TEST(HmcmSynth, RefusesFeaturesThatDoNotSuitTheModelNamingBothValues)
@@ -664,4 +688,126 @@ TEST(HmcmSynth, LatencyQueryWhileTheStateChanges)
     EXPECT_GT(answered.load(), 0);
     gst_object_unref(src);
     gst_object_unref(e);
+}
+
+// ---- live input: fixed-lag decoding (issue 19) -----------------------------
+
+TEST(HmcmSynth, LatencyPropertyRangeAndDefault)
+{
+    GstElement* e = gst_element_factory_make("hmcmsynth", nullptr);
+    ASSERT_TRUE(e);
+    GParamSpecInt* spec = G_PARAM_SPEC_INT(g_object_class_find_property(G_OBJECT_GET_CLASS(e), "latency"));
+    ASSERT_TRUE(spec);
+    EXPECT_EQ(spec->minimum, 60);
+    EXPECT_EQ(spec->maximum, 300);
+    EXPECT_EQ(spec->default_value, 150);
+    for (int ms : {60, 100, 300}) {
+        g_object_set(e, "latency", ms, nullptr);
+        int got = 0;
+        g_object_get(e, "latency", &got, nullptr);
+        EXPECT_EQ(got, ms);
+    }
+    gst_object_unref(e);
+}
+
+// Live upstream: the answer is hmcmsynth's lookahead (whole frames within
+// the latency), bounded; latency= sets it; a file's upstream keeps the
+// offline answer unless latency= is given.
+TEST(HmcmSynth, LatencyQueryAnswersTheLookahead)
+{
+    REQUIRE_MODEL();
+    GstClockTime min = 0, max = 0;
+    {
+        Synth t("", true);
+        EXPECT_TRUE(latencyOf(t.h, &min, &max));
+        EXPECT_EQ(min, 7 * GST_SECOND / 50);  // 150 ms: 7 frames of 20 ms (the harness adds 0)
+    }
+    {
+        Synth t("latency=100", true);
+        latencyOf(t.h, &min, &max);
+        EXPECT_EQ(min, 5 * GST_SECOND / 50);
+    }
+    {
+        Synth t("latency=300");
+        EXPECT_FALSE(latencyOf(t.h, &min, &max));
+        EXPECT_EQ(min, 15 * GST_SECOND / 50);
+    }
+}
+
+// mfcc with running normalisation in front of a model trained with
+// utterance normalisation negotiates, and the LATENCY answer is mfcc's
+// framing plus hmcmsynth's lookahead.
+TEST(HmcmSynth, RunningCmnFeedsAnUtteranceModelAndTheLatenciesAdd)
+{
+    REQUIRE_MODEL();
+    ASSERT_EQ(model().speech->cmnMode(), hf::audio::CmnMode::Utterance);
+    const std::string cvn = hf::audio::cvnModeName(model().speech->cvnMode());
+    const std::string mfcc = "mfcc cmn=running cvn=" + std::string(cvn == "utterance" ? "running" : "none");
+    GstHarness* alone = gst_harness_new_parse(mfcc.c_str());
+    GstHarness* both = gst_harness_new_parse((mfcc + " ! hmcmsynth model=" + model().path).c_str());
+    const char* audio = "audio/x-raw,format=" GST_AUDIO_NE(F32) ",rate=16000,channels=1,layout=interleaved";
+    for (GstHarness* h : {alone, both}) gst_harness_set_src_caps_str(h, audio);
+    GstClockTime a = 0, b = 0, max = 0;
+    EXPECT_TRUE(latencyOf(alone, &a, &max, "mfcc"));
+    EXPECT_TRUE(latencyOf(both, &b, &max));
+    EXPECT_GT(a, 0u);
+    EXPECT_EQ(b, a + 7 * GST_SECOND / 50);
+    // One second of a tone: frames come out while it streams.
+    GstBuffer* buf = gst_buffer_new_allocate(nullptr, 16000 * sizeof(float), nullptr);
+    GstMapInfo map;
+    gst_buffer_map(buf, &map, GST_MAP_WRITE);
+    for (int i = 0; i < 16000; ++i) reinterpret_cast<float*>(map.data)[i] = 0.3f * std::sin(0.1f * float(i)) * float(i % 3000 < 1500);
+    gst_buffer_unmap(buf, &map);
+    GST_BUFFER_PTS(buf) = 0;
+    EXPECT_EQ(gst_harness_push(both, buf), GST_FLOW_OK);
+    EXPECT_GT(gst_harness_buffers_received(both), 30u);
+    gst_harness_teardown(alone);
+    gst_harness_teardown(both);
+}
+
+// With a live upstream, each frame is pushed once the frame L after it is
+// in (L + 1 at the stream's start: the post-filter's first window), equal
+// to the library's FixedLagDecoder; a flush resets and the stream goes on;
+// EOS drains the rest.
+TEST(HmcmSynth, LiveFramesComeOutWithinTheLookaheadFlushAndEos)
+{
+    REQUIRE_MODEL();
+    const Eigen::MatrixXf& x = model().features;
+    ASSERT_GE(x.rows(), 80);
+    Synth t("", true);
+    ASSERT_TRUE(t.start(mfccFormat()));
+    const int lag = 7;
+    const Eigen::Matrix<float, Eigen::Dynamic, Eigen::Dynamic, Eigen::RowMajor> rows = x;
+    std::vector<GstBuffer*> out;
+    for (Eigen::Index k = 0; k < 60; ++k) {
+        ASSERT_EQ(t.push(frameTime(k), rows.row(k).data(), int(x.cols())), GST_FLOW_OK);
+        for (GstBuffer* b : t.pullAll()) {
+            EXPECT_LE(frameTime(k), GST_BUFFER_PTS(b) + (lag + 1) * (GST_SECOND / 50)) << "pushed late";
+            out.push_back(b);
+        }
+        EXPECT_GE(Eigen::Index(out.size()), k - lag) << "frame " << k - lag << " is not out yet at input " << k;
+    }
+    s2f::Synthesiser syn(*model().synth, *model().speech, model().synth->defaults);
+    const auto library = [&](Eigen::Index from, Eigen::Index n) {
+        s2f::FixedLagDecoder dec(syn, s2f::SpeechInput::Features, int(x.cols()), lag);
+        for (Eigen::Index k = from; k < from + n; ++k) dec.push(rows.row(k).data());
+        dec.finish();
+        return Eigen::MatrixXf(dec.take().cast<float>());
+    };
+    // Flush mid-stream: what was held is dropped, and the decoder starts again.
+    gst_harness_push_event(t.h, gst_event_new_flush_start());
+    gst_harness_push_event(t.h, gst_event_new_flush_stop(TRUE));
+    GstSegment seg;
+    gst_segment_init(&seg, GST_FORMAT_TIME);
+    gst_harness_push_event(t.h, gst_event_new_segment(&seg));
+    const Eigen::MatrixXf before = rowsOf(out, model().synth->outputDims());
+    EXPECT_TRUE(before == library(0, 60).topRows(before.rows()));
+    unrefAll(out);
+    t.pushRows(x.middleRows(60, 20), 60);
+    t.eos();
+    out = t.pullAll();
+    ASSERT_EQ(out.size(), 20u) << "EOS drains every frame";
+    EXPECT_EQ(GST_BUFFER_PTS(out.front()), frameTime(60));
+    EXPECT_TRUE(rowsOf(out, model().synth->outputDims()) == library(60, 20));
+    unrefAll(out);
 }
