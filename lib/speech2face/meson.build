@@ -5,6 +5,7 @@
 hf_lib_incdirs += include_directories('include')
 hf_lib_sources += files(
   'src/clip_training.cpp',
+  'src/fixed_lag_decoder.cpp',
   'src/gaussian_io.cpp',
   'src/hmcm.cpp',
   'src/hmcm_io.cpp',
