@@ -15,7 +15,8 @@ script writes DIR/index.html and its figures DIR/*.png. A report script is
         hfreport.write_page(out, "Title", body)
     hfreport.main(build)
 
-Pages fit a 1200 px window; numbers in tables never wrap; figures are saved
+Pages fit a 1200 px window (a table wider than the page scrolls inside
+it); numbers in tables never wrap (their headers may); figures are saved
 at a fixed size and DPI so reports of different runs compare side by side.
 When matplotlib cannot be imported the script exits with status 3
 (NO_MATPLOTLIB), which the command line turns into one sentence.
@@ -42,7 +43,9 @@ p, li { line-height: 1.4; }
 table { border-collapse: collapse; margin: 0.5em 0 1em; font-size: 0.9em; }
 th, td { padding: 3px 8px; border-bottom: 1px solid #ddd; text-align: left; vertical-align: top; }
 th { background: #f3f3f3; }
-td.num, th.num { text-align: right; white-space: nowrap; font-variant-numeric: tabular-nums; }
+th.num { text-align: right; }
+td.num { text-align: right; white-space: nowrap; font-variant-numeric: tabular-nums; }
+.wide { max-width: 100%%; overflow-x: auto; }
 td.nowrap { white-space: nowrap; }
 img { max-width: 100%%; height: auto; display: block; margin: 0.5em 0; }
 .note { color: #666; font-size: 0.9em; }
@@ -68,10 +71,21 @@ def pyplot():
     return _plt
 
 
-def figure(width_px=PAGE_PX * 0.9, height_px=420):
-    """A new figure of the given size in pixels, and its axes."""
+def figure(width_px=PAGE_PX * 0.9, height_px=420, nrows=1, ncols=1, **kw):
+    """A new figure of the given size in pixels, and its axes (an array of
+    them for nrows or ncols > 1; other keywords go to pyplot.subplots)."""
     plt = pyplot()
-    return plt.subplots(figsize=(width_px / DPI, height_px / DPI), dpi=DPI)
+    return plt.subplots(nrows, ncols, figsize=(width_px / DPI, height_px / DPI), dpi=DPI, **kw)
+
+
+def num(value):
+    """A JSON number for matplotlib: null (a non-finite figure) as NaN, so a
+    line breaks there instead of bridging the gap."""
+    return float("nan") if value is None else float(value)
+
+
+def nums(values):
+    return [num(v) for v in values]
 
 
 def save_figure(fig, out, name):
@@ -84,7 +98,14 @@ def save_figure(fig, out, name):
 def image(fig, out, name, alt):
     """Saves the figure and returns its <img> element."""
     save_figure(fig, out, name)
-    return '<img src="%s" alt="%s">' % (html.escape(name), html.escape(alt))
+    return img(name, alt)
+
+
+def img(name, alt, link=False):
+    """An <img> of out/name (a figure or a picture the command wrote); with
+    `link` it opens the file at full size when clicked."""
+    tag = '<img src="%s" alt="%s">' % (html.escape(name), html.escape(alt))
+    return '<a href="%s">%s</a>' % (html.escape(name), tag) if link else tag
 
 
 def esc(text):
@@ -113,6 +134,14 @@ def fmt(value, digits=3, percent=False):
     return "%.*g" % (digits, value) if abs(value) >= 1e-3 or value == 0 else "%.2e" % value
 
 
+def fixed(value, digits):
+    """A number with `digits` decimals (None/NaN as an en dash): for columns
+    whose figures are compared with one another or with printed ones."""
+    if value is None or (isinstance(value, float) and not math.isfinite(value)):
+        return "\u2013"
+    return "%.*f" % (digits, value)
+
+
 def table(header, rows, numeric=None):
     """An HTML table. `numeric`: column indices right-aligned and never
     wrapped (default: every column whose cells are all numbers or dashes)."""
@@ -125,14 +154,14 @@ def table(header, rows, numeric=None):
             return s == ""
     if numeric is None:
         numeric = {i for i in range(len(header)) if rows and all(is_num(r[i]) for r in rows)}
-    out = ["<table><tr>"]
+    out = ['<div class="wide"><table><tr>']
     for i, h in enumerate(header):
         out.append('<th%s>%s</th>' % (' class="num"' if i in numeric else "", esc(h)))
     out.append("</tr>")
     for r in rows:
         out.append("<tr>" + "".join('<td%s>%s</td>' % (' class="num"' if i in numeric else "", esc(c))
                                     for i, c in enumerate(r)) + "</tr>")
-    out.append("</table>")
+    out.append("</table></div>")
     return "\n".join(out)
 
 
@@ -160,11 +189,13 @@ def load_json(out, name):
         sys.exit(1)
 
 
-def main(build):
-    """Runs build(DIR) for `script DIR` (exit 2 for a wrong command line)."""
+def main(build, matplotlib=True):
+    """Runs build(DIR) for `script DIR` (exit 2 for a wrong command line).
+    A page without figures passes matplotlib=False and works without it."""
     if len(sys.argv) != 2:
         print("usage: %s DIR" % sys.argv[0], file=sys.stderr)
         sys.exit(2)
     out = pathlib.Path(sys.argv[1])
-    pyplot()  # fail early, before any output, when matplotlib is missing
+    if matplotlib:
+        pyplot()  # fail early, before any output, when matplotlib is missing
     build(out)

@@ -3,14 +3,15 @@
 // protocol is lib/eval's (synthesis_eval.hpp, synthesis_configs.hpp,
 // cross_validation.hpp); this file reads the clips it scores (speech
 // features, the real frames analysed by the model's node), trains what the
-// baselines and folds need and writes index.html, summary.json and
-// trajectory plots into the report. --folds N cross-validates inside the
+// baselines and folds need and writes the report's data (summary.json,
+// trajectories.json: eval_report.hpp), then reports/eval.py makes its
+// index.html and trajectory plots. --folds N cross-validates inside the
 // training list (crossValidate).
 #include "cli.hpp"
 #include "commands.hpp"
 #include "eval_report.hpp"
 #include "model_input.hpp"
-#include "plot.hpp"
+#include "report_runner.hpp"
 #include "synth_training.hpp"
 
 #include "hierface/core/corpus.hpp"
@@ -182,6 +183,9 @@ int crossValidate(const ArgParser& p, const std::string& modelPath, const model:
     }
     writeEvalReport(pooled, dir);
     writeTextAtomically(dir + "/folds.md", table);
+    // The pages last: every fold's data is written before the first one could fail.
+    for (int f = 1; f <= folds; ++f) makeReport("eval", dir + "/fold-" + std::to_string(f));
+    makeReport("eval", dir);
     std::printf("eval: %d folds, %zu sentences, %zu configurations -> %s/index.html (pooled), folds.md, fold-N/\n", folds,
                 pooled.ids.size(), pooled.configs.size(), dir.c_str());
     return 0;
@@ -254,7 +258,7 @@ int runEval(int argc, char** argv)
         testClips.push_back(*it);
     }
     const auto synthOptions = synthOptionsFrom(p);
-    plot::prepareOutputDir(p.get("report"));
+    prepareReportDir(p.get("report"));
     if (folds) return crossValidate(p, modelPath, *model, trainClips, folds, synthOptions);
 
     if (!p.has("keep-synth")) trainSynthInto(modelPath, *model, trainClips, synthOptions, true);
@@ -264,6 +268,7 @@ int runEval(int argc, char** argv)
     const eval::EvalResult result =
         evaluateSentences({*model, speech, synth, trainClips, testClips, p.get("landmarks"), p.getInt("knn")});
     writeEvalReport(result, p.get("report"));
+    makeReport("eval", p.get("report"));
     std::printf("eval: %zu test sentences, %zu configurations -> %s/index.html\n", result.ids.size(),
                 result.configs.size(), p.get("report").c_str());
     return 0;

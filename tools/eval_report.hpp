@@ -1,8 +1,9 @@
-// The report of `hierface eval`: per configuration and sentence the
+// The data of `hierface eval`'s report: per configuration and sentence the
 // trajectory scores (lib/eval trajectory.hpp), their means and s.d.
-// (stats::summarise),
-// summary.json, index.html, and one PNG per sentence with the first modes
-// and the mouth opening of the truth and the main configurations.
+// (stats::summarise) in summary.json, and the first modes and the mouth
+// opening of the truth and every configuration in trajectories.json;
+// reports/eval.py makes index.html and the per-sentence figures from them
+// (tools/report_runner.hpp).
 #pragma once
 
 #include "hierface/eval/silence.hpp"
@@ -10,6 +11,7 @@
 #include "hierface/eval/trajectory.hpp"
 
 #include <Eigen/Core>
+#include <nlohmann/json.hpp>
 
 #include <map>
 #include <string>
@@ -23,14 +25,12 @@ public:
 
     void addConfig(const std::string& name, const std::string& description,
                    const std::vector<eval::TrajectoryScores>& scores, const std::vector<Eigen::MatrixXd>& trajectories);
-    // Judge figures of a rendered re-dub per sentence (r0, lag, LMD), for one configuration.
-    void addJudge(const std::string& name, const std::vector<double>& r0, const std::vector<int>& lag,
-                  const std::vector<double>& lmd);
     // The mouth in silence (GRID `sil`), pooled over sentences, for one configuration.
     void addSilence(const std::string& name, const eval::SilenceScores& silence);
     std::string summaryLine(const std::string& name) const;
 
-    // Writes summary.json, index.html and plots/<id>.png.
+    // Writes summary.json and trajectories.json (the data of the page and
+    // figures reports/eval.py makes).
     void write(const std::vector<std::string>& ids, const std::vector<Eigen::MatrixXd>& truth) const;
 
 private:
@@ -38,17 +38,17 @@ private:
         std::string name, description;
         std::vector<eval::TrajectoryScores> scores;
         std::vector<Eigen::MatrixXd> trajectories;
-        std::vector<double> judgeR0, judgeLmd;
-        std::vector<int> judgeLag;
         eval::SilenceScores silence;
     };
     Config& config(const std::string& name);
+    nlohmann::json trajectoriesJson(const std::vector<std::string>& ids, const std::vector<Eigen::MatrixXd>& truth) const;
     std::string dir_;
     std::vector<Config> configs_;
 };
 
-// The report of an evaluation (every configuration with its silence
-// figures) written into `dir` (made if missing).
+// The report data of an evaluation (every configuration with its silence
+// figures) written into `dir` (made if missing); makeReport("eval", dir)
+// then writes the page.
 void writeEvalReport(const eval::EvalResult& result, const std::string& dir);
 // One configuration's means on one line (EvalReport::summaryLine).
 std::string summaryLine(const eval::ConfigResult& config);

@@ -4,9 +4,13 @@
 #include "subprocess.hpp"
 
 #include "hierface/core/error.hpp"
+#include "hierface/core/paths.hpp"
 
 #include <unistd.h>
 
+#include <cmath>
+#include <cstdio>
+#include <cstdlib>
 #include <filesystem>
 
 namespace hf::cli {
@@ -41,6 +45,31 @@ void makeReport(const std::string& name, const std::string& dir)
     if (rc != 0)
         throw IoError(script + " failed (exit status " + std::to_string(rc) + ", its messages are above); " + dir +
                       " holds the report's JSON.");
+}
+
+void prepareReportDir(const std::string& dir)
+{
+    std::error_code ec;
+    std::filesystem::create_directories(dir, ec);
+    if (ec || !isWritableDir(dir))
+        throw IoError(dir + ": cannot create or write the output folder" + (ec ? " (" + ec.message() + ")" : "") + ".");
+}
+
+nlohmann::json jsonNumber(double v) { return std::isfinite(v) ? nlohmann::json(v) : nlohmann::json(nullptr); }
+
+nlohmann::json jsonSeries(const std::vector<double>& v, int digits)
+{
+    nlohmann::json out = nlohmann::json::array();
+    char buf[40];
+    for (const double x : v) {
+        if (!std::isfinite(x)) {
+            out.push_back(nullptr);
+            continue;
+        }
+        std::snprintf(buf, sizeof buf, "%.*g", digits, x);
+        out.push_back(std::strtod(buf, nullptr));  // dumped as its shortest form, "0.123457"
+    }
+    return out;
 }
 
 }  // namespace hf::cli

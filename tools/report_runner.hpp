@@ -5,7 +5,10 @@
 // and figure code).
 #pragma once
 
+#include <nlohmann/json.hpp>
+
 #include <string>
+#include <vector>
 
 namespace hf::cli {
 
@@ -18,5 +21,15 @@ std::string reportScript(const std::string& name);
 // sentence when python3 or matplotlib is missing (saying what to install;
 // the JSON in DIR is left as written) or when the script fails.
 void makeReport(const std::string& name, const std::string& dir);
+
+// Creates the report folder `dir` when missing; throws hf::IoError naming
+// it when it cannot be created or written.
+void prepareReportDir(const std::string& dir);
+
+// A number of a report's JSON: null when not finite (JSON has no NaN).
+nlohmann::json jsonNumber(double v);
+// A series for a figure, each value rounded to `digits` significant digits
+// (a plot needs no more; the file stays small), non-finite ones as null.
+nlohmann::json jsonSeries(const std::vector<double>& v, int digits = 6);
 
 }  // namespace hf::cli
