@@ -3,11 +3,12 @@
 // few clips; for nodes whose eye-open meaning is known, the eye-open mode's
 // trajectory with the blinks found in it, and blink onset/offset durations
 // over all training clips (thesis §10.1: onset ≈ 3, offset ≈ 7 frames at
-// 25 fps). DIR/index.html links the plots.
+// 25 fps). The series go into DIR/analyse.json, every blink into
+// DIR/blinks.csv; reports/analyse.py draws the plots and DIR/index.html.
 #include "cli.hpp"
 #include "commands.hpp"
 #include "model_input.hpp"
-#include "plot.hpp"
+#include "report_runner.hpp"
 
 #include "hierface/core/error.hpp"
 #include "hierface/core/paths.hpp"
@@ -22,6 +23,8 @@
 #include <limits>
 #include <map>
 #include <sstream>
+
+#include <nlohmann/json.hpp>
 
 namespace hf::cli {
 
@@ -61,20 +64,26 @@ std::vector<ClipRows> groupByClip(const model::CorpusSummary& c, std::int64_t ro
     return out;
 }
 
-// Time axis and values of one clip, NaN where frames are missing so the
-// plot does not bridge gaps.
-void clipSeries(const ClipRows& cr, const std::vector<double>& v, double fps, std::vector<double>& x, std::vector<double>& y)
+// Time axis and values of one clip, NaN (null) where frames are missing so
+// the plot does not bridge gaps.
+std::vector<double> clipTimes(const ClipRows& cr, double fps)
 {
-    x.clear();
-    y.clear();
+    std::vector<double> x;
     for (size_t k = 0; k < cr.frame.size(); ++k) {
-        if (k > 0 && cr.frame[k] != cr.frame[k - 1] + 1) {
-            x.push_back((cr.frame[k - 1] + 1) / fps);
-            y.push_back(kNaN);
-        }
+        if (k > 0 && cr.frame[k] != cr.frame[k - 1] + 1) x.push_back((cr.frame[k - 1] + 1) / fps);
         x.push_back(cr.frame[k] / fps);
+    }
+    return x;
+}
+
+nlohmann::json clipValues(const ClipRows& cr, const std::vector<double>& v)
+{
+    std::vector<double> y;
+    for (size_t k = 0; k < cr.frame.size(); ++k) {
+        if (k > 0 && cr.frame[k] != cr.frame[k - 1] + 1) y.push_back(kNaN);
         y.push_back(v[static_cast<size_t>(cr.row[k])]);
     }
+    return jsonSeries(y);
 }
 
 // The blinks of one clip (eval::findBlinks) in the eye-open trajectory `e`
@@ -96,8 +105,6 @@ const model::ModeMeaning* eyeOpenMeaning(const model::NodeModel& n)
         if (m.feature == model::Feature::EyeOpen) return &m;
     return nullptr;
 }
-
-const cv::Size kPanel(960, 210);
 
 }  // namespace
 
@@ -140,14 +147,12 @@ int runAnalyse(int argc, char** argv)
         }
         if (chosen.empty()) throw UsageError("--clips needs at least one clip id");
     }
-    plot::prepareOutputDir(dir);
+    prepareReportDir(dir);
 
-    std::ostringstream html, csv;
-    html << "<!DOCTYPE html>\n<html><head><meta charset=\"utf-8\"><title>analysis of " << plot::htmlEscape(path)
-         << "</title>\n<style>body{font-family:sans-serif;margin:2em}</style></head><body>\n<h1>Appearance parameters over "
-            "the training clips</h1>\n<p>model <code>"
-         << plot::htmlEscape(path) << "</code>: " << corpus.clipIds.size() << " training clips, " << corpus.framesUsed
-         << " frames at " << fps << " fps. Parameters are in units of their standard deviation; modes numbered from 0 as c[k].</p>\n";
+    std::ostringstream csv;
+    nlohmann::json report = {{"format", "hierface-analyse"}, {"version", 1},   {"model", path},
+                             {"clips", corpus.clipIds.size()}, {"frames", corpus.framesUsed}, {"fps", fps},
+                             {"blink_sd", blinkSd}, {"nodes", nlohmann::json::array()}};
     csv << "node,clip,start_frame,min_frame,end_frame,onset_frames,offset_frames,depth_sd,complete\n";
 
     for (const auto* n : nodes) {
@@ -170,35 +175,29 @@ int runAnalyse(int argc, char** argv)
         std::vector<int> shown = chosen;
         if (shown.empty())
             for (int c = 0; c < static_cast<int>(clips.size()) && c < 4; ++c) shown.push_back(c);
-        std::vector<cv::Mat> panels;
-        std::vector<double> x, y;
-        for (const int c : shown) {
-            plot::Axes ax;
-            ax.title = n->name + ": c[0.." + std::to_string(k - 1) + "], clip " + corpus.clipIds[static_cast<size_t>(c)];
-            ax.xLabel = "time (s)";
-            ax.yLabel = "c / s.d.";
-            for (int j = 0; j < k; ++j) {
-                clipSeries(clips[static_cast<size_t>(c)], z[static_cast<size_t>(j)], fps, x, y);
-                plot::Line l;
-                l.label = "mode " + std::to_string(j);
-                for (const auto& mm : n->meanings)
-                    if (mm.mode == j) l.label += std::string(" (") + model::featureName(mm.feature) + (mm.sign > 0 ? " +)" : " -)");
-                l.x = x;
-                l.y = y;
-                l.colour = plot::paletteColour(j);
-                l.thickness = 2;
-                ax.lines.push_back(std::move(l));
-            }
-            panels.push_back(plot::draw(ax, kPanel));
+        nlohmann::json node = {{"name", n->name}, {"modes", nlohmann::json::array()}, {"clips", nlohmann::json::array()}};
+        for (int j = 0; j < k; ++j) {
+            std::string label = "mode " + std::to_string(j);
+            for (const auto& mm : n->meanings)
+                if (mm.mode == j) label += std::string(" (") + model::featureName(mm.feature) + (mm.sign > 0 ? " +)" : " -)");
+            node["modes"].push_back(label);
         }
-        const std::string trajPng = n->name + "-modes.png";
-        plot::writePng(dir + "/" + trajPng, plot::stack(panels));
-        std::printf("node %s: modes 0-%d over %zu clips -> %s/%s\n", n->name.c_str(), k - 1, shown.size(), dir.c_str(), trajPng.c_str());
-        html << "<h2>" << plot::htmlEscape(n->name) << "</h2>\n<p><img src=\"" << plot::htmlEscape(trajPng) << "\" alt=\"modes of "
-             << plot::htmlEscape(n->name) << "\"></p>\n";
+        for (const int c : shown) {
+            const ClipRows& cr = clips[static_cast<size_t>(c)];
+            nlohmann::json values = nlohmann::json::array();
+            for (int j = 0; j < k; ++j) values.push_back(clipValues(cr, z[static_cast<size_t>(j)]));
+            node["clips"].push_back({{"id", corpus.clipIds[static_cast<size_t>(c)]}, {"t_s", jsonSeries(clipTimes(cr, fps))},
+                                     {"c_sd", values}});
+        }
+        std::printf("node %s: modes 0-%d over %zu clips -> %s/%s-modes.png\n", n->name.c_str(), k - 1, shown.size(), dir.c_str(),
+                    n->name.c_str());
 
         const model::ModeMeaning* eye = eyeOpenMeaning(*n);
-        if (!eye) continue;
+        if (!eye) {
+            report["nodes"].push_back(std::move(node));
+            continue;
+        }
+
         // The eye-open trajectory, in s.d., rising as the eye opens.
         const int em = eye->mode;
         std::vector<double> e(static_cast<size_t>(P.rows()));
@@ -235,53 +234,42 @@ int runAnalyse(int argc, char** argv)
                              [&](int a, int b) { return perClip[static_cast<size_t>(a)] > perClip[static_cast<size_t>(b)]; });
             for (size_t c = 0; c < order.size() && c < 4; ++c) blinkShown.push_back(order[c]);
         }
-        panels.clear();
+        nlohmann::json shownBlinks = nlohmann::json::array();
         for (const int c : blinkShown) {
-            plot::Axes ax;
-            ax.title = n->name + ": eye-open (" + (eye->sign > 0 ? "+" : "-") + "c[" + std::to_string(em) + "]), clip " +
-                       corpus.clipIds[static_cast<size_t>(c)] + ", " + std::to_string(perClip[static_cast<size_t>(c)]) + " blinks";
-            ax.xLabel = "time (s)";
-            ax.yLabel = "eye-open / s.d.";
-            clipSeries(clips[static_cast<size_t>(c)], e, fps, x, y);
-            plot::Line l;
-            l.label = "eye-open";
-            l.x = x;
-            l.y = y;
-            l.colour = plot::paletteColour(0);
-            l.thickness = 2;
-            ax.lines.push_back(std::move(l));
-            char thr[40];
-            std::snprintf(thr, sizeof thr, "mean - %g s.d.", blinkSd);
-            ax.hlines.push_back({thr, threshold, cv::Scalar(60, 60, 200)});
-            plot::Markers on{"blink start", {}, {}, plot::paletteColour(2), plot::MarkerShape::InvertedTriangle, 5};
-            plot::Markers low{"closed", {}, {}, plot::paletteColour(3), plot::MarkerShape::Circle, 4};
-            plot::Markers off{"blink end", {}, {}, plot::paletteColour(1), plot::MarkerShape::Triangle, 5};
             const ClipRows& cr = clips[static_cast<size_t>(c)];
             const auto valueAt = [&](int frame) {
                 const auto it = std::lower_bound(cr.frame.begin(), cr.frame.end(), frame);
                 return e[static_cast<size_t>(cr.row[static_cast<size_t>(it - cr.frame.begin())])];
             };
+            nlohmann::json marks = nlohmann::json::array();  // [start, closed, end] times (s) and values
             for (size_t i = 0; i < blinks.size(); ++i) {
                 if (blinkClip[i] != c) continue;
                 const eval::Blink& b = blinks[i];
-                on.x.push_back(b.start / fps), on.y.push_back(valueAt(b.start));
-                low.x.push_back(b.minimum / fps), low.y.push_back(valueAt(b.minimum));
-                off.x.push_back(b.end / fps), off.y.push_back(valueAt(b.end));
+                marks.push_back(jsonSeries({b.start / fps, valueAt(b.start), b.minimum / fps, valueAt(b.minimum), b.end / fps,
+                                            valueAt(b.end)}));
             }
-            ax.markers = {on, low, off};
-            panels.push_back(plot::draw(ax, kPanel));
+            shownBlinks.push_back({{"id", corpus.clipIds[static_cast<size_t>(c)]}, {"t_s", jsonSeries(clipTimes(cr, fps))},
+                                   {"eye_open_sd", clipValues(cr, e)}, {"blinks", marks}});  // every blink of the clip
         }
-        const std::string blinkPng = n->name + "-blinks.png";
-        plot::writePng(dir + "/" + blinkPng, plot::stack(panels));
-        std::printf("node %s: blink plot over %zu clips -> %s/%s\n", n->name.c_str(), blinkShown.size(), dir.c_str(), blinkPng.c_str());
-        html << "<h3>" << plot::htmlEscape(n->name) << " blinks</h3>\n<p>" << plot::htmlEscape(stats)
-             << ". A blink is a dip below mean &minus; " << blinkSd << " s.d.; it starts and ends where the trajectory is back at the clip's "
-                "median (open) level; onset = start to closed, offset = closed to end.</p>\n<p><img src=\""
-             << plot::htmlEscape(blinkPng) << "\" alt=\"blinks of " << plot::htmlEscape(n->name) << "\"></p>\n";
+        node["blinks"] = {{"mode", em},
+                          {"sign", eye->sign},
+                          {"r", eye->correlation},
+                          {"threshold_sd", threshold},
+                          {"detected", st.detected},
+                          {"complete", st.complete},
+                          {"per_minute", jsonNumber(seconds > 0 ? 60.0 * st.detected / seconds : 0.0)},
+                          {"onset_median", jsonNumber(st.onsetMedian)},
+                          {"onset_mean", jsonNumber(st.onsetMean)},
+                          {"offset_median", jsonNumber(st.offsetMedian)},
+                          {"offset_mean", jsonNumber(st.offsetMean)},
+                          {"clips", shownBlinks}};
+        report["nodes"].push_back(std::move(node));
+        std::printf("node %s: blink plot over %zu clips -> %s/%s-blinks.png\n", n->name.c_str(), blinkShown.size(), dir.c_str(),
+                    n->name.c_str());
     }
-    html << "<p><a href=\"blinks.csv\">blinks.csv</a>: every blink found.</p>\n</body></html>\n";
     writeTextAtomically(dir + "/blinks.csv", csv.str());
-    writeTextAtomically(dir + "/index.html", html.str());
+    writeTextAtomically(dir + "/analyse.json", report.dump() + "\n");
+    makeReport("analyse", dir);
     std::printf("wrote %s/index.html\n", dir.c_str());
     return 0;
 }

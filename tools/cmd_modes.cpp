@@ -2,24 +2,27 @@
 // modes do (thesis Figures 4.13-4.21). One PNG per node, one row per mode,
 // one column per step of s.d.; every cell is the node's colour rendering at
 // c = s·σ_k·e_k warped onto its synthesised shape, so shape and texture
-// changes both show. DIR/index.html lists the nodes with their modes.
+// changes both show. DIR/modes.json lists the nodes with their modes, from
+// which reports/modes.py writes DIR/index.html.
 #include "cli.hpp"
 #include "commands.hpp"
 #include "model_input.hpp"
-#include "plot.hpp"
+#include "report_runner.hpp"
 
 #include "hierface/core/error.hpp"
 #include "hierface/core/paths.hpp"
 #include "hierface/core/text.hpp"
 #include "hierface/io/model_file.hpp"
 #include "hierface/model/speaker_model.hpp"
+#include "hierface/png/png_writer.hpp"
 
 #include <opencv2/imgproc.hpp>
 
 #include <algorithm>
 #include <cmath>
 #include <cstdio>
-#include <sstream>
+
+#include <nlohmann/json.hpp>
 
 namespace hf::cli {
 
@@ -170,45 +173,30 @@ Grid modeGrid(const model::NodeModel& n, int modes, const std::vector<double>& s
     return g;
 }
 
-std::string htmlNode(const model::SpeakerModel& m, const model::NodeModel& n, int modes, const std::string& png)
+// A node's entry of modes.json: what it is, its modes with their variance
+// and meanings, and its grid picture.
+nlohmann::json nodeJson(const model::SpeakerModel& m, const model::NodeModel& n, int modes, const std::string& png)
 {
-    using plot::htmlEscape;
     const auto& a = n.appearance;
     const Eigen::VectorXd sd = a.standardDeviations();
-    std::ostringstream h;
-    h << "<h2 id=\"" << htmlEscape(n.name) << "\">" << htmlEscape(n.name) << "</h2>\n<p>";
-    if (n.parent >= 0) h << "child of " << htmlEscape(m.nodes[static_cast<size_t>(n.parent)].name) << "; ";
-    else h << "root; ";
-    h << n.points.size() << " points, " << n.pixels() << " texture pixels in a " << n.frameSize.width << "&times;"
-      << n.frameSize.height << " frame" << (n.animated ? "" : ", animated through its children") << ".<br>\n";
-    char buf[160];
-    std::snprintf(buf, sizeof buf, "appearance: %d modes (%d shape + %d grey parameters), %.1f %% of the variance kept",
-                  a.modes(), a.shapeModes(), a.greyModes(), 100.0 * a.combined().keptEnergy());
-    h << buf << ".</p>\n<table>\n<tr><th>mode</th><th>s.d.</th><th>variance</th><th>cumulative</th><th>meaning</th></tr>\n";
-    double cum = 0;
-    for (int k = 0; k < modes; ++k) {
-        const double share = varianceShare(n, k);
-        cum += share;
-        std::string meaning;
-        for (const auto& mm : n.meanings) {
-            if (mm.mode != k) continue;
-            std::snprintf(buf, sizeof buf, "%s, sign %+d (r = %.2f)", model::featureName(mm.feature), mm.sign, mm.correlation);
-            meaning += (meaning.empty() ? "" : "; ") + htmlEscape(buf);
-        }
-        if (meaning.empty()) meaning = "&ndash;";
-        std::snprintf(buf, sizeof buf, "<tr><td>%d</td><td>%.4g</td><td>%.1f %%</td><td>%.1f %%</td><td>", k, sd(k), 100 * share,
-                      100 * cum);
-        h << buf << meaning << "</td></tr>\n";
-    }
-    h << "</table>\n";
-    for (const auto& mm : n.meanings) {
-        if (mm.mode < modes) continue;
-        std::snprintf(buf, sizeof buf, "%s = mode %d, sign %+d (r = %.2f), beyond the modes shown", model::featureName(mm.feature),
-                      mm.mode, mm.sign, mm.correlation);
-        h << "<p>" << htmlEscape(buf) << "</p>\n";
-    }
-    h << "<p><img src=\"" << htmlEscape(png) << "\" alt=\"modes of " << htmlEscape(n.name) << "\"></p>\n";
-    return h.str();
+    nlohmann::json j = {{"name", n.name},
+                        {"parent", n.parent >= 0 ? nlohmann::json(m.nodes[static_cast<size_t>(n.parent)].name) : nlohmann::json()},
+                        {"points", n.points.size()},
+                        {"pixels", n.pixels()},
+                        {"frame", {n.frameSize.width, n.frameSize.height}},
+                        {"animated", n.animated},
+                        {"modes", a.modes()},
+                        {"shape_modes", a.shapeModes()},
+                        {"grey_modes", a.greyModes()},
+                        {"kept_energy", a.combined().keptEnergy()},
+                        {"png", png},
+                        {"shown", nlohmann::json::array()},
+                        {"meanings", nlohmann::json::array()}};
+    for (int k = 0; k < modes; ++k) j["shown"].push_back({{"mode", k}, {"sd", sd(k)}, {"variance_share", varianceShare(n, k)}});
+    for (const auto& mm : n.meanings)
+        j["meanings"].push_back(
+            {{"feature", model::featureName(mm.feature)}, {"mode", mm.mode}, {"sign", mm.sign}, {"r", mm.correlation}});
+    return j;
 }
 
 }  // namespace
@@ -237,37 +225,31 @@ int runModes(int argc, char** argv)
     const auto model = loadAppearanceModel(path);
     const model::SpeakerModel& m = *model;
     const std::vector<const model::NodeModel*> nodes = selectNodes(m, p.has("node") ? p.get("node") : "", path);
-    plot::prepareOutputDir(dir);
+    prepareReportDir(dir);
 
-    std::ostringstream html;
-    html << "<!DOCTYPE html>\n<html><head><meta charset=\"utf-8\"><title>modes of " << plot::htmlEscape(path)
-         << "</title>\n<style>body{font-family:sans-serif;margin:2em}table{border-collapse:collapse}"
-            "td,th{border:1px solid #ccc;padding:2px 8px;text-align:right}img{image-rendering:pixelated}</style>"
-            "</head><body>\n<h1>Appearance modes</h1>\n<p>model <code>"
-         << plot::htmlEscape(path) << "</code>: layout " << plot::htmlEscape(m.layout.source) << ", " << m.corpus.clipIds.size()
-         << " training clips, " << m.corpus.framesUsed << " frames at " << m.corpus.fps << " fps.<br>\nEach row is one mode c[k], each "
-         << "column c[k] = s &middot; s.d.; cells are warped to the synthesised shape, on grey, upscaled &times;" << scale
-         << ". A meaning's sign (+) means increasing c[k] increases the feature.</p>\n<ul>\n";
-    for (const auto* n : nodes) html << "<li><a href=\"#" << plot::htmlEscape(n->name) << "\">" << plot::htmlEscape(n->name) << "</a></li>\n";
-    html << "</ul>\n";
+    nlohmann::json report = {{"format", "hierface-modes"}, {"version", 1},
+                             {"model", path}, {"layout", m.layout.source},
+                             {"clips", m.corpus.clipIds.size()}, {"frames", m.corpus.framesUsed},
+                             {"fps", m.corpus.fps}, {"steps", steps},
+                             {"scale", scale}, {"nodes", nlohmann::json::array()}};
 
     for (const auto* n : nodes) {
         const int k = std::min(modes, n->appearance.modes());
         if (k < 1) {
             std::printf("node %s: no appearance modes, skipped\n", n->name.c_str());
-            html << "<h2 id=\"" << plot::htmlEscape(n->name) << "\">" << plot::htmlEscape(n->name) << "</h2><p>no appearance modes.</p>\n";
+            report["nodes"].push_back(nodeJson(m, *n, 0, ""));
             continue;
         }
         const Grid g = modeGrid(*n, k, steps, scale);
         const std::string png = n->name + ".png";
-        plot::writePng(dir + "/" + png, g.image);
+        png::writePng(dir + "/" + png, g.image);
         std::printf("node %s: %d modes x %zu steps, cells %dx%d px from (%d,%d), pitch %dx%d -> %s/%s\n", n->name.c_str(), k,
                     steps.size(), g.cell.width, g.cell.height, g.origin.x, g.origin.y, g.cell.width + kGap, g.cell.height + kGap,
                     dir.c_str(), png.c_str());
-        html << htmlNode(m, *n, k, png);
+        report["nodes"].push_back(nodeJson(m, *n, k, png));
     }
-    html << "</body></html>\n";
-    writeTextAtomically(dir + "/index.html", html.str());
+    writeTextAtomically(dir + "/modes.json", report.dump(1) + "\n");
+    makeReport("modes", dir);
     std::printf("wrote %s/index.html\n", dir.c_str());
     return 0;
 }

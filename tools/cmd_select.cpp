@@ -2,11 +2,12 @@
 // speech-driven part (hierface/speech2face/model_selection.hpp) on a built model's own training
 // frames — NLL over states / clusters and retained appearance energy,
 // restarts per fit, scored on sentences held out of the fit — written as
-// select.csv, select.md and select.png.
+// select.csv, select.md and select.json (what was held out, the chosen k),
+// from which reports/select.py draws select.png and writes index.html.
 #include "cli.hpp"
 #include "commands.hpp"
 #include "model_input.hpp"
-#include "plot.hpp"
+#include "report_runner.hpp"
 
 #include "hierface/core/error.hpp"
 #include "hierface/core/paths.hpp"
@@ -16,6 +17,8 @@
 
 #include <cstdio>
 #include <sstream>
+
+#include <nlohmann/json.hpp>
 
 namespace hf::cli {
 
@@ -76,41 +79,14 @@ std::string markdownOf(const std::vector<SelectionRow>& rows, const std::vector<
     return s;
 }
 
-cv::Mat plotOf(const std::vector<SelectionRow>& rows)
+// What select.csv does not hold: the run's settings and the chosen k.
+nlohmann::json jsonOf(const std::vector<SelectionChoice>& choices, const std::string& header)
 {
-    std::vector<cv::Mat> panels;
-    for (const char* kind : {"hmm", "gmm"}) {
-        plot::Axes ax;
-        ax.title = std::string(kind) == "hmm" ? "HMM (HMCM lambda_A): NLL per frame, held-out (solid) and train (thin)"
-                                               : "GMM (SAM): NLL per frame, held-out (solid) and train (thin)";
-        ax.xLabel = std::string(kind) == "hmm" ? "states k" : "clusters k";
-        ax.yLabel = "NLL / frame";
-        std::vector<double> energies;
-        for (const auto& r : rows)
-            if (r.model == kind && std::find(energies.begin(), energies.end(), r.energy) == energies.end())
-                energies.push_back(r.energy);
-        for (size_t e = 0; e < energies.size(); ++e) {
-            plot::Line held, train;
-            plot::Markers dots;
-            held.label = "energy " + format("%.2f", energies[e]);
-            held.colour = train.colour = dots.colour = plot::paletteColour(static_cast<int>(e));
-            held.thickness = 2;
-            for (const auto& r : rows) {
-                if (r.model != kind || r.energy != energies[e]) continue;
-                held.x.push_back(r.k);
-                held.y.push_back(r.heldOutNll);
-                train.x.push_back(r.k);
-                train.y.push_back(r.trainNll);
-            }
-            dots.x = held.x;
-            dots.y = held.y;
-            ax.lines.push_back(held);
-            ax.lines.push_back(train);
-            ax.markers.push_back(dots);
-        }
-        if (!ax.lines.empty()) panels.push_back(plot::draw(ax, cv::Size(900, 420)));
-    }
-    return plot::stack(panels);
+    nlohmann::json j = {{"format", "hierface-select"}, {"version", 1}, {"header", header}, {"choices", nlohmann::json::array()}};
+    for (const auto& c : choices)
+        j["choices"].push_back({{"model", c.model}, {"energy", c.energy}, {"best_k", c.bestK}, {"best_nll", c.bestNll},
+                                {"plateau_k", c.plateauK}});
+    return j;
 }
 
 }  // namespace
@@ -158,7 +134,7 @@ int runSelect(int argc, char** argv)
         throw DataError("The model has " + std::to_string(model->corpus.clipIds.size()) +
                         " training clips: too few to hold out one in " + std::to_string(every) +
                         " (lower --holdout-every).");
-    plot::prepareOutputDir(dir);
+    prepareReportDir(dir);
     std::string names;
     for (int j : nodes) names += (names.empty() ? "" : "+") + model->nodes[static_cast<size_t>(j)].name;
     std::printf("select: %s, nodes %s: %zu fit sentences, %zu held out (positions N, 2N, ... of its training list, N = %d)\n",
@@ -178,11 +154,13 @@ int runSelect(int argc, char** argv)
                                std::to_string(grid.iterations) + " iterations per fit.";
     writeTextAtomically(dir + "/select.csv", csvOf(rows));
     writeTextAtomically(dir + "/select.md", markdownOf(rows, choices, header));
-    plot::writePng(dir + "/select.png", plotOf(rows));
+    writeTextAtomically(dir + "/select.json", jsonOf(choices, header).dump(1) + "\n");
     for (const auto& c : choices)
         std::printf("select: %s energy %.2f: best held-out k %d (NLL/frame %.4f), plateau k %d\n", c.model.c_str(),
                     c.energy, c.bestK, c.bestNll, c.plateauK);
-    std::printf("select: %zu fits -> %s/select.md, select.csv, select.png\n", rows.size(), dir.c_str());
+    std::fflush(stdout);  // before the report's own messages
+    makeReport("select", dir);
+    std::printf("select: %zu fits -> %s/index.html, select.md, select.csv, select.png\n", rows.size(), dir.c_str());
     return 0;
 }
 

@@ -21,7 +21,8 @@ hierface_tool = executable('hierface', tool_sources,
   install: true)
 
 # The files the command line finds through resources.cpp once installed.
-install_data(files('../reports/hfreport.py', '../reports/mcgurk.py', '../reports/eval.py'), install_dir: hierface_data_dir / 'reports')
+install_data(files('../reports/hfreport.py', '../reports/mcgurk.py', '../reports/eval.py', '../reports/analyse.py',
+    '../reports/modes.py', '../reports/select.py'), install_dir: hierface_data_dir / 'reports')
 install_data(files('../web/mcgurk/index.html', '../web/mcgurk/mcgurk.js', '../web/mcgurk/mcgurk.css'),
   install_dir: hierface_data_dir / 'web' / 'mcgurk')
 install_data(files('../data/mcgurk/grid-letters.tsv', '../data/mcgurk/thesis-table-12-1.tsv'),

@@ -3,18 +3,22 @@
 // have one row per mode and one column per step, change across the steps
 // and show the node's mean rendering at 0; analyse finds the synthetic
 // speaker's blinks (closing over 3 frames, reopening over 7) with those
-// durations; bad input fails with one sentence.
+// durations, and its page (reports/analyse.py, skipped without matplotlib
+// unless CI=true) shows the printed figures and links every plot; bad input
+// fails with one sentence.
 #include "hierface/io/model_file.hpp"
 #include "hierface/model/speaker_model.hpp"
 #include "test_support.hpp"
 
 #include <gtest/gtest.h>
+#include <nlohmann/json.hpp>
 #include <opencv2/imgcodecs.hpp>
 #include <opencv2/imgproc.hpp>
 
 #include <cstdio>
 #include <filesystem>
 #include <fstream>
+#include <map>
 #include <regex>
 #include <sstream>
 
@@ -35,6 +39,16 @@ std::string readAll(const std::string& path)
 int lineCount(const std::string& s)
 {
     return static_cast<int>(std::count(s.begin(), s.end(), '\n'));
+}
+
+// Not a blank canvas: at least `n` strongly coloured pixels (plot lines).
+int colouredPixels(const cv::Mat& img)
+{
+    cv::Mat hsv;
+    cv::cvtColor(img, hsv, cv::COLOR_BGR2HSV);
+    std::vector<cv::Mat> ch;
+    cv::split(hsv, ch);
+    return cv::countNonZero(ch[1] > 100);
 }
 
 std::vector<std::string> pngsIn(const std::string& dir)
@@ -183,7 +197,10 @@ TEST_F(ModesTool, AnalyseFindsTheSyntheticBlinksWithTheirDurations)
 {
     const std::string out = dir_ + "/analyse";
     const auto r = runTool("analyse " + model() + " -o " + out, dir_);
-    ASSERT_EQ(r.status, 0) << r.err;
+    const bool haveMatplotlib = hf::test::havePythonModule("matplotlib");
+    if (haveMatplotlib) {
+        ASSERT_EQ(r.status, 0) << r.err;
+    }
     std::printf("%s", r.out.c_str());
     const hf::model::SpeakerModel m = hf::model::SpeakerModel::load(model());
 
@@ -204,7 +221,8 @@ TEST_F(ModesTool, AnalyseFindsTheSyntheticBlinksWithTheirDurations)
     }
     ASSERT_GE(trueBlinks, 2) << "the synthetic corpus should blink";
 
-    const std::string html = readAll(out + "/index.html");
+    const auto json = nlohmann::json::parse(readAll(out + "/analyse.json"));
+    std::map<std::string, std::string> printed;  // node -> its printed onset and offset medians
     for (const char* node : {"eye_l", "eye_r"}) {
         SCOPED_TRACE(node);
         const std::regex re(std::string("blinks ") + node +
@@ -218,26 +236,48 @@ TEST_F(ModesTool, AnalyseFindsTheSyntheticBlinksWithTheirDurations)
         EXPECT_NEAR(onset, 3.0, 2.0);
         EXPECT_NEAR(offset, 7.0, 2.0);
         EXPECT_LT(onset, offset) << "eyes close faster than they open";
+        printed[node] = std::string(sm[3]) + " " + std::string(sm[4]);
+        // The report's data holds the printed figures and 4 clips' eye-open series with their blinks.
+        for (const auto& n : json["nodes"]) {
+            if (n["name"] != node) continue;
+            EXPECT_EQ(n["blinks"]["detected"].get<int>(), detected);
+            EXPECT_DOUBLE_EQ(n["blinks"]["onset_median"].get<double>(), onset);
+            ASSERT_EQ(n["blinks"]["clips"].size(), 4u);
+            int drawn = 0;
+            for (const auto& c : n["blinks"]["clips"]) {
+                EXPECT_EQ(c["t_s"].size(), c["eye_open_sd"].size());
+                drawn += static_cast<int>(c["blinks"].size());
+            }
+            EXPECT_GE(drawn, 4) << "the clips with most blinks are shown";
+        }
+    }
+    ASSERT_EQ(json["nodes"].size(), m.nodes.size());
+    const std::string csv = readAll(out + "/blinks.csv");
+    EXPECT_EQ(csv.rfind("node,clip,start_frame", 0), 0u);
+    EXPECT_GE(lineCount(csv), 1 + 2 * 2);
+
+    HF_REQUIRE_PYTHON_MODULE("matplotlib");
+    const std::string html = readAll(out + "/index.html");
+    for (const auto& [node, medians] : printed) {
+        // The page's blink table shows the printed medians ("3.0 ... 7.0").
+        const std::string onset = medians.substr(0, medians.find(' ')), offset = medians.substr(medians.find(' ') + 1);
+        const std::regex row("<td>" + node + "</td>.*<td class=\"num\">" + onset + "</td>.*<td class=\"num\">" + offset + "</td>");
+        EXPECT_TRUE(std::regex_search(html, row)) << node << " " << medians;
         const cv::Mat blinks = cv::imread(out + "/" + node + "-blinks.png", cv::IMREAD_COLOR);
+        const cv::Mat modes = cv::imread(out + "/" + node + "-modes.png", cv::IMREAD_COLOR);
         ASSERT_FALSE(blinks.empty());
-        EXPECT_EQ(blinks.cols, 960);
-        EXPECT_EQ(blinks.rows, 4 * 210) << "one panel per clip, 4 clips";
+        EXPECT_LE(blinks.cols, 1200) << "fits the page";
+        EXPECT_EQ(blinks.rows, modes.rows) << "one panel per clip, 4 clips in both";
+        EXPECT_GT(colouredPixels(blinks), 2000);
+        EXPECT_FALSE(cv::imread(out + "/" + node + "-durations.png").empty());
     }
     for (const auto& n : m.nodes) {
         const cv::Mat traj = cv::imread(out + "/" + n.name + "-modes.png", cv::IMREAD_COLOR);
         ASSERT_FALSE(traj.empty()) << n.name;
-        EXPECT_EQ(traj.rows, 4 * 210) << n.name;
-        // Not a blank canvas: the lines are drawn in colour.
-        cv::Mat hsv;
-        cv::cvtColor(traj, hsv, cv::COLOR_BGR2HSV);
-        std::vector<cv::Mat> ch;
-        cv::split(hsv, ch);
-        EXPECT_GT(cv::countNonZero(ch[1] > 100), 2000) << n.name;
+        EXPECT_GT(traj.rows, traj.cols / 2) << n.name << ": 4 panels, one per clip";
+        EXPECT_GT(colouredPixels(traj), 2000) << n.name;  // the lines are drawn in colour
     }
     for (const auto& png : pngsIn(out)) EXPECT_NE(html.find("src=\"" + png + "\""), std::string::npos) << png;
-    const std::string csv = readAll(out + "/blinks.csv");
-    EXPECT_EQ(csv.rfind("node,clip,start_frame", 0), 0u);
-    EXPECT_GE(lineCount(csv), 1 + 2 * 2);
 }
 
 TEST_F(ModesTool, AnalyseOneNodeOverChosenClips)
@@ -246,10 +286,24 @@ TEST_F(ModesTool, AnalyseOneNodeOverChosenClips)
     const std::string out = dir_ + "/analyse-one";
     const auto r = runTool("analyse " + model() + " --node mouth --modes 2 --clips " + m.corpus.clipIds[1] + "," +
                                m.corpus.clipIds[2] + " -o " + out, dir_);
+    EXPECT_EQ(r.out.find("blinks"), std::string::npos) << "the mouth has no eye-open mode";
+    const auto json = nlohmann::json::parse(readAll(out + "/analyse.json"));
+    ASSERT_EQ(json["nodes"].size(), 1u);
+    const auto& mouth = json["nodes"][0];
+    EXPECT_EQ(mouth["name"], "mouth");
+    EXPECT_EQ(mouth["modes"].size(), 2u);
+    ASSERT_EQ(mouth["clips"].size(), 2u);
+    EXPECT_EQ(mouth["clips"][0]["id"], m.corpus.clipIds[1]);
+    EXPECT_EQ(mouth["clips"][1]["c_sd"].size(), 2u);
+    EXPECT_FALSE(mouth.contains("blinks"));
+
+    HF_REQUIRE_PYTHON_MODULE("matplotlib");
     ASSERT_EQ(r.status, 0) << r.err;
     EXPECT_EQ(pngsIn(out), std::vector<std::string>{"mouth-modes.png"});
-    EXPECT_EQ(cv::imread(out + "/mouth-modes.png").rows, 2 * 210);
-    EXPECT_EQ(r.out.find("blinks"), std::string::npos) << "the mouth has no eye-open mode";
+    // Two clips' panels: shorter than the default four.
+    const std::string four = dir_ + "/analyse-one-4";
+    ASSERT_EQ(runTool("analyse " + model() + " --node mouth --modes 2 -o " + four, dir_).status, 0);
+    EXPECT_LT(cv::imread(out + "/mouth-modes.png").rows, cv::imread(four + "/mouth-modes.png").rows);
 }
 
 TEST_F(ModesTool, BadInputFailsWithOneSentence)

@@ -1,7 +1,8 @@
 // `hierface select` run as a user would on a 3-clip synthetic speaker's
 // model: one table row per (model, energy, k), a held-out clip that is not
-// among the fit ones, progress per fit, a PNG plot that decodes, and bad
-// input failing with one sentence.
+// among the fit ones, progress per fit, a page with every fit's figures and
+// a PNG plot that decodes (reports/select.py, skipped without matplotlib
+// unless CI=true), and bad input failing with one sentence.
 #include "test_support.hpp"
 
 #include <gtest/gtest.h>
@@ -56,7 +57,9 @@ TEST(Select, WritesTheTableAndPlotOverKAndEnergy)
     const auto r = runTool("select " + model().path + " -o " + out +
                                " --states 1,3,6 --energies 0.6,0.95 --restarts 2 --iterations 8 --holdout-every 3",
                            model().dir);
-    ASSERT_EQ(r.status, 0) << r.err;
+    if (hf::test::havePythonModule("matplotlib")) {
+        ASSERT_EQ(r.status, 0) << r.err;  // else the report's page fails, after its data
+    }
     for (int k = 1; k <= 12; ++k)
         EXPECT_NE(r.err.find("select: [" + std::to_string(k) + "/12]"), std::string::npos) << "fit " << k << ": " << r.err;
     EXPECT_NE(r.out.find("2 fit sentences, 1 held out"), std::string::npos) << r.out;
@@ -92,10 +95,34 @@ TEST(Select, WritesTheTableAndPlotOverKAndEnergy)
     EXPECT_NE(text.find("held out (the clips at positions N, 2N, ... of the model's training list, N = 3: "),
               std::string::npos) << text;
     EXPECT_NE(text.find("plateau k"), std::string::npos) << text;
+    std::ifstream js(out + "/select.json");
+    const std::string json((std::istreambuf_iterator<char>(js)), {});
+    EXPECT_NE(json.find("\"plateau_k\""), std::string::npos) << json;
+
+    HF_REQUIRE_PYTHON_MODULE("matplotlib");
+    std::ifstream page(out + "/index.html");
+    const std::string html((std::istreambuf_iterator<char>(page)), {});
+    EXPECT_NE(html.find("src=\"select.png\""), std::string::npos);
+    // Every fit's held-out figure, as select.md has it (4 decimals).
+    for (const auto& row : rows) {
+        char held[32];
+        std::snprintf(held, sizeof held, "%.4f", std::stod(row.at("heldout_nll")));
+        EXPECT_NE(html.find(std::string("<td class=\"num\">") + held + "</td>"), std::string::npos) << held;
+    }
     const cv::Mat png = cv::imread(out + "/select.png");
     ASSERT_FALSE(png.empty());
-    EXPECT_EQ(png.cols, 900);
-    EXPECT_EQ(png.rows, 840);  // two panels: HMM and GMM
+    EXPECT_LE(png.cols, 1200) << "fits the page";
+    cv::Mat blue;
+    cv::extractChannel(png, blue, 0);
+    EXPECT_GT(cv::countNonZero(blue < 128), 2000) << "a blank plot";
+    // Two panels (HMM and GMM): taller than the plot of one model.
+    const std::string one = model().dir + "/select-gmm";
+    ASSERT_EQ(runTool("select " + model().path + " -o " + one + " --models gmm --states 1,3 --energies 0.6 --restarts 1 "
+                      "--iterations 4 --holdout-every 3", model().dir).status, 0);
+    const cv::Mat single = cv::imread(one + "/select.png");
+    ASSERT_FALSE(single.empty());
+    EXPECT_GT(png.rows, single.rows + single.rows / 2);
+    EXPECT_EQ(png.cols, single.cols);
 }
 
 TEST(Select, BadInputFailsWithOneSentence)
