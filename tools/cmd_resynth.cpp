@@ -13,7 +13,6 @@
 #include "before_after_strip.hpp"
 #include "cli.hpp"
 #include "commands.hpp"
-#include "plot.hpp"
 #include "model_input.hpp"
 #include "video_output.hpp"
 
@@ -24,6 +23,7 @@
 #include "hierface/eval/resynth_figures.hpp"
 #include "hierface/eval/ssim.hpp"
 #include "hierface/gst/media_reader.hpp"
+#include "hierface/png/png_writer.hpp"
 #include "hierface/render/colour_filter.hpp"
 #include "hierface/render/compositor.hpp"
 #include "hierface/render/footage_scale.hpp"
@@ -264,7 +264,7 @@ int runResynth(int argc, char** argv)
         throw FormatError(withPath(clip.videoPath, "gave " + std::to_string(frames.size()) + " frames on the first read and " +
                                                        std::to_string(read) + " on the second."));
     writer.finish();
-    if (p.has("strip") && !stripBefore.empty()) plot::writePng(p.get("strip"), beforeAfterStrip(stripBefore, stripAfter, stripShapes));
+    if (p.has("strip") && !stripBefore.empty()) png::writePng(p.get("strip"), beforeAfterStrip(stripBefore, stripAfter, stripShapes));
 
     figures.frames = static_cast<long>(frames.size());
     for (const auto& c : figures.compared) {

@@ -1,6 +1,6 @@
 # The `hierface` command line: main.cpp dispatches to one cmd_<name>.cpp
 # per subcommand; every command is a thin layer over lib/ and plugins/common.
-tool_sources = files('main.cpp', 'cli.cpp', 'audio_input.cpp', 'feature_output.cpp', 'clip_tracking.cpp', 'model_input.cpp', 'plot.cpp',
+tool_sources = files('main.cpp', 'cli.cpp', 'audio_input.cpp', 'feature_output.cpp', 'clip_tracking.cpp', 'model_input.cpp',
   'synth_training.cpp', 'eval_report.cpp', 'video_output.cpp', 'detail_stage.cpp',
   'mcgurk_clips.cpp', 'report_runner.cpp', 'resources.cpp', 'subprocess.cpp')
 # hierface resynth's before/after strip.
@@ -10,8 +10,9 @@ foreach c : ['features', 'speech', 'synthetic', 'track', 'build', 'inspect', 'mo
           'mcgurk', 'mcgurk_stimuli', 'mcgurk_analyse']
   tool_sources += files('cmd_' + c + '.cpp')
 endforeach
-# Figures go through lib/png (libpng); the tool links no OpenCV module
-# beyond libhierface's core + imgproc (tests/tools/test_linking.cpp).
+# Pictures (mode grids, resynth's strip) go through lib/png (libpng), plots
+# through matplotlib (reports/*.py); the tool links no OpenCV module beyond
+# libhierface's core + imgproc (tests/tools/test_linking.cpp).
 hierface_tool = executable('hierface', tool_sources,
   dependencies: [hierface_gst_dep, hierface_synthetic_dep, hierface_png_dep],
   # Where resources.cpp finds reports/, web/ and data/: the source tree (a
