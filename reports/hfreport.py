@@ -25,8 +25,10 @@ When matplotlib cannot be imported the script exits with status 3
 import html
 import json
 import math
+import os
 import pathlib
 import sys
+import tempfile
 
 NO_MATPLOTLIB = 3
 
@@ -165,19 +167,28 @@ def table(header, rows, numeric=None):
     return "\n".join(out)
 
 
-def page(title, body):
-    """A whole HTML page: `body` is a list of HTML fragments."""
+def page(title, body, css=""):
+    """A whole HTML page: `body` is a list of HTML fragments; `css` rules of
+    this page only, after the shared ones."""
     return ("<!DOCTYPE html>\n<html lang=\"en\"><head><meta charset=\"utf-8\">\n"
             "<meta name=\"viewport\" content=\"width=device-width, initial-scale=1\">\n"
-            "<title>%s</title>\n<style>%s</style></head>\n<body>\n<h1>%s</h1>\n%s\n</body></html>\n"
-            % (esc(title), CSS, esc(title), "\n".join(body)))
+            "<title>%s</title>\n<style>%s%s</style></head>\n<body>\n<h1>%s</h1>\n%s\n</body></html>\n"
+            % (esc(title), CSS, css, esc(title), "\n".join(body)))
 
 
-def write_page(out, title, body, name="index.html"):
+def write_page(out, title, body, name="index.html", css=""):
+    """Writes the page as out/name: beside it first, then renamed, so a
+    reader never sees half a page and a failed write leaves the old one."""
     path = pathlib.Path(out) / name
-    tmp = path.with_suffix(".tmp")
-    tmp.write_text(page(title, body), encoding="utf-8")
-    tmp.replace(path)  # a reader never sees half a page
+    fd, tmp = tempfile.mkstemp(dir=path.parent, prefix="." + path.name + ".", suffix=".tmp")
+    try:
+        with os.fdopen(fd, "w", encoding="utf-8") as f:
+            f.write(page(title, body, css))
+        os.chmod(tmp, 0o644)
+        os.replace(tmp, path)
+    except BaseException:
+        os.unlink(tmp)
+        raise
 
 
 def load_json(out, name):

@@ -13,7 +13,9 @@ Judge lines are `hierface judge` JSON lines; each video needs the line whose
 "synth" is VIDEO and whose "truth" is the clip it is judged against. The
 page links the videos relative to its own folder. A missing video or judge
 line is an error: the page never shows a video without its figures.
-Timings: lines "STAGE WALL_S CPU_S" (scripts/run-demo.sh).
+Timings: lines "STAGE WALL_S CPU_S" (scripts/run-demo.sh). The page is
+laid out like the command line's reports (reports/hfreport.py: a 1200 px
+window, numbers that never wrap); it draws no figures (no matplotlib needed).
 """
 
 import argparse
@@ -21,8 +23,10 @@ import html
 import json
 import os
 import sys
-import tempfile
 from datetime import datetime, timezone
+
+sys.path.insert(0, os.path.join(os.path.dirname(os.path.abspath(__file__)), "..", "reports"))
+import hfreport  # noqa: E402
 
 # The speech-driven issue's targets (issue 11, "Measured targets"): own-clip
 # re-dubs are judged by their mean, cross re-dubs per comparison.
@@ -134,8 +138,8 @@ def figure_rows(rows, lines, judge_paths):
     def tr(label, against, j, target, ok):
         lag = "–" if j["lag"] is None else f"{j['lag']:+d} (r {fmt(j.get('r_lag'), 3)})"
         verdict = check(ok) if target else "<td></td>"
-        return (f"<tr><td>{label}</td><td>{against}</td><td>{fmt(j['r0'], 3)}</td><td>{lag}</td>"
-                f"<td>{fmt(j['lmd'], 4)}</td><td>{target}</td>{verdict}</tr>")
+        return (f'<tr><td class="nowrap">{label}</td><td>{against}</td><td class="num">{fmt(j["r0"], 3)}</td>'
+                f'<td class="num">{lag}</td><td class="num">{fmt(j["lmd"], 4)}</td><td>{target}</td>{verdict}</tr>')
 
     if own:
         out.append('<tr class="group"><th colspan="7">Own clip: its speech onto its own footage</th></tr>')
@@ -146,8 +150,8 @@ def figure_rows(rows, lines, judge_paths):
         r0 = mean(j["r0"] for j in js)
         lmd = mean(j["lmd"] for j in js)
         lag = mean(None if j["lag"] is None else abs(j["lag"]) for j in js)
-        out.append(f'<tr class="mean"><td>mean of {len(js)}</td><td>real mouths</td><td>{fmt(r0, 3)}</td>'
-                   f"<td>|lag| {fmt(lag, 2)}</td><td>{fmt(lmd, 4)}</td>"
+        out.append(f'<tr class="mean"><td>mean of {len(js)}</td><td>real mouths</td><td class="num">{fmt(r0, 3)}</td>'
+                   f'<td class="num">|lag| {fmt(lag, 2)}</td><td class="num">{fmt(lmd, 4)}</td>'
                    f"<td>r0 ≥ {OWN_R0}, |lag| ≤ {OWN_LAG}, LMD ≤ {OWN_LMD}</td>"
                    f"{own_verdict(r0, lag, lmd)}</tr>")
     if cross:
@@ -189,7 +193,7 @@ def video_section(rows, lines, judge_paths, page_dir):
         if not group:
             continue
         title, text = texts[kind]
-        out.append(f"<h2>{title}</h2>\n<p>{text}</p>")
+        out.append(f'<h2>{title}</h2>\n<p>{text}</p>\n<div class="videos">')
         for r in group:
             src = html.escape(os.path.relpath(r["video"], page_dir))
             if kind == "cross":
@@ -205,9 +209,11 @@ def video_section(rows, lines, judge_paths, page_dir):
                 heading = clip_id(r["footage"])
                 caption = (f"r0 {fmt(j['r0'], 3)}, best lag {fmt(j['lag'], 0)} frames, "
                            f"LMD {fmt(j['lmd'], 4)} over {j.get('valid', j.get('frames'))} frames.")
-            out.append(f'<h3 id="{html.escape(anchor)}">{html.escape(heading)}</h3>\n'
+            out.append(f'<figure><h3 id="{html.escape(anchor)}">{html.escape(heading)}</h3>\n'
                        f'<video controls preload="metadata" src="{src}"></video>\n'
-                       f'<p class="caption">{caption} <a href="{src}">{html.escape(os.path.basename(src))}</a></p>')
+                       f'<figcaption>{caption} <a href="{src}">{html.escape(os.path.basename(src))}</a></figcaption>'
+                       "</figure>")
+        out.append("</div>")
     return out
 
 
@@ -222,26 +228,31 @@ def timings_section(path):
             rows.append((f[0], float(f[1]), float(f[2])))
         except (IndexError, ValueError):
             raise PageError(f"{path} line {no}: expected 'STAGE WALL_S CPU_S'.")
-    body = "".join(f"<tr><td>{html.escape(s)}</td><td>{w:.0f}</td><td>{c:.0f}</td></tr>" for s, w, c in rows)
-    total = (f"<tr class=\"mean\"><td>total</td><td>{sum(r[1] for r in rows):.0f}</td>"
-             f"<td>{sum(r[2] for r in rows):.0f}</td></tr>")
+    table = hfreport.table(["stage", "wall", "CPU"], [[s, "%.0f" % w, "%.0f" % c] for s, w, c in rows] +
+                           [["total", "%.0f" % sum(r[1] for r in rows), "%.0f" % sum(r[2] for r in rows)]])
     return ["<h2>Stage times</h2>", "<p>Seconds of this run (CPU: user + system of every process).</p>",
-            f"<table><tr><th>stage</th><th>wall</th><th>CPU</th></tr>{body}{total}</table>"]
+            table.replace("<tr><td>total</td>", '<tr class="mean"><td>total</td>')]
 
 
-STYLE = """body{font-family:sans-serif;margin:2em auto;max-width:60em;line-height:1.4}
-table{border-collapse:collapse;margin:1em 0}td,th{border:1px solid #ccc;padding:.25em .6em;text-align:left}
-tr.group th{background:#f0f0f0}tr.mean td{font-weight:bold}td.met{color:#060}td.missed{color:#a00}
-video{max-width:100%;width:30em;display:block}p.caption{color:#444;margin-top:.3em}"""
+# This page's rules, after hfreport's (a 1200 px window, tables, numbers that never wrap).
+STYLE = """
+tr.group th { background: #e8e8e8; text-align: left; }
+tr.mean td { font-weight: bold; }
+td.met { color: #060; }
+td.missed { color: #a00; }
+.videos { display: flex; flex-wrap: wrap; gap: 12px; }
+.videos figure { margin: 0; width: calc(50% - 6px); }
+.videos h3 { margin: 0.6em 0 0.3em; font-size: 1em; }
+video { width: 100%; display: block; background: #000; }
+figcaption { color: #444; margin-top: 0.3em; font-size: 0.9em; }
+"""
 
 
 def build_page(args):
     rows = read_manifest(args.manifest)
     lines = read_judge(args.judge)
     page_dir = os.path.dirname(os.path.abspath(args.out))
-    parts = ["<!DOCTYPE html>", '<html lang="en"><head><meta charset="utf-8">',
-             "<title>hierface demo: speech-driven re-dubs</title>", f"<style>{STYLE}</style></head><body>",
-             "<h1>hierface demo: speech-driven re-dubs</h1>"]
+    parts = []
     about = "Held-out sentences re-dubbed with a model"
     if args.train_clips:
         about += f" built from {html.escape(args.train_clips)} training clips"
@@ -255,10 +266,10 @@ def build_page(args):
                  "the correlation of the inner-lip opening at zero lag, best lag the shift (frames, positive = "
                  "re-dub late) that maximises it, LMD the mean mouth landmark distance in eye distances. "
                  "Targets are the speech-driven issue's; the own-clip targets apply to the mean.</p>")
-    parts.append("<table><tr><th>video</th><th>judged against</th><th>r0</th><th>best lag</th><th>LMD</th>"
-                 "<th>target</th><th></th></tr>")
+    parts.append('<div class="wide"><table><tr><th>video</th><th>judged against</th><th class="num">r0</th>'
+                 '<th class="num">best lag</th><th class="num">LMD</th><th>target</th><th></th></tr>')
     parts += figure_rows(rows, lines, args.judge)
-    parts.append("</table>")
+    parts.append("</table></div>")
     parts += video_section(rows, lines, args.judge, page_dir)
     if args.eval:
         href = html.escape(args.eval)
@@ -266,22 +277,7 @@ def build_page(args):
                      "baseline scored on the held-out sentences' trajectories (<code>hierface eval</code>).</p>")
     if args.timings:
         parts += timings_section(args.timings)
-    parts.append("</body></html>\n")
-    return "\n".join(parts)
-
-
-def write_atomically(path, text):
-    """A reader never sees half a page: write beside it, then rename."""
-    folder = os.path.dirname(os.path.abspath(path))
-    fd, tmp = tempfile.mkstemp(dir=folder, prefix=".index.", suffix=".tmp")
-    try:
-        with os.fdopen(fd, "w", encoding="utf-8") as f:
-            f.write(text)
-        os.chmod(tmp, 0o644)
-        os.replace(tmp, path)
-    except BaseException:
-        os.unlink(tmp)
-        raise
+    return parts
 
 
 def main():
@@ -295,7 +291,8 @@ def main():
     p.add_argument("--train-clips", help="number of training clips, for the introduction")
     args = p.parse_args()
     try:
-        write_atomically(args.out, build_page(args))
+        hfreport.write_page(os.path.dirname(os.path.abspath(args.out)), "hierface demo: speech-driven re-dubs",
+                            build_page(args), name=os.path.basename(args.out), css=STYLE)
     except PageError as e:
         print(f"redub-page: {e}", file=sys.stderr)
         return 1

@@ -1,6 +1,6 @@
 #!/usr/bin/python3
 """scripts/redub-page.py, the demo page: every video and every judge figure
-is on the page, the targets' verdicts follow the figures, and bad input
+is on the page (in the reports' layout), the targets' verdicts follow the figures, and bad input
 (a missing judge line, a missing video) is one error sentence and exit 1."""
 
 import json
@@ -121,6 +121,11 @@ class RedubPageTest(unittest.TestCase):
             self.assertIn(f"{j['lmd']:.4f}", cells, j)
             self.assertIn(f"{j['lag']:+d}", cells, j)
         self.assertIn("eval/index.html", page.links)
+        # Laid out like the reports (reports/hfreport.py): 1200 px, figures in cells that never wrap.
+        text = read(out)
+        self.assertIn("max-width: 1200px", text)
+        for j in self.demo.judge:
+            self.assertIn(f'<td class="num">{j["r0"]:.3f}</td>', text, j)
         # Every table row links to a video's heading.
         for href in page.links:
             if href.startswith("#"):
