@@ -61,7 +61,7 @@ LagBudget lagBudget(const Synthesiser& synth, int lookaheadFrames);
 // (rounded down: the latency is never exceeded).
 int lookaheadFrames(double ms, double framesPerSecond);
 
-class FixedLagDecoder {
+class FixedLagDecoder : public FrameDecoder {
 public:
     // A lookahead no stream reaches: offline decoding of the whole stream.
     static constexpr int kWholeStream = 1 << 29;
@@ -77,23 +77,23 @@ public:
 
     // One frame of frameDims() values; nullptr (or non-finite values) = a
     // GAP frame. Output rows may become ready().
-    void push(const float* frame);
+    void push(const float* frame) override;
     // The stream ended: every frame's output becomes ready.
-    void finish();
+    void finish() override;
     // Forgets the stream (a flush or a new stream).
-    void reset();
+    void reset() override;
 
     // Rows ready and not taken yet, in input order (ready() × outputDims()).
-    int ready() const { return static_cast<int>(out_.size() / size_t(outputDims())); }
-    Eigen::MatrixXd take();
+    int ready() const override { return static_cast<int>(out_.size() / size_t(outputDims())); }
+    Eigen::MatrixXd take() override;
 
     long pushed() const { return pushed_; }
     long emitted() const { return emitted_; }  // rows made ready since reset()
     // Frame rows kept across all stages (input history for the speech
     // context, open decisions, filter windows): bounded by the lookahead
     // and the context, not the stream's length.
-    int held() const;
-    bool anyValid() const { return anyValid_; }
+    int held() const override;
+    bool anyValid() const override { return anyValid_; }
 
 private:
     void step(bool final);

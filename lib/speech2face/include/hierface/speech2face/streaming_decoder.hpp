@@ -31,7 +31,21 @@ enum class SpeechInput {
     SpeechPca,  // b_m (the speech PCA's modes): cuts at fixed positions, as fromSpeechPca
 };
 
-class StreamingDecoder {
+// What the hmcmsynth element needs of a decoder: StreamingDecoder
+// (offline, segments) or FixedLagDecoder (live, fixed_lag_decoder.hpp).
+class FrameDecoder {
+public:
+    virtual ~FrameDecoder() = default;
+    virtual void push(const float* frame) = 0;  // nullptr: a GAP frame
+    virtual void finish() = 0;                  // every frame's output becomes ready
+    virtual void reset() = 0;
+    virtual int ready() const = 0;
+    virtual Eigen::MatrixXd take() = 0;
+    virtual int held() const = 0;
+    virtual bool anyValid() const = 0;
+};
+
+class StreamingDecoder : public FrameDecoder {
 public:
     // Uses synth.maxSegmentFrames (>= 8, else hf::InvalidArgument).
     StreamingDecoder(const Synthesiser& synth, SpeechInput input, int frameDims);
@@ -41,19 +55,19 @@ public:
 
     // One frame of frameDims() values; nullptr (or non-finite values) = a
     // GAP frame. May decode a segment (then ready() grows).
-    void push(const float* frame);
+    void push(const float* frame) override;
     // The stream ended: decodes every frame held.
-    void finish();
+    void finish() override;
     // Drops every held and decoded frame: a flush or a new stream.
-    void reset();
+    void reset() override;
 
     // Decoded rows not taken yet (ready() × outputDims()), in input order;
     // take() hands them over and forgets them.
-    int ready() const { return static_cast<int>(out_.size() / size_t(outputDims())); }
-    Eigen::MatrixXd take();
+    int ready() const override { return static_cast<int>(out_.size() / size_t(outputDims())); }
+    Eigen::MatrixXd take() override;
 
-    int held() const { return static_cast<int>(held_.size() / size_t(dims_)); }  // frames not decoded yet
-    bool anyValid() const { return anyValid_; }  // a valid frame has arrived since reset()
+    int held() const override { return static_cast<int>(held_.size() / size_t(dims_)); }  // frames not decoded yet
+    bool anyValid() const override { return anyValid_; }  // a valid frame has arrived since reset()
 
 private:
     // Decodes held frames [0, cut) with the kept history and the frames
