@@ -7,6 +7,7 @@ hf_lib_sources += files(
   'src/dlib_landmarker.cpp',
   'src/landmark_tracker.cpp',
   'src/clip_tracking.cpp',
+  'src/footage_track.cpp',
   'src/dsm_model.cpp',
   'src/dsm_tracker.cpp',
   'src/profile_model.cpp',

@@ -1,12 +1,15 @@
 // Tests for the DSM tracker in lib/track (thesis §4.3): options, training,
 // accuracy on the synthetic speaker, recovery from perturbed starts,
-// confidence, save/load and the no-allocation search.
+// confidence, save/load and the no-allocation search; dlib detection at
+// every frame size and the long-footage decisions (footage_track.hpp:
+// gap bridging, turn fades, cuts, the main face).
 #include "hierface/core/error.hpp"
 #include "hierface/io/model_file.hpp"
 #include "hierface/synthetic/rng.hpp"
 #include "hierface/synthetic/speaker.hpp"
 #include "hierface/track/clip_tracking.hpp"
 #include "hierface/track/dsm_tracker.hpp"
+#include "hierface/track/footage_track.hpp"
 #include "hierface/track/landmark_tracker.hpp"
 
 #include "synthetic_tracking.hpp"
@@ -427,4 +430,250 @@ TEST(ClipTracking, AFailingFrameNamesTheClipAndTheFrame)
     }
 }
 
+namespace {
+
+// ---- dlib at every frame size (issue 21) --------------------------------
+
+// One synthetic-speaker frame (360×288) and its landmarks.
+struct SpeakerFrame {
+    cv::Mat bgr;
+    Landmarks truth;
+    SpeakerFrame()
+    {
+        syn::SpeakerOptions o;
+        o.render.width = 360;
+        o.render.height = 288;
+        syn::SyntheticSpeaker speaker(21, o);
+        std::vector<float> audio(16000, 0.0f);
+        const syn::SyntheticClip clip = speaker.makeClipFromAudio("still", audio, 16000, {{0, 25000, "sil"}}, 4);
+        speaker.renderFrame(clip, 3, bgr);
+        truth = clip.frames[3].landmarks;
+    }
+};
+
+// The frame scaled by `s` and placed at `at` on a grey canvas of `size`;
+// the truth moved with it (pixel centres: x' = s (x + 0.5) - 0.5 + at).
+void scaled(const SpeakerFrame& f, double s, cv::Size size, cv::Point at, cv::Mat& gray, Landmarks& truth)
+{
+    cv::Mat g, big;
+    cv::cvtColor(f.bgr, g, cv::COLOR_BGR2GRAY);
+    cv::resize(g, big, cv::Size(int(std::lround(g.cols * s)), int(std::lround(g.rows * s))), 0, 0,
+               s > 1 ? cv::INTER_CUBIC : cv::INTER_AREA);
+    gray = cv::Mat(size, CV_8UC1, cv::Scalar(90));
+    const cv::Rect r = cv::Rect(at, big.size()) & cv::Rect(cv::Point(), size);
+    big(cv::Rect(r.tl() - at, r.size())).copyTo(gray(r));
+    truth = (s * (f.truth.array() + 0.5) - 0.5).matrix();
+    truth.col(0).array() += at.x;
+    truth.col(1).array() += at.y;
+}
+
+double interocularOf(const Landmarks& p) { return (p.row(45) - p.row(36)).norm(); }
+
+struct SizeCase {
+    const char* name;
+    double scale;
+    cv::Size size;
+    cv::Point at;
+};
+
+class DlibAtEverySize : public ::testing::TestWithParam<SizeCase> {};
+
+// The face is found and its inner points placed (at full resolution) about
+// as well, relative to the face's size, as at the speaker's own size.
+TEST_P(DlibAtEverySize, FindsAndFitsTheFace)
+{
+    static const SpeakerFrame f;
+    const SizeCase& c = GetParam();
+    cv::Mat gray;
+    Landmarks truth;
+    scaled(f, c.scale, c.size, c.at, gray, truth);
+    DlibLandmarker dlib;
+    const DlibResult r = dlib.process(gray);
+    ASSERT_TRUE(r.found) << c.name;
+    EXPECT_TRUE(r.detected);
+    ASSERT_EQ(r.faces.size(), 1u);
+    const double unit = interocularOf(truth);  // about 0.4 of the face's width
+    EXPECT_LT(meanError(r.points, truth, 27, 67) / unit, 0.12) << c.name;
+    EXPECT_GT(r.confidence, 0.7);
+}
+
+INSTANTIATE_TEST_SUITE_P(
+    Sizes, DlibAtEverySize,
+    ::testing::Values(SizeCase{"native", 1.0, {360, 288}, {0, 0}},
+                      // 1080p, face about 400 px: found on the reduced frame.
+                      SizeCase{"hd1080", 3.75, {1920, 1080}, {285, 0}},
+                      // 1080p with a face too small for the reduced frame (about
+                      // 110 px): found by the full-resolution retry.
+                      SizeCase{"hd1080SmallFace", 1.0, {1920, 1080}, {1200, 600}},
+                      // 180×144: a face of about 55 px, found doubled.
+                      SizeCase{"small", 0.5, {180, 144}, {0, 0}}),
+    [](const ::testing::TestParamInfo<SizeCase>& i) { return std::string(i.param.name); });
+
+TEST(DlibDetection, OptionsAreValidated)
+{
+    DlibOptions o;
+    o.detectSize = 100;
+    EXPECT_THROW(o.validate(), InvalidArgument);
+    o.detectSize = 0;
+    EXPECT_NO_THROW(o.validate());
+    o.smallFrameSize = -1;
+    EXPECT_THROW(o.validate(), InvalidArgument);
+}
+
+// Two faces: the larger by default, the other when it is preferred, none
+// when the preferred box is empty of faces.
+TEST(DlibDetection, PreferredFaceIsFollowed)
+{
+    static const SpeakerFrame f;
+    cv::Mat a, b;
+    Landmarks ta, tb;
+    scaled(f, 2.5, {1280, 720}, {0, 0}, a, ta);
+    scaled(f, 1.0, {1280, 720}, {950, 400}, b, tb);
+    cv::Mat both = a.clone();
+    b(cv::Rect(950, 400, 330, 288)).copyTo(both(cv::Rect(950, 400, 330, 288)));
+    DlibLandmarker dlib;
+    DlibResult r = dlib.process(both);
+    ASSERT_TRUE(r.found);
+    EXPECT_EQ(r.faces.size(), 2u);
+    EXPECT_LT(meanError(r.points, ta, 27, 67), 0.12 * interocularOf(ta));
+    dlib.reset();
+    dlib.setPreferredFace(cv::Rect2d(1050, 450, 150, 150));
+    r = dlib.process(both);
+    ASSERT_TRUE(r.found);
+    EXPECT_LT(meanError(r.points, tb, 27, 67), 0.12 * interocularOf(tb));
+    dlib.reset();
+    dlib.setPreferredFace(cv::Rect2d(0, 650, 60, 60));
+    EXPECT_FALSE(dlib.process(both).found);
+}
+
+// ---- footage decisions (footage_track.hpp) ------------------------------
+
+Landmarks movedFace(double dx, double dy, double s = 1.0)
+{
+    static const SpeakerFrame f;
+    Landmarks p = f.truth * s;
+    p.col(0).array() += dx;
+    p.col(1).array() += dy;
+    return p;
+}
+
+TEST(BridgeGaps, InterpolatesALinearMotionExactly)
+{
+    std::vector<Landmarks> track, truth;
+    for (int k = 0; k < 12; ++k) truth.push_back(movedFace(2.0 * k, -1.0 * k, 1.0 + 0.01 * k));
+    track = truth;
+    const Landmarks none = Landmarks::Constant(std::nan(""));
+    for (int k : {3, 4, 5, 6, 7}) track[size_t(k)] = none;  // 5 frames: the limit
+    track[10] = none;
+    const BridgeCount n = bridgeGaps(track);
+    EXPECT_EQ(n.gaps, 2);
+    EXPECT_EQ(n.frames, 6);
+    EXPECT_EQ(n.refused, 0);
+    for (int k = 0; k < 12; ++k) EXPECT_LT((track[size_t(k)] - truth[size_t(k)]).cwiseAbs().maxCoeff(), 1e-9) << k;
+}
+
+TEST(BridgeGaps, RefusesLongGapsJumpsAndTheEnds)
+{
+    const Landmarks none = Landmarks::Constant(std::nan(""));
+    std::vector<Landmarks> track(14, none);
+    track[1] = movedFace(0, 0);
+    track[8] = movedFace(1, 0);  // 6 frames between: one too many
+    track[9] = movedFace(1, 0);
+    track[11] = movedFace(400, 0);  // one frame, but the face jumped: another shot
+    const BridgeCount n = bridgeGaps(track);
+    EXPECT_EQ(n.gaps, 0);
+    EXPECT_EQ(n.refused, 2);
+    for (int k : {0, 2, 7, 10, 12, 13}) EXPECT_FALSE(track[size_t(k)].allFinite()) << k;
+    GapOptions longer;
+    longer.maxGap = 6;
+    EXPECT_EQ(bridgeGaps(track, longer).frames, 6);
+}
+
+TEST(HeadPose, FrontalTurnedAndRolled)
+{
+    const Landmarks p = movedFace(0, 0);
+    const HeadPose h = headPose(p);
+    // Push the nose tip sideways by half the half-width: atan(0.5) = 26.6°.
+    Landmarks turned = p;
+    const double half = 0.5 * (p(16, 0) - p(0, 0));
+    turned(30, 0) += 0.5 * half;
+    EXPECT_NEAR(headPose(turned).yaw - h.yaw, std::atan(0.5 + std::tan(h.yaw * M_PI / 180)) * 180 / M_PI - h.yaw, 0.1);
+    EXPECT_GT(headPose(turned).yaw - h.yaw, 20.0);
+    // A rolled (rotated) face has the same pose.
+    Eigen::Matrix2d rot;
+    const double a = 0.4;
+    rot << std::cos(a), std::sin(a), -std::sin(a), std::cos(a);
+    const HeadPose r = headPose(p * rot);
+    EXPECT_NEAR(r.yaw, h.yaw, 1e-9);
+    EXPECT_NEAR(r.pitch, h.pitch, 1e-9);
+    EXPECT_TRUE(std::isnan(headPose(Landmarks::Constant(std::nan(""))).yaw));
+}
+
+TEST(TurnFades, WeightsRampOutAndBackIn)
+{
+    std::vector<bool> ok(20, true);
+    for (int k = 8; k < 11; ++k) ok[size_t(k)] = false;
+    const std::vector<double> w = fadeWeights(ok, 4);
+    const std::vector<double> expected = {1, 1, 1, 1, 1, 0.75, 0.5, 0.25, 0, 0, 0, 0.25, 0.5, 0.75, 1, 1, 1, 1, 1, 1};
+    ASSERT_EQ(w.size(), expected.size());
+    for (size_t k = 0; k < w.size(); ++k) EXPECT_DOUBLE_EQ(w[k], expected[k]) << k;
+    EXPECT_EQ(fadeWeights(std::vector<bool>(5, true), 4), std::vector<double>(5, 1.0));
+    // Frames beyond the range are found from the landmarks; no face stays in range.
+    const Landmarks p = movedFace(0, 0);
+    Landmarks away = p;
+    away(30, 0) += 0.8 * 0.5 * (p(16, 0) - p(0, 0));
+    const std::vector<bool> in = inModelRange({p, away, Landmarks::Constant(std::nan(""))}, headPose(p));
+    EXPECT_EQ(in, (std::vector<bool>{true, false, true}));
+}
+
+TEST(Cuts, AJumpInTheFrameDifferenceIsACut)
+{
+    // A slowly changing synthetic shot, a cut to another, then a slow fade.
+    static const SpeakerFrame f;
+    cv::Mat g;
+    cv::cvtColor(f.bgr, g, cv::COLOR_BGR2GRAY);
+    std::vector<cv::Mat> frames;
+    for (int k = 0; k < 20; ++k) {
+        cv::Mat m;
+        const cv::Mat shift = (cv::Mat_<double>(2, 3) << 1, 0, 0.5 * k, 0, 1, 0);
+        cv::warpAffine(g, m, shift, g.size(), cv::INTER_LINEAR, cv::BORDER_REPLICATE);
+        frames.push_back(m);
+    }
+    cv::Mat other;
+    cv::flip(g, other, 1);
+    cv::resize(other(cv::Rect(60, 40, 240, 192)), other, g.size());
+    for (int k = 0; k < 20; ++k) frames.push_back(other * (1.0 - 0.02 * k));
+    std::vector<double> diffs{0.0};
+    for (size_t k = 1; k < frames.size(); ++k)
+        diffs.push_back(signatureDistance(frameSignature(frames[k - 1]), frameSignature(frames[k])));
+    EXPECT_EQ(detectCuts(diffs), std::vector<int>{20});
+    CutDetector online;
+    std::vector<int> seen;
+    for (size_t k = 0; k < frames.size(); ++k)
+        if (online.isCut(frames[k])) seen.push_back(int(k));
+    EXPECT_EQ(seen, std::vector<int>{20});
+}
+
+TEST(MainFace, LargestAndMostFrequentComesFirst)
+{
+    FaceBoxes boxes(30);
+    for (int k = 0; k < 30; ++k) {
+        if (k % 10 == 0) boxes[size_t(k)].push_back({100.0 + k, 100, 300, 300});  // big, every 10th frame
+        if (k % 2 == 0) boxes[size_t(k)].push_back({900, 50, 100, 100});          // small, every 2nd
+        if (k == 15) boxes[size_t(k)].push_back({500, 500, 320, 320});            // big, once
+    }
+    const std::vector<FaceIdentity> faces = rankFaces(boxes);
+    ASSERT_EQ(faces.size(), 3u);
+    EXPECT_EQ(faces[0].frames, 3);
+    EXPECT_DOUBLE_EQ(faces[0].medianArea, 90000.0);
+    EXPECT_EQ(faces[1].frames, 15);
+    EXPECT_EQ(faces[2].frames, 1);
+    // Between sightings, the nearest one.
+    EXPECT_DOUBLE_EQ(faces[0].boxAt[4].x, 100.0);
+    EXPECT_DOUBLE_EQ(faces[0].boxAt[6].x, 110.0);
+    EXPECT_DOUBLE_EQ(faces[2].boxAt[0].x, 500.0);
+    EXPECT_TRUE(rankFaces({}).empty());
+}
+
+}  // namespace
 }  // namespace hf::track

@@ -16,7 +16,8 @@ void frameRateFraction(double fps, int& num, int& den)
 
 LandmarkTrack trackClip(FrameSource& source, const ClipHeader& header, LandmarkTracker& tracker,
                         const LandmarkTrack* cached,
-                        const std::function<void(cv::Mat& bgr, double pts, const LandmarkFrame& frame)>& frameDone)
+                        const std::function<void(cv::Mat& bgr, double pts, const LandmarkFrame& frame)>& frameDone,
+                        FootageTracking* footage)
 {
     LandmarkTrack t;
     t.clip = header.clip;
@@ -27,6 +28,7 @@ LandmarkTrack trackClip(FrameSource& source, const ClipHeader& header, LandmarkT
     cv::Mat bgr, gray;
     double pts = 0;
     bool corrupted = false;
+    CutDetector cuts;
     for (int k = 0;; ++k) {
         try {
             if (!source.next(bgr, pts, corrupted)) break;
@@ -43,8 +45,17 @@ LandmarkTrack trackClip(FrameSource& source, const ClipHeader& header, LandmarkT
                 f.index = k;
             } else {
                 toGray(bgr, false, gray);
-                f = toLandmarkFrame(tracker.process(gray), k, pts);
+                if (cuts.isCut(gray)) {
+                    tracker.reset();
+                    if (footage) footage->cuts.push_back(k);
+                }
+                if (footage && footage->prefer && size_t(k) < footage->prefer->size())
+                    tracker.setPreferredFace((*footage->prefer)[size_t(k)]);
+                const FrameResult r = tracker.process(gray);
+                if (footage) footage->faces.push_back(r.faces);
+                f = toLandmarkFrame(r, k, pts);
             }
+            if (footage && footage->faces.size() < size_t(k + 1)) footage->faces.resize(size_t(k + 1));
             if (frameDone) frameDone(bgr, pts, f);
             t.frames.push_back(f);
         } catch (const std::exception& e) {

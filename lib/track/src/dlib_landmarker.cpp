@@ -10,6 +10,7 @@
 #include <dlib/opencv/cv_image.h>
 
 #include <opencv2/core.hpp>
+#include <opencv2/imgproc.hpp>
 
 #include <algorithm>
 #include <cmath>
@@ -27,6 +28,11 @@ void DlibOptions::validate() const
         throw InvalidArgument("The minimum confidence must be in [0, 1], got " + std::to_string(minConfidence) + ".");
     if (upsample < 0 || upsample > 2)
         throw InvalidArgument("The detector upsampling must be 0, 1 or 2, got " + std::to_string(upsample) + ".");
+    if (detectSize != 0 && detectSize < kMinDetectSize)
+        throw InvalidArgument("The detection size must be 0 or at least " + std::to_string(kMinDetectSize) + ", got " +
+                              std::to_string(detectSize) + ".");
+    if (smallFrameSize < 0)
+        throw InvalidArgument("The small-frame size must be >= 0, got " + std::to_string(smallFrameSize) + ".");
 }
 
 namespace {
@@ -52,6 +58,10 @@ double contrastIn(const cv::Mat& gray, const cv::Rect2d& box)
     return sd[0];
 }
 
+// Below this grey-level spread a frame is flat (black, a fade): it holds no
+// face, and the full-resolution retry is not worth its time there.
+constexpr double kFlatFrameContrast = 2.0;
+
 dlib::rectangle toDlib(const cv::Rect2d& b)
 {
     return dlib::rectangle(std::lround(b.x), std::lround(b.y), std::lround(b.x + b.width) - 1,
@@ -67,7 +77,8 @@ struct DlibLandmarker::Impl {
     std::shared_ptr<const dlib::shape_predictor> predictor;
     dlib::frontal_face_detector detector = dlib::get_frontal_face_detector();
     std::vector<dlib::rect_detection> dets;  // reused between frames
-    dlib::array2d<unsigned char> upsampled;  // only with opt.upsample > 0
+    dlib::array2d<unsigned char> upsampled;  // pyramid-up steps (opt.upsample, small frames)
+    cv::Mat reduced;                         // large frames at the detection size
 
     bool following = false;
     int sinceDetect = 0;
@@ -76,6 +87,7 @@ struct DlibLandmarker::Impl {
     Eigen::RowVector2d detectCentroid;
     double detectConfidence = 0.0;
     double detectContrast = 0.0;
+    cv::Rect2d preferred;  // empty: the largest face
 
     // The detection box moved with the landmarks' centroid. Its size stays
     // that of the detection: re-deriving the size from predicted landmarks
@@ -112,34 +124,80 @@ struct DlibLandmarker::Impl {
         return r;
     }
 
+    // Runs the detector on `img` with `steps` pyramid-up steps; boxes in
+    // `img` pixels divided by `shrink` (the factor img was reduced by).
+    template <typename Image>
+    void runDetector(const Image& img, int steps, double shrink)
+    {
+        dets.clear();
+        double scale = 1.0 / shrink;
+        if (steps == 0) {
+            detector(img, dets);
+        } else {
+            dlib::pyramid_up(img, upsampled, dlib::pyramid_down<2>());
+            for (int k = 1; k < steps; ++k) dlib::pyramid_up(upsampled, dlib::pyramid_down<2>());
+            scale = static_cast<double>(img.nc()) / upsampled.nc() / shrink;
+            detector(upsampled, dets);
+        }
+        for (auto& d : dets)
+            d.rect = dlib::rectangle(std::lround(d.rect.left() * scale), std::lround(d.rect.top() * scale),
+                                     std::lround((d.rect.right() + 1) * scale) - 1,
+                                     std::lround((d.rect.bottom() + 1) * scale) - 1);
+    }
+
+    // Detection at every frame size (issue 21). The HOG window is 80×80, so
+    // the detector finds faces from about 80 px up, and its cost grows with
+    // the pixel count. Large frames are first searched reduced so their
+    // shorter side is opt.detectSize (a 1080p frame: 2.25× fewer pixels per
+    // side, 5× faster), where any face of at least 80·(side/detectSize) px
+    // is found; when nothing is found there the full frame is searched too,
+    // so no face the full-resolution detector finds is lost. Small frames
+    // (shorter side below opt.smallFrameSize) that show no face at their
+    // size are searched again doubled, for faces of 40-80 px. The box goes
+    // back to full-frame pixels and the shape predictor always runs on the
+    // full-resolution frame.
+    void findFaces(const cv::Mat& gray)
+    {
+        const int side = std::min(gray.cols, gray.rows);
+        const double shrink = opt.detectSize > 0 && side > opt.detectSize ? double(opt.detectSize) / side : 1.0;
+        if (shrink < 1.0) {
+            cv::resize(gray, reduced, cv::Size(), shrink, shrink, cv::INTER_AREA);
+            runDetector(dlib::cv_image<unsigned char>(reduced), opt.upsample, shrink);
+            if (!dets.empty()) return;
+            if (contrastIn(gray, cv::Rect2d(0, 0, gray.cols, gray.rows)) < kFlatFrameContrast) return;
+        }
+        const dlib::cv_image<unsigned char> img(gray);
+        runDetector(img, opt.upsample, 1.0);
+        if (dets.empty() && opt.upsample == 0 && side < opt.smallFrameSize) runDetector(img, 1, 1.0);
+    }
+
     DlibResult detect(const cv::Mat& gray)
     {
         DlibResult r;
         r.detected = true;
-        dets.clear();
-        const dlib::cv_image<unsigned char> img(gray);
-        double scale = 1.0;
-        if (opt.upsample == 0) {
-            detector(img, dets);
-        } else {
-            dlib::pyramid_up(img, upsampled, dlib::pyramid_down<2>());
-            scale = static_cast<double>(gray.cols) / upsampled.nc();
-            for (int k = 1; k < opt.upsample; ++k) {
-                dlib::pyramid_up(upsampled, dlib::pyramid_down<2>());
-                scale = static_cast<double>(gray.cols) / upsampled.nc();
-            }
-            detector(upsampled, dets);
-        }
+        findFaces(gray);
         if (dets.empty()) return r;
+        for (const auto& d : dets) r.faces.emplace_back(d.rect.left(), d.rect.top(), d.rect.width(), d.rect.height());
         // Largest face wins; boxes within 10 % of each other are the same
         // pyramid level (dlib's boxes come in steps of 6/5), so the score decides.
-        const auto best = std::max_element(dets.begin(), dets.end(), [](const auto& a, const auto& b) {
+        auto best = std::max_element(dets.begin(), dets.end(), [](const auto& a, const auto& b) {
             const double aa = static_cast<double>(a.rect.area()), ab = static_cast<double>(b.rect.area());
             if (std::abs(aa - ab) <= 0.1 * std::max(aa, ab)) return a.detection_confidence < b.detection_confidence;
             return aa < ab;
         });
+        if (!preferred.empty()) {
+            // A chosen face: the box on it, or none (never another face).
+            double bestIou = 0.2;
+            best = dets.end();
+            for (auto it = dets.begin(); it != dets.end(); ++it) {
+                const double v = overlap(preferred, cv::Rect2d(it->rect.left(), it->rect.top(), it->rect.width(),
+                                                               it->rect.height()));
+                if (v >= bestIou) best = it, bestIou = v;
+            }
+            if (best == dets.end()) return r;
+        }
         const dlib::rectangle& d = best->rect;
-        r.box = cv::Rect2d(d.left() * scale, d.top() * scale, d.width() * scale, d.height() * scale);
+        r.box = cv::Rect2d(d.left(), d.top(), d.width(), d.height());
         r.points = predict(gray, r.box);
         r.confidence = sigmoid(1.0 + 2.0 * best->detection_confidence);
         r.found = true;
@@ -165,6 +223,8 @@ void DlibLandmarker::reset()
     impl_->following = false;
     impl_->sinceDetect = 0;
 }
+
+void DlibLandmarker::setPreferredFace(const cv::Rect2d& box) { impl_->preferred = box; }
 
 Landmarks DlibLandmarker::predict(const cv::Mat& gray, const cv::Rect2d& box) const
 {
@@ -193,6 +253,8 @@ DlibResult DlibLandmarker::process(const cv::Mat& gray)
     DlibResult r = m.detect(gray);
     if (!r.found) {
         reset();
+        none.detected = true;
+        none.faces = std::move(r.faces);
         return none;
     }
     m.following = true;

@@ -52,8 +52,9 @@ FrameResult noFace()
 
 FrameResult fromDlib(const DlibResult& d)
 {
-    if (!d.found) return noFace();
-    FrameResult r;
+    FrameResult r = noFace();
+    r.faces = d.faces;
+    if (!d.found) return r;
     r.found = true;
     r.points = d.points;
     r.confidence = d.confidence;
@@ -109,9 +110,10 @@ struct LandmarkTracker::Impl {
         const DlibResult d = dlib.process(gray);
         if (!d.found) {
             dsmFollowing = false;
-            return noFace();
+            return fromDlib(d);
         }
         FrameResult r = refine(gray, d.points, "dsm");
+        r.faces = d.faces;
         dsmFollowing = true;
         previous = r.points;
         return r;
@@ -122,9 +124,11 @@ struct LandmarkTracker::Impl {
         const DlibResult d = dlib.process(gray);
         if (!d.found) {
             dsm->reset();
-            return noFace();
+            return fromDlib(d);
         }
-        return refine(gray, d.points, "hybrid");
+        FrameResult r = refine(gray, d.points, "hybrid");
+        r.faces = d.faces;
+        return r;
     }
 };
 
@@ -167,6 +171,8 @@ void LandmarkTracker::reset()
     impl_->dsmFollowing = false;
     if (impl_->dsm) impl_->dsm->reset();
 }
+
+void LandmarkTracker::setPreferredFace(const cv::Rect2d& box) { impl_->dlib.setPreferredFace(box); }
 
 FrameResult LandmarkTracker::process(const cv::Mat& gray)
 {

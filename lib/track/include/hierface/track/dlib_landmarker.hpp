@@ -1,7 +1,9 @@
 // The dlib bootstrap (docs/method.md §1): dlib's frontal face detector finds the
 // face, dlib's 68-point shape predictor places the iBUG-68 landmarks.
 //
-// Detection (≈7 ms at 360×288) runs every `detectInterval` frames and
+// Detection (≈7 ms at 360×288; large frames are searched reduced to
+// `detectSize` first, small ones doubled when nothing is found, see
+// findFaces in the source) runs every `detectInterval` frames and
 // whenever the confidence of a followed frame drops below `minConfidence`;
 // in between, the face box is carried over from the previous landmarks and
 // only the predictor runs (≈1-2 ms). When several faces are found the
@@ -27,6 +29,7 @@
 
 #include <memory>
 #include <string>
+#include <vector>
 
 namespace dlib {
 class shape_predictor;
@@ -42,9 +45,19 @@ struct DlibOptions {
     int detectInterval = 10;      // run the detector every N frames (1 = every frame)
     double minConfidence = 0.35;  // re-detect at once when a followed frame falls below
     int upsample = 0;             // detector pyramid-up steps (1 finds faces ≥ 40 px, 4× slower)
+    // Frames whose shorter side is larger are searched at this size first
+    // (then, without a face there, at full resolution); 0 = always at full
+    // resolution. >= kMinDetectSize.
+    int detectSize = 480;
+    // Frames whose shorter side is smaller, without a face at their size, are
+    // searched again doubled (faces of 40-80 px); 0 = never.
+    int smallFrameSize = 360;
     // Throws hf::InvalidArgument naming the first bad field.
     void validate() const;
 };
+
+// Smallest DlibOptions::detectSize: two detector windows.
+constexpr int kMinDetectSize = 160;
 
 // One frame's result.
 struct DlibResult {
@@ -53,6 +66,7 @@ struct DlibResult {
     Landmarks points;        // pixels of the frame
     double confidence = 0.0; // 0..1, see above
     cv::Rect2d box;          // the box the predictor ran in
+    std::vector<cv::Rect2d> faces;  // every box the detector found (detection frames only)
 };
 
 // Loads (or returns the already loaded) predictor at `path`, shared by the
@@ -78,6 +92,12 @@ public:
 
     // Forgets the followed face; the next frame runs the detector.
     void reset();
+
+    // Which detected face to follow (`hierface redub --face N`): the box
+    // overlapping `box` most (IoU >= 0.2), none when no box overlaps it;
+    // an empty box = the largest (the default). Takes effect at the next
+    // detection.
+    void setPreferredFace(const cv::Rect2d& box);
 
     const DlibOptions& options() const;
 

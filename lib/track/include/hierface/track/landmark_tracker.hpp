@@ -15,6 +15,7 @@
 
 #include <memory>
 #include <string>
+#include <vector>
 
 namespace hf::track {
 
@@ -42,6 +43,7 @@ struct FrameResult {
     double confidence = 0.0;   // 0..1
     std::string method = "none";  // method that produced the points, "none" without a face
     cv::Rect2d box;            // face box (the box dlib used, or the landmarks' bounds)
+    std::vector<cv::Rect2d> faces;  // every face dlib's detector found, on frames it ran
 };
 
 class LandmarkTracker {
@@ -62,6 +64,8 @@ public:
     // call reset() between clips.
     FrameResult process(const cv::Mat& gray);
     void reset();
+    // DlibLandmarker::setPreferredFace: which of several faces to follow.
+    void setPreferredFace(const cv::Rect2d& box);
 
     const TrackerOptions& options() const;
 
