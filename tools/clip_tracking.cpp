@@ -10,7 +10,8 @@
 namespace hf::cli {
 
 LandmarkTrack processClip(const ClipEntry& clip, track::LandmarkTracker& tracker, const LandmarkTrack* cached,
-                          const std::string& overlayPath, const std::function<void()>& frameDone)
+                          const std::string& overlayPath, const std::function<void()>& frameDone,
+                          track::FootageTracking* footage)
 {
     gst::VideoReader reader(clip.videoPath);
     track::ClipHeader header;
@@ -36,7 +37,7 @@ LandmarkTrack processClip(const ClipEntry& clip, track::LandmarkTracker& tracker
             overlay->writeVideo(bgr, pts);
         }
         frameDone();
-    });
+    }, footage);
     if (overlay) overlay->finish();
     return t;
 }

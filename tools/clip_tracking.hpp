@@ -5,6 +5,7 @@
 
 #include "hierface/core/corpus.hpp"
 #include "hierface/core/landmark_cache.hpp"
+#include "hierface/track/clip_tracking.hpp"
 #include "hierface/track/landmark_tracker.hpp"
 
 #include <functional>
@@ -14,7 +15,9 @@ namespace hf::cli {
 
 // Reads the clip once: tracks it (or takes `cached`) and writes the overlay
 // when overlayPath is not empty. frameDone is called after every frame.
+// `footage` as track::trackClip's (the faces seen, the face to follow).
 LandmarkTrack processClip(const ClipEntry& clip, track::LandmarkTracker& tracker, const LandmarkTrack* cached,
-                          const std::string& overlayPath, const std::function<void()>& frameDone);
+                          const std::string& overlayPath, const std::function<void()>& frameDone,
+                          track::FootageTracking* footage = nullptr);
 
 }  // namespace hf::cli

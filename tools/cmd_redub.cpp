@@ -5,6 +5,7 @@
 #include "audio_input.hpp"
 #include "cli.hpp"
 #include "commands.hpp"
+#include "footage_landmarks.hpp"
 #include "video_output.hpp"
 
 #include "hierface/core/error.hpp"
@@ -36,14 +37,14 @@ Fit parseFit(const std::string& name)
 }
 
 // The background's landmarks per frame (NaN rows: no face): the job's or the
-// options' landmark file when set, else the cache of hierface track, else
-// dlib (then cached).
-std::vector<Landmarks> backgroundLandmarks(const RedubJob& job, const RedubOptions& o)
+// options' landmark file when set, else (the main face, or --face N) the
+// cache of hierface track or dlib (footageLandmarks).
+BackgroundTrack backgroundLandmarks(const RedubJob& job, const RedubOptions& o)
 {
     const std::string file = job.landmarks.empty() ? o.landmarks : job.landmarks;
     if (file.empty()) {
         ClipEntry clip{std::filesystem::path(job.background).stem().string(), job.background, ""};
-        return clipLandmarks(clip, "", o.predictor);
+        return footageLandmarks(clip, o.predictor, o.face);
     }
     const LandmarkTrack track = readLandmarkFile(file);
     std::vector<Landmarks> out;
@@ -52,7 +53,7 @@ std::vector<Landmarks> backgroundLandmarks(const RedubJob& job, const RedubOptio
         if (size_t(f.index) >= out.size()) out.resize(size_t(f.index) + 1, Landmarks::Constant(std::nan("")));
         if (f.hasFace()) out[size_t(f.index)] = f.points;
     }
-    return out;
+    return {out, "the face of " + file};
 }
 
 // The job's inputs the pipeline cannot read itself; the speech is read whole
@@ -96,10 +97,12 @@ std::vector<PairRow> readPairs(const std::string& path)
 void printResult(const RedubJob& job, const RedubResult& r)
 {
     for (const auto& w : r.warnings) std::fprintf(stderr, "hierface redub: warning: %s\n", w.c_str());
-    std::printf("redub: %s onto %s: %ld frames (%.2f s; speech %.2f s; %ld without a face; face fit %.2f x the "
-                "training residual; face %.2f x the model's size) in %.1f s (CPU %.1f s) -> %s\n",
+    std::printf("redub: %s onto %s: %ld frames (%.2f s; speech %.2f s; %ld without a face of which %ld turned away "
+                "(faded out, %ld more fading); %ld bridged; %s; face fit %.2f x the training residual; face %.2f x "
+                "the model's size) in %.1f s (CPU %.1f s) -> %s\n",
                 job.speech.c_str(), job.background.c_str(), r.frames, r.outSeconds, r.speechSeconds, r.passedThrough,
-                r.residualRatio, r.faceScale, r.wallSeconds, r.cpuSeconds, job.out.c_str());
+                r.turnedAway, r.fading, r.bridged, r.face.c_str(), r.residualRatio, r.faceScale, r.wallSeconds,
+                r.cpuSeconds, job.out.c_str());
 }
 
 }  // namespace
@@ -138,6 +141,8 @@ int runRedub(int argc, char** argv)
     p.option("keyframes", "FILE", "keyframe file animating eyes and brows (docs/file-formats.md), for --region face");
     p.flag("blink", "blink automatically (for --region face)");
     p.option("landmarks", "FILE", "landmark file of the background (single job)");
+    p.option("face", "N", "which face of the background: 0 = the main one (largest and most frequent), 1 the next...",
+             "0");
     p.option("predictor", "FILE", "dlib 68-point shape predictor", track::kDefaultPredictorPath);
     p.option("quality", "Q", "x264 constant quantiser, 0-50, lower = better", std::to_string(kDefaultVideoQuantizer));
     p.option("feather", "N", "blend width at the pasted region's border, pixels", std::to_string(d.feather));
@@ -165,6 +170,8 @@ int runRedub(int argc, char** argv)
     o.keyframes = p.get("keyframes");
     o.blink = p.has("blink");
     o.landmarks = p.get("landmarks");
+    o.face = p.has("face") ? p.getInt("face") : -1;
+    if (p.has("face") && o.face < 0) throw UsageError("--face must be >= 0");
     o.predictor = p.get("predictor");
     o.quality = p.getInt("quality");
     if (o.quality < 0 || o.quality > 50) throw UsageError("--quality must be between 0 and 50");
@@ -211,7 +218,7 @@ int runRedub(int argc, char** argv)
         int bad = 0;
         for (const PairRow& r : rows) {
             if (r.job.background.empty()) continue;
-            const std::vector<Landmarks> lm = backgroundLandmarks(r.job, o);
+            const std::vector<Landmarks> lm = backgroundLandmarks(r.job, o).landmarks;
             const long faces = long(std::count_if(lm.begin(), lm.end(), [](const Landmarks& l) { return l.allFinite(); }));
             const double ratio = backgroundResidualRatio(model, r.job.background, lm);
             const bool poor = faces == 0 || !(ratio <= eval::kBadFitRatio);

@@ -33,6 +33,11 @@
  * contrast and tint to the footage's skin at the paste border, for footage
  * under other light.
  *
+ * `fade-by-confidence` (off) pastes each frame with the background
+ * landmarks' confidence as its opacity, warp included (0 = the background,
+ * 1 = the full paste): `hierface redub` sets it to fade the face out before
+ * a head turn beyond the model's range and back in after it.
+ *
  * `region` (landmark indices, e.g. "48-67,31-35,4-12") pastes only the
  * convex hull of those face points and warps only those landmarks, so the
  * footage keeps its own eyes, blinks and brows (hf::render::CompositorOptions).
@@ -67,7 +72,7 @@ GST_DEBUG_CATEGORY_STATIC(bg_compose_debug);
 namespace {
 
 enum { PROP_0, PROP_FEATHER, PROP_WARP_BACKGROUND, PROP_SCALE_FIT, PROP_FACE_EOS, PROP_PASSED_THROUGH,
-       PROP_FOLDED_FRAMES, PROP_REGION, PROP_COLOUR_MATCH };
+       PROP_FOLDED_FRAMES, PROP_REGION, PROP_COLOUR_MATCH, PROP_FADE_BY_CONFIDENCE };
 
 enum class FaceEos { Hold = 0, Stop = 1 };
 
@@ -96,6 +101,7 @@ GType bg_compose_face_eos_get_type()
 struct Settings {
     hf::render::CompositorOptions compositor;  // feather, warpBackground, scaleFit
     FaceEos faceEos = FaceEos::Hold;
+    bool fadeByConfidence = false;  // the background meta's confidence is the paste's opacity
     std::string region;  // the `region` property's text; parsed into compositor.region in start()
 };
 
@@ -160,6 +166,7 @@ static void gst_bg_compose_set_property(GObject* object, guint id, const GValue*
     case PROP_WARP_BACKGROUND: s.compositor.warpBackground = g_value_get_boolean(value); break;
     case PROP_SCALE_FIT: s.compositor.scaleFit = g_value_get_boolean(value); break;
     case PROP_COLOUR_MATCH: s.compositor.matchColour = g_value_get_boolean(value); break;
+    case PROP_FADE_BY_CONFIDENCE: s.fadeByConfidence = g_value_get_boolean(value); break;
     case PROP_FACE_EOS:
         s.faceEos = static_cast<FaceEos>(g_value_get_enum(value));
         g_object_set(self->face, "repeat-after-eos", s.faceEos == FaceEos::Hold, nullptr);
@@ -179,6 +186,7 @@ static void gst_bg_compose_get_property(GObject* object, guint id, GValue* value
     case PROP_WARP_BACKGROUND: g_value_set_boolean(value, s.compositor.warpBackground); break;
     case PROP_SCALE_FIT: g_value_set_boolean(value, s.compositor.scaleFit); break;
     case PROP_COLOUR_MATCH: g_value_set_boolean(value, s.compositor.matchColour); break;
+    case PROP_FADE_BY_CONFIDENCE: g_value_set_boolean(value, s.fadeByConfidence); break;
     case PROP_FACE_EOS: g_value_set_enum(value, static_cast<gint>(s.faceEos)); break;
     case PROP_PASSED_THROUGH: g_value_set_uint64(value, p->passedThrough.load()); break;
     case PROP_FOLDED_FRAMES: g_value_set_uint64(value, p->folded.load()); break;
@@ -344,9 +352,11 @@ static GstFlowReturn gst_bg_compose_aggregate_frames(GstVideoAggregator* vagg, G
         pass_through(self, bg, &out, face ? "face frame without its shape meta" : "no face frame at this time", &keep);
     } else {
         hf::render::CompositorOptions o;
+        double opacity = 1.0;
         {
             std::lock_guard<std::mutex> guard(p->lock);
             o = p->settings.compositor;
+            if (p->settings.fadeByConfidence) opacity = hf_buffer_get_landmarks_meta(bg->buffer)->confidence;
         }
         try {
             if (o.feather != p->compositor->options().feather ||
@@ -362,14 +372,14 @@ static GstFlowReturn gst_bg_compose_aggregate_frames(GstVideoAggregator* vagg, G
                     throw hf::InvalidArgument("An I420 background needs an even width and height; "
                                               "convert it to BGR with videoconvert before bgcompose.");
                 hf::gst::i420ToBgr(bg, p->yuv, p->bgBgr);
-                r = p->compositor->compose(p->bgBgr, bgLm, faceMat, faceShape, p->outBgr);
+                r = p->compositor->compose(p->bgBgr, bgLm, faceMat, faceShape, p->outBgr, {}, opacity);
                 gst_video_frame_copy(&out, bg);  // outside r.touched stays bit-identical
                 const cv::Rect t = hf::gst::evenAligned(r.touched, p->bgBgr.size());
                 if (!t.empty()) hf::gst::writeBgrRegionToI420(p->outBgr, t, p->yuvRoi, &out);
             } else {
                 const cv::Mat bgMat = hf::gst::wrapFrame(bg);
                 cv::Mat outMat = hf::gst::wrapFrame(&out);
-                r = p->compositor->compose(bgMat, bgLm, faceMat, faceShape, outMat, channel_order(fmt));
+                r = p->compositor->compose(bgMat, bgLm, faceMat, faceShape, outMat, channel_order(fmt), opacity);
             }
             if (r.folded) {
                 ++p->folded;
@@ -432,6 +442,10 @@ static void gst_bg_compose_class_init(GstBgComposeClass* klass)
                              "Fit the face's brightness, contrast and tint to the footage's skin along the inside of "
                              "the paste border (footage under other light than the model's)", d.matchColour,
                              playing));
+    g_object_class_install_property(gobject, PROP_FADE_BY_CONFIDENCE,
+        g_param_spec_boolean("fade-by-confidence", "Fade by confidence",
+                             "Paste with the background landmarks' confidence (0..1) as the opacity, warp included "
+                             "(fades before head turns the model cannot follow)", FALSE, playing));
     g_object_class_install_property(gobject, PROP_FACE_EOS,
         g_param_spec_enum("face-eos", "Face EOS", "What to do when the face stream ends before the background",
                           bg_compose_face_eos_get_type(), static_cast<gint>(FaceEos::Hold),

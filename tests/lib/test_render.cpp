@@ -125,6 +125,25 @@ TEST(Compositor, FaceLandsWhereTheSimilarityPutsIt)
     EXPECT_GT(outside, 40000);
 }
 
+// Issue 21: a face fading out before a head turn. Opacity 0 gives the
+// background exactly, 1 the full paste, 0.5 their mean (within rounding).
+TEST(Compositor, OpacityFadesThePasteIntoTheBackground)
+{
+    const Landmarks s = faceShape(0.4);
+    const cv::Mat face = makeFace(s);
+    const Landmarks bgLm = transformed(s, 3.0, Eigen::Vector2d(6.0, 4.0));
+    const cv::Mat bg(288, 360, CV_8UC3, cv::Scalar(60, 70, 80));
+    cv::Mat full, half, none;
+    Compositor(CompositorOptions{}).compose(bg, bgLm, face, s, full);
+    Compositor(CompositorOptions{}).compose(bg, bgLm, face, s, half, hf::render::ChannelOrder::bgr(), 0.5);
+    Compositor(CompositorOptions{}).compose(bg, bgLm, face, s, none, hf::render::ChannelOrder::bgr(), 0.0);
+    EXPECT_EQ(cv::norm(none, bg, cv::NORM_INF), 0.0);
+    ASSERT_GT(cv::norm(full, bg, cv::NORM_INF), 20.0);
+    cv::Mat mean;
+    cv::addWeighted(full, 0.5, bg, 0.5, 0.0, mean);
+    EXPECT_LE(cv::norm(half, mean, cv::NORM_INF), 1.0);
+}
+
 TEST(Compositor, ScaleFitRecoversZoom)
 {
     const Landmarks s = faceShape();

@@ -215,7 +215,7 @@ void Compositor::matchColour(const cv::Mat& face, const Landmarks& faceShape, co
 
 ComposeResult Compositor::compose(const cv::Mat& background, const Landmarks& backgroundLandmarks,
                                   const cv::Mat& faceRgba, const Landmarks& faceShape, cv::Mat& out,
-                                  ChannelOrder order)
+                                  ChannelOrder order, double opacity)
 {
     if (background.empty() || (background.type() != CV_8UC3 && background.type() != CV_8UC4))
         throw InvalidArgument("Compositor: the background must be a non-empty CV_8UC3 or CV_8UC4 image.");
@@ -280,6 +280,11 @@ ComposeResult Compositor::compose(const cv::Mat& background, const Landmarks& ba
     if (detail::prepareFace(*face, opt_.feather, alpha_, mask_, dist_, premultiplied_, view, origin)) {
         const cv::Rect pasted = detail::pasteFace(view, origin, r.transform, order, opt_.interpolation, out);
         r.touched = r.touched.empty() ? pasted : (pasted.empty() ? r.touched : (r.touched | pasted));
+    }
+    opacity = std::clamp(opacity, 0.0, 1.0);
+    if (opacity < 1.0 && !r.touched.empty()) {
+        cv::Mat region = out(r.touched);
+        cv::addWeighted(region, opacity, background(r.touched), 1.0 - opacity, 0.0, region);
     }
     return r;
 }

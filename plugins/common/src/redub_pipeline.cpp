@@ -13,6 +13,7 @@
 #include "hierface/render/compositor.hpp"
 #include "hierface/render/footage_scale.hpp"
 #include "hierface/render/reconstructor.hpp"
+#include "hierface/track/footage_track.hpp"
 #include "hierface/track/landmark_tracker.hpp"
 
 #include <gst/app/gstappsrc.h>
@@ -34,7 +35,13 @@ namespace hf::gst {
 namespace {
 
 constexpr const char* kUnbounded = "queue max-size-buffers=0 max-size-bytes=0 max-size-time=0";
-constexpr double kStallSeconds = 120.0;   // no output frame for this long: the pipeline is stuck
+// No output frame for this long (wall) while the process all but idled
+// (below kStallCpuSeconds of CPU in that time), or for this long of CPU
+// time: the pipeline is stuck. A wall-clock rule alone fired on a loaded
+// machine (a 2-core host at load 13 gave the job a sixth of a core: the
+// first minute of a long re-dub's speech took longer than 120 s to decode).
+constexpr double kStallSeconds = 120.0;
+constexpr double kStallCpuSeconds = 5.0;
 constexpr double kHoldMarginSeconds = 1.0;  // background frames beyond the speech's end (the face ends first)
 constexpr int kAacRates[] = {8000, 11025, 12000, 16000, 22050, 24000, 32000, 44100, 48000};
 
@@ -59,9 +66,12 @@ namespace {
 // thread): the clip's frames with their landmarks, then as --fit says.
 class BackgroundFeeder {
 public:
-    BackgroundFeeder(GstAppSrc* src, std::string path, const std::vector<Landmarks>& lm, Fit fit, long limit,
-                     FrameRate fps, const GstVideoInfo& info)
-        : src_(src), path_(std::move(path)), lm_(lm), fit_(fit), limit_(limit), fps_(fps), info_(info), reader_(path_)
+    // `weight` (per frame, as lm) is each frame's paste opacity, handed to
+    // bgcompose (fade-by-confidence) as the landmarks' confidence.
+    BackgroundFeeder(GstAppSrc* src, std::string path, const std::vector<Landmarks>& lm,
+                     const std::vector<double>& weight, Fit fit, long limit, FrameRate fps, const GstVideoInfo& info)
+        : src_(src), path_(std::move(path)), lm_(lm), weight_(weight), fit_(fit), limit_(limit), fps_(fps), info_(info),
+          reader_(path_)
     {
         GstAppSrcCallbacks cb = {};
         cb.need_data = [](GstAppSrc*, guint, gpointer self) { static_cast<BackgroundFeeder*>(self)->feed(); };
@@ -94,6 +104,7 @@ private:
         double pts = 0;
         if (!ended_ && reader_.next(frame_, pts)) {
             frameLm_ = index_ < lm_.size() ? lm_[index_] : Landmarks::Constant(std::nan(""));
+            frameWeight_ = index_ < weight_.size() ? weight_[index_] : 1.0;
             ++index_;
             return true;
         }
@@ -120,13 +131,13 @@ private:
         const int stride = GST_VIDEO_FRAME_PLANE_STRIDE(&vf, 0);
         for (int y = 0; y < frame_.rows; ++y) memcpy(dst + y * stride, frame_.ptr(y), size_t(frame_.cols) * 3);
         gst_video_frame_unmap(&vf);
-        if (frameLm_.allFinite()) {
+        if (frameLm_.allFinite() && frameWeight_ > 0.0) {  // weight 0: faded out, passes through
             gfloat xy[2 * kNumLandmarks];
             for (int i = 0; i < kNumLandmarks; ++i) {
                 xy[2 * i] = gfloat(frameLm_(i, 0));
                 xy[2 * i + 1] = gfloat(frameLm_(i, 1));
             }
-            hf_buffer_add_landmarks_meta(buf, xy, kNumLandmarks, 1.0f, "ibug68", "precomputed");
+            hf_buffer_add_landmarks_meta(buf, xy, kNumLandmarks, gfloat(frameWeight_), "ibug68", "precomputed");
         }
         const GstClockTime t = gst_util_uint64_scale(guint64(pushed_), GST_SECOND * guint64(fps_.den), guint64(fps_.num));
         GST_BUFFER_PTS(buf) = t;
@@ -145,6 +156,7 @@ private:
     GstAppSrc* src_;
     std::string path_;
     const std::vector<Landmarks>& lm_;
+    const std::vector<double>& weight_;
     Fit fit_;
     long limit_, pushed_ = 0;
     FrameRate fps_;
@@ -152,6 +164,7 @@ private:
     gst::VideoReader reader_;
     cv::Mat frame_;
     Landmarks frameLm_;
+    double frameWeight_ = 1.0;
     size_t index_ = 0;
     bool ended_ = false, done_ = false;
     mutable std::mutex lock_;
@@ -249,7 +262,7 @@ void configure(GstElement* pipe, const RedubModel& m, bool mfccProperties, const
     gst_object_unref(e);
     e = get("c");
     g_object_set(e, "region", o.wholeFace ? "" : m.mouthRegion.c_str(), "scale-fit", gboolean(o.scaleFit),
-                 "colour-match", gboolean(o.colourMatch), nullptr);
+                 "colour-match", gboolean(o.colourMatch), "fade-by-confidence", TRUE, nullptr);
     gst_object_unref(e);
     e = get("out");
     g_object_set(e, "location", tmp.c_str(), nullptr);
@@ -302,7 +315,19 @@ RedubResult redub(const RedubModel& m, const RedubJob& job, const RedubSources& 
     const gst::ClipInfo bg = gst::probeClip(job.background);
     if (!bg.hasVideo) throw FormatError(withPath(job.background, "has no video stream to re-dub."));
     const FrameRate fps = frameRateOf(bg.fps);
-    const std::vector<Landmarks> lm = sources.backgroundLandmarks(job);
+    BackgroundTrack background = sources.backgroundLandmarks(job);
+    result.face = background.face;
+    std::vector<Landmarks>& lm = background.landmarks;
+    // The long-footage decisions (lib/track footage_track.hpp), applied:
+    // short gaps bridged, poses the model was not built on faded out.
+    result.bridged = track::bridgeGaps(lm, o.gaps).frames;
+    const track::HeadPose reference = track::headPose(render::meanFaceShape(*m.appearance));
+    const std::vector<double> weight = track::fadeWeights(track::inModelRange(lm, reference, o.turns), o.turns.fadeFrames);
+    for (size_t k = 0; k < lm.size(); ++k) {
+        if (!lm[k].allFinite()) continue;
+        result.turnedAway += weight[k] == 0.0;
+        result.fading += weight[k] > 0.0 && weight[k] < 1.0;
+    }
     if (std::none_of(lm.begin(), lm.end(), [](const Landmarks& l) { return l.allFinite(); })) {
         result.residualRatio = std::numeric_limits<double>::quiet_NaN();
         result.warnings.push_back(job.background + ": no face found in the background: the footage passes through "
@@ -349,7 +374,7 @@ RedubResult redub(const RedubModel& m, const RedubJob& job, const RedubSources& 
     GstVideoInfo info;
     gst_video_info_set_format(&info, GST_VIDEO_FORMAT_BGR, guint(bg.width), guint(bg.height));
     GstElement* src = gst_bin_get_by_name(GST_BIN(pipe), "bg");
-    BackgroundFeeder feeder(GST_APP_SRC(src), job.background, lm, o.fit, limit, fps, info);
+    BackgroundFeeder feeder(GST_APP_SRC(src), job.background, lm, weight, o.fit, limit, fps, info);
     gst_object_unref(src);
 
     GstClockTime audioStop = GST_CLOCK_TIME_NONE;
@@ -385,15 +410,20 @@ RedubResult redub(const RedubModel& m, const RedubJob& job, const RedubSources& 
     }
     long lastFrames = -1;
     auto lastProgress = std::chrono::steady_clock::now();
+    std::clock_t cpuAtProgress = std::clock();
     while (failure.empty()) {
         GstMessage* msg = gst_bus_timed_pop_filtered(
             bus, GST_SECOND / 2, GstMessageType(GST_MESSAGE_ERROR | GST_MESSAGE_EOS | GST_MESSAGE_WARNING));
         if (!msg) {
             const auto now = std::chrono::steady_clock::now();
+            const double cpuSince = double(std::clock() - cpuAtProgress) / CLOCKS_PER_SEC;
             if (frames != lastFrames) {
                 lastFrames = frames;
                 lastProgress = now;
-            } else if (std::chrono::duration<double>(now - lastProgress).count() > kStallSeconds) {
+                cpuAtProgress = std::clock();
+            } else if ((std::chrono::duration<double>(now - lastProgress).count() > kStallSeconds &&
+                        cpuSince < kStallCpuSeconds) ||
+                       cpuSince > kStallSeconds) {
                 failure = "the pipeline stalled (no frame for " + std::to_string(int(kStallSeconds)) + " s)";
             }
             continue;

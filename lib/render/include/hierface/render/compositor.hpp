@@ -161,9 +161,12 @@ public:
     // Ensures: out has background's size and type; pixels outside
     // result.touched equal the background's. Allocates only when the sizes
     // of the images change.
+    // `opacity` in [0, 1] (clamped) fades the whole result, warp included,
+    // into the background: out = opacity·composite + (1 − opacity)·background
+    // (a face fading out before a head turn the model cannot follow).
     ComposeResult compose(const cv::Mat& background, const Landmarks& backgroundLandmarks,
                           const cv::Mat& faceRgba, const Landmarks& faceShape, cv::Mat& out,
-                          ChannelOrder order = ChannelOrder::bgr());
+                          ChannelOrder order = ChannelOrder::bgr(), double opacity = 1.0);
 
     const shape::Triangulation& warpTriangles() const { return triangles_; }
     std::int64_t frames() const { return frames_; }

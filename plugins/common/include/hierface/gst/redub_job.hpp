@@ -23,6 +23,7 @@
 #include "hierface/render/compositor.hpp"
 #include "hierface/speech2face/synth_model.hpp"
 #include "hierface/speech2face/synthesiser.hpp"
+#include "hierface/track/footage_track.hpp"
 
 #include "hierface/gst/media_writer.hpp"
 
@@ -72,6 +73,13 @@ struct RedubOptions {
     std::string method = "default", search = "default", postFilter = "default";
     double joinWeight = -1.0;
     int beam = 0, maxSegment = speech2face::Synthesiser::kDefaultMaxSegmentFrames;
+    // Long footage (issue 21, hierface/track/footage_track.hpp): landmark
+    // gaps up to gaps.maxGap frames are bridged, poses beyond turns.maxYaw /
+    // maxPitch from the model's mean face are faded out and back in over
+    // turns.fadeFrames.
+    track::GapOptions gaps;
+    track::TurnOptions turns;
+    int face = -1;  // which face of the background (--face N, 0 = the main one); -1 = the main one
 };
 
 struct RedubJob {
@@ -81,7 +89,11 @@ struct RedubJob {
 
 struct RedubResult {
     long frames = 0;            // video frames written
-    long passedThrough = 0;     // of them without the face (no face found)
+    long passedThrough = 0;     // of them without the face (no face found, or faded out)
+    long bridged = 0;           // background frames whose landmarks were interpolated across a gap
+    long turnedAway = 0;        // background frames faded out (a pose beyond the model's)
+    long fading = 0;            // background frames pasted partly (fading out or in)
+    std::string face;           // which face was re-dubbed (BackgroundTrack::face)
     double speechSeconds = 0.0;
     double outSeconds = 0.0;
     double wallSeconds = 0.0;
@@ -97,10 +109,15 @@ struct RedubResult {
 // the output's folder: the speech's length in seconds (the command line
 // reads the speech anyway, to warn of silent or clipped audio) and, once the
 // background is known to have video, its landmarks per frame (NaN rows: no
-// face), from a file, the cache of `hierface track` or dlib.
+// face), from a file, the cache of `hierface track` or dlib. The job bridges
+// short gaps in them and fades the face over turns (RedubOptions::gaps, turns).
+struct BackgroundTrack {
+    std::vector<Landmarks> landmarks;
+    std::string face;  // which face they follow, for the output line ("main face (1 of 2)")
+};
 struct RedubSources {
     std::function<double(const RedubJob&)> speechSeconds;
-    std::function<std::vector<Landmarks>(const RedubJob&)> backgroundLandmarks;
+    std::function<BackgroundTrack(const RedubJob&)> backgroundLandmarks;
 };
 
 // Runs one job; the output appears only when it is complete. Throws
