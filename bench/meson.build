@@ -15,3 +15,7 @@ foreach b : ['mfcc', 'pca', 'hmm', 'track', 'dlib', 'track_grid', 'warp', 'compo
   executable('bench_' + b, src, include_directories: incdirs,
     dependencies: [b in ['track_grid', 'model', 'synth'] ? hierface_gst_dep : hierface_dep, hierface_synthetic_dep])
 endforeach
+# Long test footage from GRID clips and the tracker's misses on it (issue 21,
+# bench/long_footage.sh).
+executable('make_long_footage', 'make_long_footage.cpp', dependencies: [hierface_gst_dep])
+executable('bench_face_count', 'bench_face_count.cpp', dependencies: [hierface_gst_dep, dlib_dep])

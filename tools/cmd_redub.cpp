@@ -97,8 +97,8 @@ std::vector<PairRow> readPairs(const std::string& path)
 void printResult(const RedubJob& job, const RedubResult& r)
 {
     for (const auto& w : r.warnings) std::fprintf(stderr, "hierface redub: warning: %s\n", w.c_str());
-    std::printf("redub: %s onto %s: %ld frames (%.2f s; speech %.2f s; %ld without a face of which %ld turned away "
-                "(faded out, %ld more fading); %ld bridged; %s; face fit %.2f x the training residual; face %.2f x "
+    std::printf("redub: %s onto %s: %ld frames (%.2f s; speech %.2f s; %ld without a face (%ld of them faded out for a "
+                "head turn, %ld more fading); %ld bridged; %s; face fit %.2f x the training residual; face %.2f x "
                 "the model's size) in %.1f s (CPU %.1f s) -> %s\n",
                 job.speech.c_str(), job.background.c_str(), r.frames, r.outSeconds, r.speechSeconds, r.passedThrough,
                 r.turnedAway, r.fading, r.bridged, r.face.c_str(), r.residualRatio, r.faceScale, r.wallSeconds,
