@@ -1,7 +1,7 @@
 # The `hierface` command line: main.cpp dispatches to one cmd_<name>.cpp
 # per subcommand; every command is a thin layer over lib/ and plugins/common.
 tool_sources = files('main.cpp', 'cli.cpp', 'audio_input.cpp', 'feature_output.cpp', 'clip_tracking.cpp', 'model_input.cpp',
-  'synth_training.cpp', 'eval_report.cpp', 'video_output.cpp', 'detail_stage.cpp',
+  'synth_training.cpp', 'eval_report.cpp', 'video_output.cpp', 'detail_stage.cpp', 'footage_landmarks.cpp',
   'mcgurk_clips.cpp', 'report_runner.cpp', 'resources.cpp', 'subprocess.cpp')
 # hierface resynth's before/after strip.
 tool_sources += files('before_after_strip.cpp')
