@@ -180,7 +180,7 @@ int runMcgurkStimuli(int argc, char** argv)
                 return double(readSpeech(j.speech, model.speech.mfccOptions().sampleRate, "mcgurk stimuli").size()) /
                        model.speech.mfccOptions().sampleRate;
             },
-            [&](const gst::RedubJob&) { return clipLandmarks(clip, p.get("landmarks"), ro.predictor); }};
+            [&](const gst::RedubJob&) { return gst::BackgroundTrack{clipLandmarks(clip, p.get("landmarks"), ro.predictor), {}}; }};
         const gst::RedubResult r = gst::redub(model, {clip.videoPath, clip.videoPath, path, ""}, sources, ro);
         for (const std::string& w : r.warnings) std::fprintf(stderr, "hierface mcgurk stimuli: warning: %s\n", w.c_str());
         std::printf("re-dubbed %s by its own speech: %ld frames in %.1f s -> %s\n", clip.id.c_str(), r.frames,
