@@ -11,6 +11,8 @@ packages=(
   libblas-dev liblapack-dev nlohmann-json3-dev
   # F and binomial distributions of the McGurk statistics (header-only Boost.Math)
   libboost-math-dev
+  # the command line's argument parser (header-only CLI11)
+  libcli11-dev
   # PNG figures and synthetic frames (lib/png), instead of OpenCV imgcodecs's GDAL-laden stack
   libpng-dev
   # GStreamer and the plugins pipelines use (mpegpsdemux is in -bad, x264enc in -ugly)

@@ -1,10 +1,15 @@
-// A small argument parser for the hierface subcommands: positional
-// arguments, "--name VALUE" options and "--flag" switches, generated --help.
+// The hierface subcommands' command line, on CLI11 (Debian libcli11-dev):
+// each command keeps its option values in one struct, declares them on the
+// CLI::App of a Parser, and gets hierface's usage line, help layout (every
+// option with its metavar and default) and one-sentence usage errors.
 #pragma once
 
-#include <map>
+#include <CLI/CLI.hpp>
+
+#include <optional>
 #include <stdexcept>
 #include <string>
+#include <type_traits>
 #include <vector>
 
 namespace hf::cli {
@@ -15,42 +20,102 @@ public:
     using std::runtime_error::runtime_error;
 };
 
-class ArgParser {
+// One command's parser: declare on `app`, then parse.
+class Parser {
 public:
-    ArgParser(std::string command, std::string usage, std::string description);
-
-    // An option taking a value ("--out FILE"); `defaultValue` empty = none.
-    void option(const std::string& name, const std::string& metavar, const std::string& help,
-                const std::string& defaultValue = {});
-    // A switch without a value ("--overlay").
-    void flag(const std::string& name, const std::string& help);
-    // Positional arguments allowed: at least `min`, at most `max` (-1 = any).
-    void positionals(int min, int max);
-
+    Parser(std::string command, std::string usage, std::string description);
     // Returns false when --help was asked for (help already printed).
-    // Throws UsageError on unknown options, missing values, wrong counts.
+    // Throws UsageError naming the option on unknown options, missing or
+    // invalid values, out-of-range values and wrong positional counts.
     bool parse(int argc, char** argv);
-
-    bool has(const std::string& name) const;          // option given or flag set
-    std::string get(const std::string& name) const;   // value or default
-    int getInt(const std::string& name) const;        // throws UsageError if not an integer
-    double getDouble(const std::string& name) const;  // throws UsageError if not a number
-    const std::vector<std::string>& args() const { return positional_; }
-
+    // The same after declare(app, options) (the command's own declare).
+    template <typename Options>
+    bool parse(int argc, char** argv, Options& options)
+    {
+        declare(app, options);
+        return parse(argc, argv);
+    }
     std::string help() const;
-    const std::string& usage() const { return usage_; }
+
+    CLI::App app;
 
 private:
-    struct Spec {
-        std::string metavar, help, defaultValue;
-        bool isFlag = false;
-    };
     std::string command_, usage_, description_;
-    std::vector<std::string> order_;
-    std::map<std::string, Spec> specs_;
-    std::map<std::string, std::string> values_;
-    std::vector<std::string> positional_;
-    int minPos_ = 0, maxPos_ = 0;
 };
+
+// What a bound value's text must be, for the sentence of a bad value:
+// numbers (also inside std::optional and lists) are checked, text is not.
+template <typename T, typename = void>
+struct ValueKind {
+    static constexpr const char* wanted = nullptr;
+};
+template <typename T>
+struct ValueKind<T, std::enable_if_t<std::is_arithmetic_v<T> && !std::is_same_v<T, bool>>> {
+    static constexpr const char* wanted = std::is_integral_v<T> ? "a whole number" : "a number";
+};
+template <typename T>
+struct ValueKind<std::optional<T>> : ValueKind<T> {};
+template <typename T>
+struct ValueKind<std::vector<T>> : ValueKind<T> {};
+
+CLI::Validator numberCheck(const char* wanted);
+std::string roundTrip(double x);  // the shortest text that reads back as x
+
+// "--name METAVAR" (names "-o,--out" for a short form too): a value of type
+// T, its default the value's initial one (shown in the help).
+template <typename T>
+CLI::Option* option(CLI::App& app, const std::string& names, T& value, const std::string& metavar,
+                    const std::string& help)
+{
+    CLI::Option* o = app.add_option(names, value, help)->type_name(metavar);
+    if (ValueKind<T>::wanted) o->check(numberCheck(ValueKind<T>::wanted));
+    if constexpr (std::is_floating_point_v<T>) o->default_str(roundTrip(value));
+    return o;
+}
+// "--name": a switch.
+CLI::Option* flag(CLI::App& app, const std::string& names, bool& value, const std::string& help);
+
+// Checks with a sentence naming the allowed values.
+CLI::Validator between(double lo, double hi);  // lo <= x <= hi
+CLI::Validator atLeast(double lo);
+CLI::Validator fraction();  // 0 < x <= 1
+CLI::Validator oneOf(const std::vector<std::string>& names);
+inline constexpr const char* kLibMessage = "\x01";  // marks a lib's sentence (parsedBy)
+// The lib's own parser of a name (parseCmnMode, parseMethod...): its error
+// message is the sentence.
+template <typename Parse>
+CLI::Validator parsedBy(Parse parse)
+{
+    return CLI::Validator(
+        [parse](std::string& s) {
+            try {
+                (void)parse(s);
+                return std::string();
+            } catch (const std::exception& e) {
+                return std::string(kLibMessage) + e.what();
+            }
+        },
+        "");
+}
+
+// Name lookups into a parsed command line (has/get/getInt/getDouble, args()
+// the positionals) for the command bodies that still read options by name
+// (eval, analyse, modes, select, resynth) until their report code has moved
+// (issue 18 follow-up); every other command reads its Options struct.
+class ParsedArgs {
+public:
+    ParsedArgs(const CLI::App& app, std::vector<std::string> positionals)
+        : app_(app), args_(std::move(positionals)) {}
+    bool has(const std::string& name) const;
+    std::string get(const std::string& name) const;  // value or default
+    int getInt(const std::string& name) const;
+    double getDouble(const std::string& name) const;
+    const std::vector<std::string>& args() const { return args_; }
+
+private:
+    const CLI::App& app_;
+    std::vector<std::string> args_;
+};
+using ArgParser = ParsedArgs;  // the name the bodies' helpers take
 
 }  // namespace hf::cli

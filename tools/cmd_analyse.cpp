@@ -4,7 +4,7 @@
 // trajectory with the blinks found in it, and blink onset/offset durations
 // over all training clips (thesis §10.1: onset ≈ 3, offset ≈ 7 frames at
 // 25 fps). DIR/index.html links the plots.
-#include "cli.hpp"
+#include "report_options.hpp"
 #include "commands.hpp"
 #include "model_input.hpp"
 #include "plot.hpp"
@@ -103,24 +103,17 @@ const cv::Size kPanel(960, 210);
 
 int runAnalyse(int argc, char** argv)
 {
-    ArgParser p("analyse", "MODEL -o DIR [--node N] [--clips ID,ID,...] [--modes K]",
-                "Plots each node's first K appearance parameters (in s.d.) against time over training clips, one\n"
-                "PNG per node; for nodes with an eye-open meaning also the eye-open trajectory with the blinks found\n"
-                "in it (dips below mean - 2 s.d. by default), and prints blink onset/offset durations over all training clips.\n"
-                "Writes DIR/index.html linking the plots and DIR/blinks.csv.");
-    p.option("out", "DIR", "output folder (created when missing)");
-    p.option("node", "N", "only this node");
-    p.option("clips", "ID,ID,...", "clips to plot (default: the first 4; for blink plots the 4 with most blinks)");
-    p.option("modes", "K", "modes per node", "3");
-    p.option("blink-sd", "S", "a blink dips below the eye-open mean minus S standard deviations", "2");
-    p.positionals(1, 1);
-    if (!p.parse(argc, argv)) return 0;
-    if (!p.has("out")) throw UsageError("the output folder is missing: -o DIR");
-    const std::string path = p.args()[0], dir = p.get("out");
-    const int modes = p.getInt("modes");
-    if (modes < 1) throw UsageError("--modes must be at least 1");
-    const double blinkSd = p.getDouble("blink-sd");
-    if (!(blinkSd > 0 && blinkSd < 10)) throw UsageError("--blink-sd must be between 0 and 10");
+    AnalyseOptions o;
+    Parser parser("analyse", "MODEL -o DIR [--node N] [--clips ID,ID,...] [--modes K]",
+                  "Plots each node's first K appearance parameters (in s.d.) against time over training clips, one\n"
+                  "PNG per node; for nodes with an eye-open meaning also the eye-open trajectory with the blinks found\n"
+                  "in it (dips below mean - 2 s.d. by default), and prints blink onset/offset durations over all training clips.\n"
+                  "Writes DIR/index.html linking the plots and DIR/blinks.csv.");
+    if (!parser.parse(argc, argv, o)) return 0;
+    const ParsedArgs p(parser.app, {o.model});
+    const std::string &path = o.model, &dir = o.out;
+    const int modes = o.modes;
+    const double blinkSd = o.blinkSd;
 
     const auto model = loadAppearanceModel(path);
     const model::SpeakerModel& m = *model;

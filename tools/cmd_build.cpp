@@ -6,8 +6,8 @@
 // so that one command makes a complete model. Groups of other stages
 // (/speech, /tracker) in an existing model are kept; /synth is retrained
 // (it pairs speech with the appearance parameters just rebuilt).
-#include "cli.hpp"
 #include "commands.hpp"
+#include "common_options.hpp"
 #include "detail_stage.hpp"
 #include "clip_tracking.hpp"
 #include "synth_training.hpp"
@@ -119,86 +119,95 @@ double peakMemoryMiB()
 
 }  // namespace
 
+namespace {
+
+struct BuildOptions {
+    ClipSelection clips;
+    std::string out;
+    model::BuildOptions build;
+    std::string sampling = shape::interpolationName(build.sampling);
+    LandmarkInput landmarks;
+    bool besideClips = false, noDetail = false, noSynth = false;
+    std::string lut = "float16";
+    std::string detail = kDefaultDetailNodes;
+    SpeechNormalisationArgs norm;
+    SynthTrainingArgs synth;
+};
+
+void declare(CLI::App& app, BuildOptions& o)
+{
+    addClipSelection(app, o.clips);
+    addOut(app, o.out, "MODEL", "model file to write (.hface)")->required();
+    option(app, "--layout", o.build.layout, "L", "node layout: model1, model2 or a layout file");
+    option(app, "--energy", o.build.energy, "E", "variance kept by every model")->check(fraction());
+    addLandmarkInput(app, o.landmarks, "DIR", "folder of <id>.landmarks files to use (e.g. a synthetic corpus' truth/)",
+                      "dlib 68-point shape predictor for clips without landmarks");
+    flag(app, "--beside-clips", o.besideClips,
+         "write the landmark files of clips tracked now beside the clips, not in the user cache");
+    option(app, "--threads", o.build.threads, "N", "worker threads")->check(atLeast(1));
+    option(app, "--scratch", o.build.scratchDir, "DIR", "folder for the temporary texture files (default $TMPDIR or /tmp)");
+    option(app, "--min-confidence", o.build.minConfidence, "C", "skip frames tracked with less confidence");
+    option(app, "--max-modes", o.build.maxWorkingModes, "N",
+           "cap on the modes of each texture PCA while it is built (time, memory and file size)");
+    option(app, "--lut", o.lut, "PRECISION",
+           "colour look-up tables stored as float16 (half the bytes, no measured loss) or float32")
+        ->check(oneOf({"float16", "float32"}));
+    option(app, "--sampling", o.sampling, "KIND",
+           "how training frames are read into the shape-free frames: cubic (keeps the fine detail) or bilinear "
+           "(models before issue 12)")
+        ->check(oneOf({"cubic", "bilinear"}));
+    option(app, "--detail", o.detail, "LIST",
+           "detail layers added from the training frames, as `hierface detail --nodes` (NAME[:STRIDE[:GAIN]],...)");
+    flag(app, "--no-detail", o.noDetail, "add no detail layers (hierface detail can add them later)");
+    flag(app, "--no-synth", o.noSynth,
+         "build the appearance model only: no /speech or /synth training (hierface synth does it later)");
+    addSpeechNormalisation(app, o.norm, false, " of a /speech fitted now");
+    addSynthOptions(app, o.synth);
+}
+
+}  // namespace
+
 int runBuild(int argc, char** argv)
 {
-    ArgParser p("build", "CORPUS_DIR|CLIP... -o MODEL [--layout model1|model2|FILE] [--energy E] [--clips LIST]",
-                "Builds the hierarchical appearance model (every node of the layout: PDM, appearance, Y/I/Q\n"
-                "models, colour look-up table) from the clips. Landmarks come from --landmarks DIR, else from\n"
-                "up-to-date landmark files of `hierface track` (in the user cache, or beside the clip), else dlib\n"
-                "tracks the clip now and writes the result into the user cache (beside the clip with\n"
-                "--beside-clips). Then the speech-driven synthesis models (SAM, HMCM) are trained from the same\n"
-                "clips, as `hierface synth` does (with a standardised speech PCA, normalised as --cmn/--cvn say,\n"
-                "fitted first when the file has no /speech), unless --no-synth. An existing model file keeps its /speech and /tracker groups;\n"
-                "its /synth is retrained (or kept untouched with --no-synth). Detail layers (--detail, as\n"
-                "`hierface detail` adds them) come from the training frames' own patches unless --no-detail.\n"
-                "Synthesis options: see below.");
-    p.option("out", "MODEL", "model file to write (.hface)");
-    p.option("layout", "L", "node layout: model1, model2 or a layout file", "model2");
-    p.option("energy", "E", "variance kept by every model", "0.98");
-    p.option("clips", "LIST", "id list selecting the clips of a corpus folder (e.g. splits/train.txt)");
-    p.option("landmarks", "DIR", "folder of <id>.landmarks files to use (e.g. a synthetic corpus' truth/)");
-    p.option("predictor", "FILE", "dlib 68-point shape predictor for clips without landmarks",
-             track::kDefaultPredictorPath);
-    p.flag("beside-clips", "write the landmark files of clips tracked now beside the clips, not in the user cache");
-    p.option("threads", "N", "worker threads", "2");
-    p.option("scratch", "DIR", "folder for the temporary texture files (default $TMPDIR or /tmp)");
-    p.option("min-confidence", "C", "skip frames tracked with less confidence", "0");
-    p.option("max-modes", "N", "cap on the modes of each texture PCA while it is built (time, memory and file size)",
-             std::to_string(model::BuildOptions{}.maxWorkingModes));
-    p.option("lut", "PRECISION", "colour look-up tables stored as float16 (half the bytes, no measured loss) or float32",
-             "float16");
-    p.option("sampling", "KIND",
-             "how training frames are read into the shape-free frames: cubic (keeps the fine detail) or bilinear "
-             "(models before issue 12)",
-             "cubic");
-    p.option("detail", "LIST",
-             "detail layers added from the training frames, as `hierface detail --nodes` (NAME[:STRIDE[:GAIN]],...)",
-             kDefaultDetailNodes);
-    p.flag("no-detail", "add no detail layers (hierface detail can add them later)");
-    p.flag("no-synth", "build the appearance model only: no /speech or /synth training (hierface synth does it later)");
-    p.option("cmn", "MODE", "cepstral mean normalisation of a /speech fitted now: none, utterance or running", "utterance");
-    p.option("cvn", "MODE", "variance normalisation of a /speech fitted now: auto (the kind of --cmn), none, utterance, running",
-             "auto");
-    addSynthOptions(p);
-    p.positionals(1, -1);
-    if (!p.parse(argc, argv)) return 0;
-    if (!p.has("out")) throw UsageError("-o MODEL is required");
-    const std::string out = p.get("out");
-    model::BuildOptions o;
-    o.layout = p.get("layout");
-    o.energy = p.getDouble("energy");
-    o.threads = p.getInt("threads");
-    o.scratchDir = p.get("scratch");
-    o.minConfidence = p.getDouble("min-confidence");
-    o.maxWorkingModes = p.getInt("max-modes");
+    BuildOptions bo;
+    Parser p("build", "CORPUS_DIR|CLIP... -o MODEL [--layout model1|model2|FILE] [--energy E] [--clips LIST]",
+             "Builds the hierarchical appearance model (every node of the layout: PDM, appearance, Y/I/Q\n"
+             "models, colour look-up table) from the clips. Landmarks come from --landmarks DIR, else from\n"
+             "up-to-date landmark files of `hierface track` (in the user cache, or beside the clip), else dlib\n"
+             "tracks the clip now and writes the result into the user cache (beside the clip with\n"
+             "--beside-clips). Then the speech-driven synthesis models (SAM, HMCM) are trained from the same\n"
+             "clips, as `hierface synth` does (with a standardised speech PCA, normalised as --cmn/--cvn say,\n"
+             "fitted first when the file has no /speech), unless --no-synth. An existing model file keeps its /speech and /tracker groups;\n"
+             "its /synth is retrained (or kept untouched with --no-synth). Detail layers (--detail, as\n"
+             "`hierface detail` adds them) come from the training frames' own patches unless --no-detail.\n"
+             "Synthesis options: see below.");
+    if (!p.parse(argc, argv, bo)) return 0;
+    const std::string& out = bo.out;
+    model::BuildOptions o = bo.build;
     o.workingEnergy = std::max(o.workingEnergy, o.energy);
-    if (!shape::parseInterpolation(p.get("sampling"), o.sampling))
-        throw UsageError("--sampling must be cubic or bilinear, not '" + p.get("sampling") + "'");
+    shape::parseInterpolation(bo.sampling, o.sampling);
     o.validate();
-    const std::string lut = p.get("lut");
-    if (lut != "float32" && lut != "float16") throw UsageError("--lut must be float32 or float16, not '" + lut + "'");
-    const bool withSynth = !p.has("no-synth");
-    if (!p.has("no-detail")) o.detail = parseDetailNodes(p.get("detail"), model::DetailOptions{});
-    const speech2face::SynthTrainingOptions synthOptions = synthOptionsFrom(p);  // fail before any work
-    speech2face::SpeechNormalisation norm;
-    norm.cmn = audio::parseCmnMode(p.get("cmn"));
-    norm.cvn = audio::resolveCvnMode(p.get("cvn"), norm.cmn);
+    const std::string& lut = bo.lut;
+    const bool withSynth = !bo.noSynth;
+    if (!bo.noDetail) o.detail = parseDetailNodes(bo.detail, model::DetailOptions{});
+    const speech2face::SynthTrainingOptions synthOptions = bo.synth.resolve();  // fail before any work
+    const speech2face::SpeechNormalisation norm = bo.norm.resolve();
     const texture::Layout layout = texture::resolveLayout(o.layout);  // fail before any tracking
     // The default list keeps the nodes this layout has; a list given is checked now, before any work.
     const auto inLayout = [&](const model::DetailRequest& s) {
         return std::any_of(layout.nodes.begin(), layout.nodes.end(), [&](const auto& n) { return n.name == s.node; });
     };
     auto& detail = o.detail;
-    if (!p.has("detail"))
+    if (p.app.count("--detail") == 0)
         detail.erase(std::remove_if(detail.begin(), detail.end(), [&](const auto& s) { return !inLayout(s); }), detail.end());
     for (const auto& s : detail)
         if (!inLayout(s)) throw UsageError("--detail names node " + s.node + ", which layout " + o.layout + " lacks");
 
     const auto t0 = std::chrono::steady_clock::now();
-    const std::vector<ClipEntry> clips = resolveClips(p.args(), p.get("clips"));
+    const std::vector<ClipEntry> clips = resolveClips(bo.clips.inputs, bo.clips.clips);
     int tracked = 0;
-    const std::vector<model::TrainingClip> training = landmarksFor(clips, p.get("landmarks"), LandmarkPlace{{}, p.has("beside-clips")},
-                                                                 p.get("predictor"), tracked);
+    const std::vector<model::TrainingClip> training = landmarksFor(clips, bo.landmarks.landmarks, LandmarkPlace{{}, bo.besideClips},
+                                                                 bo.landmarks.predictor, tracked);
     std::fprintf(stderr, "build: %zu clips (%d tracked now), layout %s (%zu nodes)\n", clips.size(), tracked,
                  o.layout.c_str(), layout.nodes.size());
 

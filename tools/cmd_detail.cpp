@@ -4,8 +4,8 @@
 // luminance detail its own render misses is stored, quantised, under
 // /nodes/<n>/detail. The reconstructor adds it back to the synthesised
 // texture wherever a node's parameters are near a stored frame's.
-#include "cli.hpp"
 #include "commands.hpp"
+#include "common_options.hpp"
 #include "detail_stage.hpp"
 #include "model_input.hpp"
 #include "video_output.hpp"
@@ -30,35 +30,46 @@ namespace fsys = std::filesystem;
 
 namespace hf::cli {
 
+namespace {
+
+struct DetailCommandOptions {
+    std::string model, corpus, out, skipClips;
+    LandmarkInput landmarks;
+    std::string nodes = kDefaultDetailNodes;
+    model::DetailOptions detail;
+};
+
+void declare(CLI::App& app, DetailCommandOptions& o)
+{
+    app.add_option("MODEL", o.model)->required();
+    app.add_option("CORPUS", o.corpus)->required();
+    addOut(app, o.out, "FILE", "model to write (a copy of MODEL with the detail added; may be MODEL itself)")->required();
+    addLandmarkInput(app, o.landmarks, "DIR", "landmarks from DIR/<id>.landmarks (default: the track cache, else dlib)");
+    option(app, "--nodes", o.nodes, "LIST",
+           "comma list of nodes to give detail, each NAME[:STRIDE[:GAIN]] (its own stride and render strength)");
+    option(app, "--stride", o.detail.stride, "N", "keep every N-th training frame");
+    option(app, "--sigma", o.detail.highPassSigma, "PX",
+           "high-pass: the residual minus its Gaussian blur of this sigma (shape-free px)");
+    option(app, "--skip-clips", o.skipClips, "FILE",
+           "id list of training clips to store no frames of (to tune the detail weights on them)");
+    option(app, "--step", o.detail.step, "G", "grey levels per stored int8 step");
+    option(app, "--gain", o.detail.gain, "G", "strength the layers are rendered with (per node: NAME:STRIDE:GAIN)");
+}
+
+}  // namespace
+
 int runDetail(int argc, char** argv)
 {
-    ArgParser p("detail", "MODEL CORPUS -o OUT.hface [--landmarks DIR] [--nodes mouth,face:8:1] [--stride 4]",
-                "Adds a sample-based detail layer to nodes of a built model: every stride-th training frame is\n"
-                "decoded again from CORPUS (the clips the model was built from, found by the ids in its /corpus)\n"
-                "at its landmarks, and the high-passed residual between its shape-free luminance and its own\n"
-                "render is stored as int8 under /nodes/<node>/detail (docs/file-formats.md). Rendering adds the\n"
-                "residual of the stored frame nearest a node's parameters (docs/method.md section 11).");
-    p.option("out", "FILE", "model to write (a copy of MODEL with the detail added; may be MODEL itself)");
-    p.option("landmarks", "DIR", "landmarks from DIR/<id>.landmarks (default: the track cache, else dlib)");
-    p.option("predictor", "FILE", "dlib 68-point shape predictor for a clip without landmarks", track::kDefaultPredictorPath);
-    p.option("nodes", "LIST", "comma list of nodes to give detail, each NAME[:STRIDE[:GAIN]] (its own stride and render strength)",
-             kDefaultDetailNodes);
-    p.option("stride", "N", "keep every N-th training frame", std::to_string(model::DetailOptions{}.stride));
-    p.option("sigma", "PX", "high-pass: the residual minus its Gaussian blur of this sigma (shape-free px)",
-             shortNumber(model::DetailOptions{}.highPassSigma));
-    p.option("skip-clips", "FILE", "id list of training clips to store no frames of (to tune the detail weights on them)");
-    p.option("step", "G", "grey levels per stored int8 step", shortNumber(model::DetailOptions{}.step));
-    p.option("gain", "G", "strength the layers are rendered with (per node: NAME:STRIDE:GAIN)", shortNumber(model::DetailOptions{}.gain));
-    p.positionals(2, 2);
-    if (!p.parse(argc, argv)) return 0;
-    if (!p.has("out")) throw UsageError("-o OUT.hface is required");
-    model::DetailOptions opt;
-    opt.stride = p.getInt("stride");
-    opt.highPassSigma = p.getDouble("sigma");
-    opt.step = p.getDouble("step");
-    opt.gain = p.getDouble("gain");
-    const std::string modelPath = p.args()[0], out = p.get("out");
-    const std::vector<model::DetailRequest> requests = parseDetailNodes(p.get("nodes"), opt);
+    DetailCommandOptions o;
+    Parser p("detail", "MODEL CORPUS -o OUT.hface [--landmarks DIR] [--nodes mouth,face:8:1] [--stride 4]",
+             "Adds a sample-based detail layer to nodes of a built model: every stride-th training frame is\n"
+             "decoded again from CORPUS (the clips the model was built from, found by the ids in its /corpus)\n"
+             "at its landmarks, and the high-passed residual between its shape-free luminance and its own\n"
+             "render is stored as int8 under /nodes/<node>/detail (docs/file-formats.md). Rendering adds the\n"
+             "residual of the stored frame nearest a node's parameters (docs/method.md section 11).");
+    if (!p.parse(argc, argv, o)) return 0;
+    const std::string &modelPath = o.model, &out = o.out;
+    const std::vector<model::DetailRequest> requests = parseDetailNodes(o.nodes, o.detail);
     const auto t0 = std::chrono::steady_clock::now();
     const auto m = loadAppearanceModel(modelPath);
     std::vector<std::unique_ptr<model::DetailBuilder>> builders;
@@ -72,8 +83,8 @@ int runDetail(int argc, char** argv)
     const auto& corpus = m->corpus;
     std::vector<std::map<int, int>> wanted(corpus.clipIds.size());
     std::set<std::string> skip;
-    if (p.has("skip-clips"))
-        for (const auto& id : readIdList(p.get("skip-clips"))) skip.insert(id);
+    if (!o.skipClips.empty())
+        for (const auto& id : readIdList(o.skipClips)) skip.insert(id);
     for (size_t j = 0; j < corpus.frameClip.size(); ++j) {
         const size_t c = static_cast<size_t>(corpus.frameClip[j]);
         if (skip.count(corpus.clipIds[c])) continue;
@@ -84,15 +95,15 @@ int runDetail(int argc, char** argv)
             }
     }
     std::map<std::string, ClipEntry> clips;
-    for (const auto& c : findClips(p.args()[1])) clips[c.id] = c;
+    for (const auto& c : findClips(o.corpus)) clips[c.id] = c;
 
     ProgressBar bar("detail", static_cast<long>(corpus.clipIds.size()), "clips");
     for (size_t c = 0; c < corpus.clipIds.size(); ++c) {
         if (wanted[c].empty()) continue;
         const auto it = clips.find(corpus.clipIds[c]);
         if (it == clips.end())
-            throw DataError(withPath(p.args()[1], "has no clip " + corpus.clipIds[c] + ", which the model was built from."));
-        const std::vector<Landmarks> lm = clipLandmarks(it->second, p.get("landmarks"), p.get("predictor"));
+            throw DataError(withPath(o.corpus, "has no clip " + corpus.clipIds[c] + ", which the model was built from."));
+        const std::vector<Landmarks> lm = clipLandmarks(it->second, o.landmarks.landmarks, o.landmarks.predictor);
         gst::VideoReader reader(it->second.videoPath);
         cv::Mat bgr;
         double pts = 0;

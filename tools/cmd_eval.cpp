@@ -6,7 +6,7 @@
 // baselines and folds need and writes index.html, summary.json and
 // trajectory plots into the report. --folds N cross-validates inside the
 // training list (crossValidate).
-#include "cli.hpp"
+#include "report_options.hpp"
 #include "commands.hpp"
 #include "eval_report.hpp"
 #include "model_input.hpp"
@@ -191,41 +191,29 @@ int crossValidate(const ArgParser& p, const std::string& modelPath, const model:
 
 int runEval(int argc, char** argv)
 {
-    ArgParser p("eval", "--corpus DIR --train LIST (--test LIST | --folds N) --report DIR [--model M] [options]",
-                "Evaluates speech-driven synthesis. MODEL must have been built on clips of the training list only\n"
-                "(its appearance model; /synth is retrained on it unless --keep-synth). Every test sentence is\n"
-                "synthesised from its own speech by SAM, the thesis HMCM, the default configuration and four\n"
-                "baselines (mean mouth, another sentence's real trajectory, opening follows loudness, k-NN\n"
-                "regression from +-80 ms of standardised speech) and scored against its real frames.\n"
-                "--folds N instead of --test: sentence-disjoint N-fold cross-validation inside the training list\n"
-                "(fold f tests the model's training sentences at positions f, f+N, ...). Per fold, /synth (SAM,\n"
-                "HMCM, nn's candidates) and the k-NN and loudness baselines are retrained in memory on the other\n"
-                "folds; the appearance model and /speech stay the ones given (they saw every fold). Writes each\n"
-                "fold's report to REPORT/fold-N/, the pooled one to REPORT/ and per-fold figures to folds.md.");
-    p.option("corpus", "DIR", "corpus folder (GRID layout)");
-    p.option("train", "LIST", "id list of the training sentences");
-    p.option("test", "LIST", "id list of the test sentences");
-    p.option("folds", "N", "cross-validate in N sentence-disjoint folds of the training list instead of --test");
-    p.option("report", "DIR", "folder for index.html, summary.json and plots");
-    p.option("model", "M", "model built on the training list (appearance part; /synth trained if missing)");
-    p.option("landmarks", "DIR", "landmark files <id>.landmarks of the test clips");
-    p.option("knn", "K", "neighbours of the k-NN baseline", "10");
-    p.flag("keep-synth", "evaluate the model's /synth as it is instead of retraining it on the training list (not with --folds)");
-    p.flag("tuning", "tuning run: the test sentences may be among the appearance model's training clips (never\n"
-                     "use for reported figures); /synth and the baselines still learn from the training list only");
-    addSynthOptions(p);
-    p.positionals(0, 0);
-    if (!p.parse(argc, argv)) return 0;
-    for (const char* need : {"corpus", "train", "report", "model", "landmarks"})
-        if (!p.has(need)) throw UsageError(std::string("--") + need + " is required");
-    const int folds = p.has("folds") ? p.getInt("folds") : 0;
-    if (p.has("folds")) {
-        if (folds < 2) throw UsageError("--folds must be at least 2");
-        if (p.has("test")) throw UsageError("--folds takes its test sentences from the training list: drop --test");
-        if (p.has("keep-synth")) throw UsageError("--folds retrains /synth per fold: drop --keep-synth");
-    } else if (!p.has("test")) {
+    EvalOptions o;
+    Parser parser("eval", "--corpus DIR --train LIST (--test LIST | --folds N) --report DIR [--model M] [options]",
+                  "Evaluates speech-driven synthesis. MODEL must have been built on clips of the training list only\n"
+                  "(its appearance model; /synth is retrained on it unless --keep-synth). Every test sentence is\n"
+                  "synthesised from its own speech by SAM, the thesis HMCM, the default configuration and four\n"
+                  "baselines (mean mouth, another sentence's real trajectory, opening follows loudness, k-NN\n"
+                  "regression from +-80 ms of standardised speech) and scored against its real frames.\n"
+                  "--folds N instead of --test: sentence-disjoint N-fold cross-validation inside the training list\n"
+                  "(fold f tests the model's training sentences at positions f, f+N, ...). Per fold, /synth (SAM,\n"
+                  "HMCM, nn's candidates) and the k-NN and loudness baselines are retrained in memory on the other\n"
+                  "folds; the appearance model and /speech stay the ones given (they saw every fold). Writes each\n"
+                  "fold's report to REPORT/fold-N/, the pooled one to REPORT/ and per-fold figures to folds.md.");
+    if (!parser.parse(argc, argv, o)) return 0;
+    const int folds = o.folds.value_or(0);
+    if (o.folds) {
+        if (!o.test.empty()) throw UsageError("--folds takes its test sentences from the training list: drop --test");
+        if (o.keepSynth) throw UsageError("--folds retrains /synth per fold: drop --keep-synth");
+    } else if (o.test.empty()) {
         throw UsageError("--test is required (or --folds N)");
     }
+    const speech2face::SynthTrainingOptions training = o.synth.resolve();  // fail before any work
+    const auto synthOptionsFrom = [&](const ParsedArgs&) { return training; };  // the body's name
+    const ParsedArgs p(parser.app, {});
 
     const auto trainIds = readIdList(p.get("train"));
     const auto testIds = folds ? std::vector<std::string>{} : readIdList(p.get("test"));

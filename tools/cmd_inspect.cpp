@@ -37,10 +37,10 @@ std::string pointList(const std::vector<int>& pts)
 
 int runInspect(int argc, char** argv)
 {
-    ArgParser p("inspect", "MODEL", "Prints a model file's layout, model dimensions and energies, training corpus and groups.");
-    p.positionals(1, 1);
+    std::string path;
+    Parser p("inspect", "MODEL", "Prints a model file's layout, model dimensions and energies, training corpus and groups.");
+    p.app.add_option("MODEL", path)->required();
     if (!p.parse(argc, argv)) return 0;
-    const std::string path = p.args()[0];
     const io::ModelReader r(path);
     std::printf("model %s\n  id %s, container format %d, %.1f MB\n", path.c_str(), r.modelId().c_str(), r.formatVersion(),
                 std::filesystem::file_size(path) / 1e6);

@@ -1,8 +1,8 @@
 // `hierface judge TRUTH SYNTH...`: the lip-sync judge (lib/eval) on pairs of
 // videos, dlib landmarks on both sides over hf::gst::VideoReader frames (or
 // landmark files given instead), one JSON line per pair.
-#include "cli.hpp"
 #include "commands.hpp"
+#include "common_options.hpp"
 
 #include "hierface/core/corpus.hpp"
 #include "hierface/core/error.hpp"
@@ -163,59 +163,76 @@ std::vector<Pair> readPairs(const std::string& path)
 
 }  // namespace
 
+namespace {
+
+struct JudgeOptions {
+    std::vector<std::string> videos;
+    std::string pairs, out, landmarksTruth, landmarksSynth, align;
+    int maxLag = 5;
+    bool noDetail = false;
+    track::DlibOptions dlib;
+    JudgeOptions() { dlib.detectInterval = 1; }  // see runJudge
+};
+
+void declare(CLI::App& app, JudgeOptions& o)
+{
+    app.add_option("VIDEO", o.videos);
+    option(app, "--pairs", o.pairs, "FILE", "more pairs, one 'TRUTH SYNTH' per line (relative to FILE's folder)");
+    addOut(app, o.out, "FILE", "write the JSON lines to FILE (atomically) instead of stdout");
+    option(app, "--max-lag", o.maxLag, "N", "largest shift searched, in frames")->check(atLeast(0));
+    option(app, "--landmarks-truth", o.landmarksTruth, "F", "one pair only: TRUTH's landmarks from landmark file F");
+    option(app, "--landmarks-synth", o.landmarksSynth, "F", "one pair only: SYNTH's landmarks from landmark file F");
+    addPredictor(app, o.dlib.predictorPath);
+    option(app, "--align", o.align, "F",
+           "one pair only: TRUTH's GRID word alignment (default: <id>.align beside it or in ../align)");
+    flag(app, "--no-detail", o.noDetail, "skip the picture comparison (sharpness, flicker)");
+    option(app, "--detect-interval", o.dlib.detectInterval, "N", "run dlib's face detector every N frames (1 = every frame)")
+        ->check(atLeast(1));
+}
+
+}  // namespace
+
 int runJudge(int argc, char** argv)
 {
-    ArgParser p("judge",
-                "TRUTH SYNTH [TRUTH2 SYNTH2 ...] [--pairs FILE] [-o OUT.jsonl] [--max-lag 5] "
-                "[--landmarks-truth F] [--landmarks-synth F] [--align F] [--no-detail]",
-                "Lip-sync judge: finds the 68 dlib landmarks in every frame of both videos and prints one JSON\n"
-                "line per pair: r0 (correlation of the inner-lip opening at zero lag), lag (the best shift in\n"
-                "-max-lag..+max-lag frames, positive = SYNTH late) with its r_lag, and lmd (mean mouth landmark\n"
-                "distance, centroids removed), both openings and lmd in units of TRUTH's median eye distance.\n"
-                "Videos of unequal length are compared over the common prefix (truth_frames, synth_frames);\n"
-                "frames without a face on either side are skipped (valid). When both sides are videos, the\n"
-                "pictures are compared too: sharp_mouth and sharp_face (variance of the Laplacian of the grey\n"
-                "mouth box 48-67 and inner face 17-67, padded 20 %, SYNTH over TRUTH) and flicker (mean\n"
-                "frame-to-frame change of the mouth box in TRUTH's still stretches, GRID 'sil' 2 frames in from\n"
-                "each edge, SYNTH over TRUTH). A landmark file (docs/file-formats.md) may stand in for either\n"
-                "video.");
-    p.option("pairs", "FILE", "more pairs, one 'TRUTH SYNTH' per line (relative to FILE's folder)");
-    p.option("out", "FILE", "write the JSON lines to FILE (atomically) instead of stdout");
-    p.option("max-lag", "N", "largest shift searched, in frames", "5");
-    p.option("landmarks-truth", "F", "one pair only: TRUTH's landmarks from landmark file F");
-    p.option("landmarks-synth", "F", "one pair only: SYNTH's landmarks from landmark file F");
-    p.option("predictor", "FILE", "dlib 68-point shape predictor", track::kDefaultPredictorPath);
-    p.option("align", "F", "one pair only: TRUTH's GRID word alignment (default: <id>.align beside it or in ../align)");
-    p.flag("no-detail", "skip the picture comparison (sharpness, flicker)");
-    p.option("detect-interval", "N", "run dlib's face detector every N frames (1 = every frame)", "1");
-    p.positionals(0, -1);
-    if (!p.parse(argc, argv)) return 0;
+    JudgeOptions o;
+    Parser p("judge",
+             "TRUTH SYNTH [TRUTH2 SYNTH2 ...] [--pairs FILE] [-o OUT.jsonl] [--max-lag 5] "
+             "[--landmarks-truth F] [--landmarks-synth F] [--align F] [--no-detail]",
+             "Lip-sync judge: finds the 68 dlib landmarks in every frame of both videos and prints one JSON\n"
+             "line per pair: r0 (correlation of the inner-lip opening at zero lag), lag (the best shift in\n"
+             "-max-lag..+max-lag frames, positive = SYNTH late) with its r_lag, and lmd (mean mouth landmark\n"
+             "distance, centroids removed), both openings and lmd in units of TRUTH's median eye distance.\n"
+             "Videos of unequal length are compared over the common prefix (truth_frames, synth_frames);\n"
+             "frames without a face on either side are skipped (valid). When both sides are videos, the\n"
+             "pictures are compared too: sharp_mouth and sharp_face (variance of the Laplacian of the grey\n"
+             "mouth box 48-67 and inner face 17-67, padded 20 %, SYNTH over TRUTH) and flicker (mean\n"
+             "frame-to-frame change of the mouth box in TRUTH's still stretches, GRID 'sil' 2 frames in from\n"
+             "each edge, SYNTH over TRUTH). A landmark file (docs/file-formats.md) may stand in for either\n"
+             "video.");
+    if (!p.parse(argc, argv, o)) return 0;
 
-    const auto& args = p.args();
+    const auto& args = o.videos;
     if (args.size() % 2) throw UsageError("videos come in TRUTH SYNTH pairs, but an odd number (" + std::to_string(args.size()) + ") was given");
     std::vector<Pair> pairs;
     for (size_t i = 0; i < args.size(); i += 2) pairs.push_back({args[i], args[i + 1], args[i], args[i + 1]});
-    if (p.has("pairs")) {
-        const auto more = readPairs(p.get("pairs"));
+    if (!o.pairs.empty()) {
+        const auto more = readPairs(o.pairs);
         pairs.insert(pairs.end(), more.begin(), more.end());
     }
     if (pairs.empty()) throw UsageError("give at least one TRUTH SYNTH pair (or --pairs FILE)");
-    if (p.has("landmarks-truth") || p.has("landmarks-synth")) {
+    if (!o.landmarksTruth.empty() || !o.landmarksSynth.empty()) {
         if (pairs.size() != 1) throw UsageError("--landmarks-truth and --landmarks-synth apply to exactly one pair");
-        if (p.has("landmarks-truth")) pairs[0].truthSource = p.get("landmarks-truth");
-        if (p.has("landmarks-synth")) pairs[0].synthSource = p.get("landmarks-synth");
+        if (!o.landmarksTruth.empty()) pairs[0].truthSource = o.landmarksTruth;
+        if (!o.landmarksSynth.empty()) pairs[0].synthSource = o.landmarksSynth;
     }
-    if (p.has("align") && pairs.size() != 1) throw UsageError("--align applies to exactly one pair");
-    const int maxLag = p.getInt("max-lag");
-    if (maxLag < 0) throw UsageError("--max-lag must be >= 0");
+    if (!o.align.empty() && pairs.size() != 1) throw UsageError("--align applies to exactly one pair");
+    const int maxLag = o.maxLag;
 
     // Every frame is detected afresh by default: carrying the face box from
     // the previous frame's landmarks ties frame t to t-1 (the box follows
     // the jaw), which smears the very timing the judge measures, and would
     // treat TRUTH and SYNTH differently whenever one of them re-detects.
-    track::DlibOptions dlibOptions;
-    dlibOptions.predictorPath = p.get("predictor");
-    dlibOptions.detectInterval = p.getInt("detect-interval");
+    track::DlibOptions dlibOptions = o.dlib;
     dlibOptions.validate();
     LandmarkSource source(dlibOptions);
 
@@ -237,10 +254,10 @@ int runJudge(int argc, char** argv)
             std::error_code ec;
             const bool videos = fsys::is_regular_file(pair.truth, ec) && fsys::is_regular_file(pair.synth, ec) &&
                                 !isLandmarkFile(pair.truth) && !isLandmarkFile(pair.synth);
-            if (!p.has("no-detail") && videos)
-                detail = measureDetail(pair.truth, pair.synth, truth, p.get("align"));
+            if (!o.noDetail && videos)
+                detail = measureDetail(pair.truth, pair.synth, truth, o.align);
             const std::string line = eval::toJsonLine(r, pair.truth, pair.synth, detail ? &*detail : nullptr) + "\n";
-            if (p.has("out")) {
+            if (!o.out.empty()) {
                 out += line;
             } else {
                 std::fputs(line.c_str(), stdout);
@@ -254,7 +271,7 @@ int runJudge(int argc, char** argv)
         }
     }
     const double seconds = std::chrono::duration<double>(std::chrono::steady_clock::now() - start).count();
-    if (p.has("out") && done) writeTextAtomically(p.get("out"), out);
+    if (!o.out.empty() && done) writeTextAtomically(o.out, out);
     if (done)
         std::fprintf(stderr, "judge: %d pairs in %.1f s (%.2f s per pair)%s\n", done, seconds,
                      seconds / (done + failed), failed ? (", " + std::to_string(failed) + " failed").c_str() : "");

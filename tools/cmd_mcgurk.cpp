@@ -43,16 +43,15 @@ bool portFree(int port)
 
 int runMcgurkServe(int argc, char** argv)
 {
-    ArgParser p("mcgurk serve", "DIR [--port N]",
-                "Serves a stimuli folder (hierface mcgurk stimuli) on this machine only (127.0.0.1) and prints its\n"
-                "URL; stop with Ctrl-C. The folder can also be opened from the disk (index.html); a server is for\n"
-                "browsers that refuse local video. Runs /usr/bin/python3 -m http.server.");
-    p.option("port", "N", "TCP port", "8000");
-    p.positionals(1, 1);
+    std::string dir;
+    int port = 8000;
+    Parser p("mcgurk serve", "DIR [--port N]",
+             "Serves a stimuli folder (hierface mcgurk stimuli) on this machine only (127.0.0.1) and prints its\n"
+             "URL; stop with Ctrl-C. The folder can also be opened from the disk (index.html); a server is for\n"
+             "browsers that refuse local video. Runs /usr/bin/python3 -m http.server.");
+    p.app.add_option("DIR", dir)->required();
+    option(p.app, "--port", port, "N", "TCP port")->check(between(1, 65535));
     if (!p.parse(argc, argv)) return 0;
-    const std::string dir = p.args().front();
-    const int port = p.getInt("port");
-    if (port < 1 || port > 65535) throw UsageError("--port must be between 1 and 65535");
     for (const char* f : {"index.html", "manifest.js"})
         if (!std::filesystem::is_regular_file(dir + "/" + f))
             throw DataError(dir + " is not a stimuli folder: it has no " + f + " (make one with hierface mcgurk stimuli).");

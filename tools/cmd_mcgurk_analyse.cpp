@@ -2,8 +2,8 @@
 // runner's result files with lib/eval (hierface/eval/mcgurk.hpp) and writes
 // DIR/analysis.json, tuples.csv, participants.csv, then the report
 // (reports/mcgurk.py: index.html and the PNG figures).
-#include "cli.hpp"
 #include "commands.hpp"
+#include "common_options.hpp"
 #include "report_runner.hpp"
 #include "resources.hpp"
 
@@ -32,14 +32,29 @@ std::string percent(double rate)
     return buf;
 }
 
+struct McgurkAnalyseOptions {
+    std::vector<std::string> results;
+    std::string out, manifest, tuples;
+    bool noReport = false;
+};
+
+void declare(CLI::App& app, McgurkAnalyseOptions& o)
+{
+    app.add_option("RESULTS.json", o.results)->required();
+    addOut(app, o.out, "DIR", "output folder")->required();
+    option(app, "--manifest", o.manifest, "FILE", "the stimuli's manifest.json");
+    option(app, "--tuples", o.tuples, "FILE", "tuple table (default: the manifest's, else the shipped grid-letters.tsv)");
+    flag(app, "--no-report", o.noReport, "write the JSON and CSV only");
+}
+
 // The tuple table: --tuples, else the one the manifest names when it lies
 // beside the manifest (the stimuli command copies it there), else the
 // shipped grid-letters.tsv.
-std::string tuplesFile(const ArgParser& p, const Manifest* manifest)
+std::string tuplesFile(const McgurkAnalyseOptions& o, const Manifest* manifest)
 {
-    if (p.has("tuples")) return p.get("tuples");
+    if (!o.tuples.empty()) return o.tuples;
     if (manifest && !manifest->tuples.empty()) {
-        const fsys::path beside = fsys::path(p.get("manifest")).parent_path() / manifest->tuples;
+        const fsys::path beside = fsys::path(o.manifest).parent_path() / manifest->tuples;
         if (fsys::is_regular_file(beside)) return beside.string();
     }
     return findResourceDir("data/mcgurk", "mcgurk") + "/grid-letters.tsv";
@@ -49,31 +64,26 @@ std::string tuplesFile(const ArgParser& p, const Manifest* manifest)
 
 int runMcgurkAnalyse(int argc, char** argv)
 {
-    ArgParser p("mcgurk analyse", "RESULTS.json... -o DIR [--manifest FILE] [--tuples FILE]",
-                "Codes the answers of the web runner's result files (one per participant) with both schemes and\n"
-                "analyses them (docs/mcgurk.md): McGurk rates by video type x size, per tuple and per participant,\n"
-                "the type x size repeated-measures ANOVA, the Turing block's detection rates. Writes\n"
-                "DIR/analysis.json (docs/file-formats.md), tuples.csv and participants.csv, then the report\n"
-                "DIR/index.html with its PNG plots (reports/mcgurk.py; needs python3-matplotlib).\n"
-                "--manifest (the stimuli folder's manifest.json) also counts trials a participant never reached and\n"
-                "checks the presentation order; its tuple table is used when --tuples is not given.");
-    p.option("out", "DIR", "output folder");
-    p.option("manifest", "FILE", "the stimuli's manifest.json");
-    p.option("tuples", "FILE", "tuple table (default: the manifest's, else the shipped grid-letters.tsv)");
-    p.flag("no-report", "write the JSON and CSV only");
-    p.positionals(1, -1);
-    if (!p.parse(argc, argv)) return 0;
-    if (!p.has("out")) throw UsageError("-o DIR is required");
+    McgurkAnalyseOptions o;
+    Parser p("mcgurk analyse", "RESULTS.json... -o DIR [--manifest FILE] [--tuples FILE]",
+             "Codes the answers of the web runner's result files (one per participant) with both schemes and\n"
+             "analyses them (docs/mcgurk.md): McGurk rates by video type x size, per tuple and per participant,\n"
+             "the type x size repeated-measures ANOVA, the Turing block's detection rates. Writes\n"
+             "DIR/analysis.json (docs/file-formats.md), tuples.csv and participants.csv, then the report\n"
+             "DIR/index.html with its PNG plots (reports/mcgurk.py; needs python3-matplotlib).\n"
+             "--manifest (the stimuli folder's manifest.json) also counts trials a participant never reached and\n"
+             "checks the presentation order; its tuple table is used when --tuples is not given.");
+    if (!p.parse(argc, argv, o)) return 0;
 
     std::optional<Manifest> manifest;
-    if (p.has("manifest")) manifest = loadManifest(p.get("manifest"));
-    const TupleTable table = loadTuples(tuplesFile(p, manifest ? &*manifest : nullptr));
+    if (!o.manifest.empty()) manifest = loadManifest(o.manifest);
+    const TupleTable table = loadTuples(tuplesFile(o, manifest ? &*manifest : nullptr));
     if (manifest) checkManifest(*manifest, table);
     std::vector<Results> results;
-    for (const std::string& f : p.args()) results.push_back(loadResults(f));
+    for (const std::string& f : o.results) results.push_back(loadResults(f));
     const Analysis a = analyse(table, results, manifest ? &*manifest : nullptr);
 
-    const std::string out = p.get("out");
+    const std::string& out = o.out;
     std::error_code ec;
     fsys::create_directories(out, ec);
     if (ec || !isWritableDir(out)) throw IoError(out + ": cannot create or write the output folder.");
@@ -99,7 +109,7 @@ int runMcgurkAnalyse(int argc, char** argv)
             std::fprintf(stderr, "hierface mcgurk analyse: warning: %s: the trials are not in the seeded order of the "
                                  "manifest.\n", r.file.c_str());
     std::printf("  -> %s/analysis.json, tuples.csv, participants.csv\n", out.c_str());
-    if (p.has("no-report")) return 0;
+    if (o.noReport) return 0;
     makeReport("mcgurk", out);
     std::printf("  -> %s/index.html\n", out.c_str());
     return 0;

@@ -6,8 +6,8 @@
 // its own speech) cut the same way, with the same sound; each at every size.
 // Writes the clips, manifest.json + manifest.js, the tuple table and the web
 // runner into the folder.
-#include "cli.hpp"
 #include "commands.hpp"
+#include "common_options.hpp"
 #include "mcgurk_clips.hpp"
 #include "audio_input.hpp"
 #include "resources.hpp"
@@ -84,66 +84,76 @@ struct Inputs {
     }
 };
 
+struct McgurkStimuliOptions {
+    std::string model, corpus, out, tuples, ids, sizes = "72x75,361x289,720x576", title = "Listening test";
+    CutOptions cut;
+    double fade = 0.1;
+    LandmarkInput landmarks;
+    int quality = kDefaultVideoQuantizer;
+    bool turing = false;
+};
+
+void declare(CLI::App& app, McgurkStimuliOptions& o)
+{
+    option(app, "--model", o.model, "MODEL", "speaker model with /speech and /synth (hierface build, hierface synth)")
+        ->required();
+    option(app, "--corpus", o.corpus, "DIR", "corpus folder with clips and their GRID word alignments")->required();
+    addOut(app, o.out, "DIR", "output folder")->required();
+    option(app, "--tuples", o.tuples, "FILE", "tuple table (default: the shipped grid-letters.tsv)");
+    option(app, "--ids", o.ids, "FILE", "only these corpus ids, in this order (one per line)");
+    option(app, "--sizes", o.sizes, "LIST", "clip sizes");
+    option(app, "--pad", o.cut.pad, "S", "seconds of video before and after the words")->check(atLeast(0));
+    option(app, "--fade", o.fade, "S", "seconds of video fade from and to black at each end")->check(atLeast(0));
+    option(app, "--audio-fade", o.cut.audioFade, "S", "seconds of sound fade at each end of the audio word")->check(atLeast(0));
+    addLandmarkInput(app, o.landmarks, "DIR",
+                     "landmark files <id>.landmarks of the corpus (default: hierface track's cache, else dlib)",
+                     "dlib 68-point shape predictor");
+    addQuality(app, o.quality, "x264 constant quantiser, 0-50");
+    option(app, "--title", o.title, "TEXT", "the test's title on the page");
+    flag(app, "--turing", o.turing,
+         "add the Turing block: each re-dubbed sentence whole, real and synthetic, at the largest size");
+}
+
 }  // namespace
 
 int runMcgurkStimuli(int argc, char** argv)
 {
-    ArgParser p("mcgurk stimuli", "--model MODEL --corpus DIR -o DIR [options]",
-                "Makes the McGurk test's clips (docs/mcgurk.md). Each tuple word is taken from the first corpus\n"
-                "sentence whose word alignment (<id>.align) holds it (letter names as GRID's letters: \"bee\" = b),\n"
-                "looking in --ids FILE's order, else the test split (splits/test.txt) first and then the other clips\n"
-                "by id. A REAL clip shows the video word's footage with --pad seconds of context, fading from and to\n"
-                "black, and plays only the audio word (aligned at the video word's onset, --audio-fade ramps); a\n"
-                "SYNTHETIC clip is cut the same way from the model's re-dub of the video word's sentence, driven by\n"
-                "that sentence's own speech. Each is written at every --sizes size (odd sides are padded to even by\n"
-                "repeating the last row or column: H.264 4:2:0). Practice tuples get one real clip at the largest\n"
-                "size. The folder gets clips/, sentences/ (the re-dubbed sentences), manifest.json, manifest.js,\n"
-                "the tuple table and the web runner (index.html): open it, or hierface mcgurk serve DIR.");
-    p.option("model", "MODEL", "speaker model with /speech and /synth (hierface build, hierface synth)");
-    p.option("corpus", "DIR", "corpus folder with clips and their GRID word alignments");
-    p.option("out", "DIR", "output folder");
-    p.option("tuples", "FILE", "tuple table (default: the shipped grid-letters.tsv)");
-    p.option("ids", "FILE", "only these corpus ids, in this order (one per line)");
-    p.option("sizes", "LIST", "clip sizes", "72x75,361x289,720x576");
-    p.option("pad", "S", "seconds of video before and after the words", "0.25");
-    p.option("fade", "S", "seconds of video fade from and to black at each end", "0.1");
-    p.option("audio-fade", "S", "seconds of sound fade at each end of the audio word", "0.02");
-    p.option("landmarks", "DIR", "landmark files <id>.landmarks of the corpus (default: hierface track's cache, else dlib)");
-    p.option("predictor", "FILE", "dlib 68-point shape predictor", track::kDefaultPredictorPath);
-    p.option("quality", "Q", "x264 constant quantiser, 0-50", std::to_string(kDefaultVideoQuantizer));
-    p.option("title", "TEXT", "the test's title on the page", "Listening test");
-    p.flag("turing", "add the Turing block: each re-dubbed sentence whole, real and synthetic, at the largest size");
-    p.positionals(0, 0);
-    if (!p.parse(argc, argv)) return 0;
-    for (const char* required : {"model", "corpus", "out"})
-        if (!p.has(required)) throw UsageError(std::string("--") + required + " is required");
-    const std::vector<StimulusSize> sizes = parseStimulusSizes(p.get("sizes"), "sizes");
-    CutOptions cut;
-    cut.pad = p.getDouble("pad");
-    cut.audioFade = p.getDouble("audio-fade");
-    const double fade = p.getDouble("fade");
-    if (cut.pad < 0 || cut.audioFade < 0 || fade < 0) throw UsageError("--pad, --fade and --audio-fade must be >= 0");
-    const int quality = p.getInt("quality");
-    if (quality < 0 || quality > 50) throw UsageError("--quality must be between 0 and 50");
+    McgurkStimuliOptions o;
+    Parser p("mcgurk stimuli", "--model MODEL --corpus DIR -o DIR [options]",
+             "Makes the McGurk test's clips (docs/mcgurk.md). Each tuple word is taken from the first corpus\n"
+             "sentence whose word alignment (<id>.align) holds it (letter names as GRID's letters: \"bee\" = b),\n"
+             "looking in --ids FILE's order, else the test split (splits/test.txt) first and then the other clips\n"
+             "by id. A REAL clip shows the video word's footage with --pad seconds of context, fading from and to\n"
+             "black, and plays only the audio word (aligned at the video word's onset, --audio-fade ramps); a\n"
+             "SYNTHETIC clip is cut the same way from the model's re-dub of the video word's sentence, driven by\n"
+             "that sentence's own speech. Each is written at every --sizes size (odd sides are padded to even by\n"
+             "repeating the last row or column: H.264 4:2:0). Practice tuples get one real clip at the largest\n"
+             "size. The folder gets clips/, sentences/ (the re-dubbed sentences), manifest.json, manifest.js,\n"
+             "the tuple table and the web runner (index.html): open it, or hierface mcgurk serve DIR.");
+    if (!p.parse(argc, argv, o)) return 0;
+    const std::vector<StimulusSize> sizes = parseStimulusSizes(o.sizes, "sizes");
+    const CutOptions cut = o.cut;
+    const double fade = o.fade;
+    const int quality = o.quality;
     const auto t0 = std::chrono::steady_clock::now();
 
     // Plan first: a word missing from the corpus is reported before any work.
     const std::string tuplesPath =
-        p.has("tuples") ? p.get("tuples") : findResourceDir("data/mcgurk", "mcgurk") + "/grid-letters.tsv";
+        !o.tuples.empty() ? o.tuples : findResourceDir("data/mcgurk", "mcgurk") + "/grid-letters.tsv";
     const TupleTable table = loadTuples(tuplesPath);
     Inputs in;
     std::vector<SentenceWords> sentences;
-    for (const ClipEntry& c : sentenceOrder(p.get("corpus"), p.get("ids"))) {
+    for (const ClipEntry& c : sentenceOrder(o.corpus, o.ids)) {
         if (c.alignPath.empty()) continue;
         in.clips[c.id] = c;
         in.words[c.id] = readWordAlignment(c.alignPath);
         sentences.push_back({c.id, in.words[c.id], 0.0});
     }
-    if (sentences.empty()) throw DataError(p.get("corpus") + ": no clip has a word alignment (<id>.align).");
+    if (sentences.empty()) throw DataError(o.corpus + ": no clip has a word alignment (<id>.align).");
     const std::vector<TupleCut> cuts = planStimuli(table, sentences, cut);
     const gst::RedubModel model = [&] {
         try {
-            return gst::loadRedubModel(p.get("model"));
+            return gst::loadRedubModel(o.model);
         } catch (const FormatError& e) {
             std::string why = e.what();
             if (!why.empty() && why.back() == '.') why.pop_back();
@@ -152,7 +162,7 @@ int runMcgurkStimuli(int argc, char** argv)
         }
     }();
 
-    const std::string out = p.get("out");
+    const std::string& out = o.out;
     for (const char* sub : {"clips", "sentences"}) {
         std::error_code ec;
         fsys::create_directories(out + "/" + sub, ec);
@@ -169,7 +179,7 @@ int runMcgurkStimuli(int argc, char** argv)
     // so the synthesis sees the word in its context as the real face did.
     gst::RedubOptions ro;
     ro.quality = quality;
-    ro.predictor = p.get("predictor");
+    ro.predictor = o.landmarks.predictor;
     std::map<std::string, std::string> redubbed;  // sentence id -> re-dub
     for (const TupleCut& c : cuts) {
         const ClipEntry& clip = in.clips.at(c.video.sentence);
@@ -180,7 +190,7 @@ int runMcgurkStimuli(int argc, char** argv)
                 return double(readSpeech(j.speech, model.speech.mfccOptions().sampleRate, "mcgurk stimuli").size()) /
                        model.speech.mfccOptions().sampleRate;
             },
-            [&](const gst::RedubJob&) { return clipLandmarks(clip, p.get("landmarks"), ro.predictor); }};
+            [&](const gst::RedubJob&) { return clipLandmarks(clip, o.landmarks.landmarks, ro.predictor); }};
         const gst::RedubResult r = gst::redub(model, {clip.videoPath, clip.videoPath, path, ""}, sources, ro);
         for (const std::string& w : r.warnings) std::fprintf(stderr, "hierface mcgurk stimuli: warning: %s\n", w.c_str());
         std::printf("re-dubbed %s by its own speech: %ld frames in %.1f s -> %s\n", clip.id.c_str(), r.frames,
@@ -189,7 +199,7 @@ int runMcgurkStimuli(int argc, char** argv)
     }
 
     Manifest manifest;
-    manifest.title = p.get("title");
+    manifest.title = o.title;
     manifest.tuples = fsys::path(tuplesPath).filename().string();
     int clips = 0;
     for (const TupleCut& c : cuts) {
@@ -221,7 +231,7 @@ int runMcgurkStimuli(int argc, char** argv)
             }
         }
     }
-    if (p.has("turing")) {
+    if (o.turing) {
         // The whole sentences: does the re-dub pass for real footage?
         const StimulusSize& s = sizes.back();
         for (const auto& [id, synthetic] : redubbed)

@@ -3,7 +3,7 @@
 // one column per step of s.d.; every cell is the node's colour rendering at
 // c = s·σ_k·e_k warped onto its synthesised shape, so shape and texture
 // changes both show. DIR/index.html lists the nodes with their modes.
-#include "cli.hpp"
+#include "report_options.hpp"
 #include "commands.hpp"
 #include "model_input.hpp"
 #include "plot.hpp"
@@ -215,23 +215,16 @@ std::string htmlNode(const model::SpeakerModel& m, const model::NodeModel& n, in
 
 int runModes(int argc, char** argv)
 {
-    ArgParser p("modes", "MODEL -o DIR [--node N] [--modes K] [--steps S,S,...] [--scale F]",
-                "Writes one PNG per node showing its first K appearance modes at the given multiples of their\n"
-                "standard deviation (one row per mode, one column per step; each cell is the node's colour\n"
-                "rendering warped to its synthesised shape on grey), and DIR/index.html listing the nodes with\n"
-                "their modes, variances and meanings. Modes are numbered from 0, as c[k] and `hierface inspect`.");
-    p.option("out", "DIR", "output folder (created when missing)");
-    p.option("node", "N", "only this node");
-    p.option("modes", "K", "modes per node", "3");
-    p.option("steps", "S,S,...", "steps in s.d.", "-3,-2,-1,0,1,2,3");
-    p.option("scale", "F", "pixel upscaling factor of the cells (nearest neighbour)", "2");
-    p.positionals(1, 1);
-    if (!p.parse(argc, argv)) return 0;
-    if (!p.has("out")) throw UsageError("the output folder is missing: -o DIR");
-    const std::string path = p.args()[0], dir = p.get("out");
-    const int modes = p.getInt("modes"), scale = p.getInt("scale");
-    if (modes < 1) throw UsageError("--modes must be at least 1");
-    if (scale < 1 || scale > 8) throw UsageError("--scale must be between 1 and 8");
+    ModesOptions o;
+    Parser parser("modes", "MODEL -o DIR [--node N] [--modes K] [--steps S,S,...] [--scale F]",
+                  "Writes one PNG per node showing its first K appearance modes at the given multiples of their\n"
+                  "standard deviation (one row per mode, one column per step; each cell is the node's colour\n"
+                  "rendering warped to its synthesised shape on grey), and DIR/index.html listing the nodes with\n"
+                  "their modes, variances and meanings. Modes are numbered from 0, as c[k] and `hierface inspect`.");
+    if (!parser.parse(argc, argv, o)) return 0;
+    const ParsedArgs p(parser.app, {o.model});
+    const std::string &path = o.model, &dir = o.out;
+    const int modes = o.modes, scale = o.scale;
     const std::vector<double> steps = parseSteps(p.get("steps"));
 
     const auto model = loadAppearanceModel(path);

@@ -3,8 +3,8 @@
 // background footage, encoded with the new speech (hierface/gst/redub_job.hpp
 // has the pipeline). --pairs FILE runs many jobs with one model.
 #include "audio_input.hpp"
-#include "cli.hpp"
 #include "commands.hpp"
+#include "common_options.hpp"
 #include "video_output.hpp"
 
 #include "hierface/core/error.hpp"
@@ -102,112 +102,108 @@ void printResult(const RedubJob& job, const RedubResult& r)
                 r.residualRatio, r.faceScale, r.wallSeconds, r.cpuSeconds, job.out.c_str());
 }
 
+struct RedubCommandOptions {
+    std::string model, audio, background, out, pairs, fit = "hold", region = "mouth";
+    RedubOptions job;  // the pipeline's options, with their defaults
+    bool noScaleFit = false, noColourMatch = false, printRegion = false, check = false;
+    RedubCommandOptions() { job.predictor = track::kDefaultPredictorPath; }
+};
+
+void declare(CLI::App& app, RedubCommandOptions& o)
+{
+    RedubOptions& j = o.job;
+    option(app, "--model", o.model, "MODEL", "speaker model with /speech and /synth (hierface build, hierface synth)")
+        ->required();
+    option(app, "--audio", o.audio, "SPEECH", "the new speech: any audio file or clip (any rate and channel count)");
+    option(app, "--background", o.background, "VIDEO", "the footage to re-dub");
+    addOut(app, o.out, "OUT.mp4", "output file (MP4)");
+    option(app, "--pairs", o.pairs, "FILE", "many jobs: lines of SPEECH BACKGROUND OUTPUT [LANDMARKS FILE]");
+    option(app, "--fit", o.fit, "MODE", "hold, loop or trim (see above)")->check(oneOf({"hold", "loop", "trim"}));
+    option(app, "--region", o.region, "R", "mouth (the speech-driven nodes' region) or face")->check(oneOf({"mouth", "face"}));
+    option(app, "--keyframes", j.keyframes, "FILE",
+           "keyframe file animating eyes and brows (docs/file-formats.md), for --region face");
+    flag(app, "--blink", j.blink, "blink automatically (for --region face)");
+    option(app, "--landmarks", j.landmarks, "FILE", "landmark file of the background (single job)");
+    addPredictor(app, j.predictor);
+    addQuality(app, j.quality);
+    addFeather(app, j.feather, "blend width at the pasted region's border, pixels");
+    flag(app, "--no-scale-fit", o.noScaleFit, "fit the face by rotation and translation only, drawn at the model's size (the "
+                                              "thesis's paste; footage at the model's size only)");
+    flag(app, "--no-colour-match", o.noColourMatch, "keep the model's colours: do not fit the face's light to the footage's "
+                                                    "skin at the paste border");
+    option(app, "--method", j.method, "M", "default (the model's), hmcm, sam, nn or mlp")
+        ->check(oneOf({"default", "hmcm", "sam", "nn", "mlp"}));
+    option(app, "--search", j.search, "S", "default (the model's), thesis or viterbi")
+        ->check(oneOf({"default", "thesis", "viterbi"}));
+    option(app, "--post-filter", j.postFilter, "F", "default (the model's), on or off")->check(oneOf({"default", "on", "off"}));
+    option(app, "--join-weight", j.joinWeight, "W", "Viterbi join weight (-1: the model's)")
+        ->check(CLI::Validator(
+            [](std::string& v) {
+                const double w = std::strtod(v.c_str(), nullptr);
+                return w >= 0 || w == -1.0 ? "" : "must be >= 0 (or -1)";
+            },
+            ""));
+    option(app, "--beam", j.beam, "N", "Viterbi beam (0: the model's)")->check(atLeast(0));
+    option(app, "--max-segment", j.maxSegment, "N", "frames decoded at most at once (cut at a pause)")->check(atLeast(8));
+    flag(app, "--print-region", o.printRegion, "print the model's speech-driven region (bgcompose region=...) and exit");
+    flag(app, "--check", o.check, "only measure how well each background's face fits the model, print it and exit");
+}
+
 }  // namespace
 
 int runRedub(int argc, char** argv)
 {
-    ArgParser p("redub", "--model MODEL --audio SPEECH --background VIDEO -o OUT.mp4 | --pairs FILE [options]",
-                "Re-dubs footage with new speech: the model's speech-driven nodes (hmcmsynth) follow SPEECH, the\n"
-                "rendered face (hierrecon) is pasted into VIDEO at its tracked landmarks (bgcompose), and OUT.mp4\n"
-                "holds that video (H.264) with SPEECH as its sound (AAC). By default only the region of the\n"
-                "speech-driven nodes is pasted (model 2: the mouth, jaw and nose base), so the footage keeps its own\n"
-                "eyes, blinks and brows; --region face replaces the whole face (animate its eyes with --keyframes\n"
-                "or --blink).\n"
-                "Footage of any size and light: the face is fitted with its scale and drawn at the size it is pasted\n"
-                "at (the median over the background's frames), and its light is fitted to the footage's skin along\n"
-                "the paste border (--no-scale-fit, --no-colour-match turn these off).\n"
-                "Lengths (--fit): hold (default) lasts as long as the speech, holding the background's last frame\n"
-                "when the speech is longer; loop lasts as long as the speech, starting the background again; trim\n"
-                "lasts as long as the shorter of the two (the sound is cut with it).\n"
-                "The background's landmarks come from --landmarks FILE, else the cache of hierface track, else dlib\n"
-                "(then cached). Warnings: a background without a face (it passes through unchanged), a face that\n"
-                "fits the model badly (its mouth-node residual above " +
+    RedubCommandOptions c;
+    Parser p("redub", "--model MODEL --audio SPEECH --background VIDEO -o OUT.mp4 | --pairs FILE [options]",
+             "Re-dubs footage with new speech: the model's speech-driven nodes (hmcmsynth) follow SPEECH, the\n"
+             "rendered face (hierrecon) is pasted into VIDEO at its tracked landmarks (bgcompose), and OUT.mp4\n"
+             "holds that video (H.264) with SPEECH as its sound (AAC). By default only the region of the\n"
+             "speech-driven nodes is pasted (model 2: the mouth, jaw and nose base), so the footage keeps its own\n"
+             "eyes, blinks and brows; --region face replaces the whole face (animate its eyes with --keyframes\n"
+             "or --blink).\n"
+             "Footage of any size and light: the face is fitted with its scale and drawn at the size it is pasted\n"
+             "at (the median over the background's frames), and its light is fitted to the footage's skin along\n"
+             "the paste border (--no-scale-fit, --no-colour-match turn these off).\n"
+             "Lengths (--fit): hold (default) lasts as long as the speech, holding the background's last frame\n"
+             "when the speech is longer; loop lasts as long as the speech, starting the background again; trim\n"
+             "lasts as long as the shorter of the two (the sound is cut with it).\n"
+             "The background's landmarks come from --landmarks FILE, else the cache of hierface track, else dlib\n"
+             "(then cached). Warnings: a background without a face (it passes through unchanged), a face that\n"
+             "fits the model badly (its mouth-node residual above " +
                     std::to_string(int(eval::kBadFitRatio)) +
                     " times the model's training residual), silent or clipped speech.\n"
                 "--pairs FILE runs one job per line \"SPEECH BACKGROUND OUTPUT [LANDMARKS]\" (# comments) with one model;\n"
                 "a bad line is reported by its number, the other lines are still done, and the exit status is 1.\n"
                 "Each output is written to a temporary file and renamed when complete.");
-    const RedubOptions d;
-    p.option("model", "MODEL", "speaker model with /speech and /synth (hierface build, hierface synth)");
-    p.option("audio", "SPEECH", "the new speech: any audio file or clip (any rate and channel count)");
-    p.option("background", "VIDEO", "the footage to re-dub");
-    p.option("out", "OUT.mp4", "output file (MP4)");
-    p.option("pairs", "FILE", "many jobs: lines of SPEECH BACKGROUND OUTPUT [LANDMARKS FILE]");
-    p.option("fit", "MODE", "hold, loop or trim (see above)", "hold");
-    p.option("region", "R", "mouth (the speech-driven nodes' region) or face", "mouth");
-    p.option("keyframes", "FILE", "keyframe file animating eyes and brows (docs/file-formats.md), for --region face");
-    p.flag("blink", "blink automatically (for --region face)");
-    p.option("landmarks", "FILE", "landmark file of the background (single job)");
-    p.option("predictor", "FILE", "dlib 68-point shape predictor", track::kDefaultPredictorPath);
-    p.option("quality", "Q", "x264 constant quantiser, 0-50, lower = better", std::to_string(kDefaultVideoQuantizer));
-    p.option("feather", "N", "blend width at the pasted region's border, pixels", std::to_string(d.feather));
-    p.flag("no-scale-fit", "fit the face by rotation and translation only, drawn at the model's size (the thesis's "
-                           "paste; footage at the model's size only)");
-    p.flag("no-colour-match", "keep the model's colours: do not fit the face's light to the footage's skin at the "
-                              "paste border");
-    p.option("method", "M", "default (the model's), hmcm, sam, nn or mlp", d.method);
-    p.option("search", "S", "default (the model's), thesis or viterbi", d.search);
-    p.option("post-filter", "F", "default (the model's), on or off", d.postFilter);
-    p.option("join-weight", "W", "Viterbi join weight (-1: the model's)", std::to_string(d.joinWeight));
-    p.option("beam", "N", "Viterbi beam (0: the model's)", std::to_string(d.beam));
-    p.option("max-segment", "N", "frames decoded at most at once (cut at a pause)", std::to_string(d.maxSegment));
-    p.flag("print-region", "print the model's speech-driven region (bgcompose region=...) and exit");
-    p.flag("check", "only measure how well each background's face fits the model, print it and exit");
-    p.positionals(0, 0);
-    if (!p.parse(argc, argv)) return 0;
-    if (!p.has("model")) throw UsageError("--model MODEL is required");
+    if (!p.parse(argc, argv, c)) return 0;
 
-    RedubOptions o;
-    o.fit = parseFit(p.get("fit"));
-    const std::string region = p.get("region");
-    if (region != "mouth" && region != "face") throw UsageError("--region must be mouth or face, not '" + region + "'");
-    o.wholeFace = region == "face";
-    o.keyframes = p.get("keyframes");
-    o.blink = p.has("blink");
-    o.landmarks = p.get("landmarks");
-    o.predictor = p.get("predictor");
-    o.quality = p.getInt("quality");
-    if (o.quality < 0 || o.quality > 50) throw UsageError("--quality must be between 0 and 50");
-    o.feather = p.getInt("feather");
-    if (o.feather < 0) throw UsageError("--feather must be >= 0");
-    o.scaleFit = !p.has("no-scale-fit");
-    o.colourMatch = !p.has("no-colour-match");
-    o.method = p.get("method");
-    o.search = p.get("search");
-    o.postFilter = p.get("post-filter");
-    for (const auto& [name, value, allowed] :
-         {std::tuple<const char*, std::string, const char*>{"method", o.method, "default hmcm sam nn mlp"},
-          {"search", o.search, "default thesis viterbi"}, {"post-filter", o.postFilter, "default on off"}})
-        if ((" " + std::string(allowed) + " ").find(" " + value + " ") == std::string::npos)
-            throw UsageError("--" + std::string(name) + " must be one of " + allowed + ", not '" + value + "'");
-    o.joinWeight = p.getDouble("join-weight");
-    o.beam = p.getInt("beam");
-    o.maxSegment = p.getInt("max-segment");
-    if (o.maxSegment < 8) throw UsageError("--max-segment must be at least 8");
-    if (o.beam < 0) throw UsageError("--beam must be >= 0");
-    if (o.joinWeight < 0 && o.joinWeight != -1.0) throw UsageError("--join-weight must be >= 0 (or -1)");
+    RedubOptions o = c.job;
+    o.fit = parseFit(c.fit);
+    o.wholeFace = c.region == "face";
+    o.scaleFit = !c.noScaleFit;
+    o.colourMatch = !c.noColourMatch;
 
     std::vector<PairRow> rows;
-    if (p.has("pairs")) {
-        if (p.has("audio") || p.has("background") || p.has("out") || p.has("landmarks"))
+    if (!c.pairs.empty()) {
+        if (!c.audio.empty() || !c.background.empty() || !c.out.empty() || !o.landmarks.empty())
             throw UsageError("--pairs replaces --audio, --background, -o and --landmarks");
-        rows = readPairs(p.get("pairs"));
-        if (rows.empty()) throw UsageError("--pairs " + p.get("pairs") + " lists no jobs");
-    } else if (p.has("check")) {
-        if (!p.has("background")) throw UsageError("--check needs --background VIDEO (or --pairs FILE)");
-        rows.push_back({0, {"", p.get("background"), "", ""}});
-    } else if (!p.has("print-region")) {
-        if (!p.has("audio") || !p.has("background") || !p.has("out"))
+        rows = readPairs(c.pairs);
+        if (rows.empty()) throw UsageError("--pairs " + c.pairs + " lists no jobs");
+    } else if (c.check) {
+        if (c.background.empty()) throw UsageError("--check needs --background VIDEO (or --pairs FILE)");
+        rows.push_back({0, {"", c.background, "", ""}});
+    } else if (!c.printRegion) {
+        if (c.audio.empty() || c.background.empty() || c.out.empty())
             throw UsageError("--audio SPEECH, --background VIDEO and -o OUT.mp4 are required (or --pairs FILE)");
-        rows.push_back({0, {p.get("audio"), p.get("background"), p.get("out"), ""}});
+        rows.push_back({0, {c.audio, c.background, c.out, ""}});
     }
 
-    const RedubModel model = loadRedubModel(p.get("model"));
-    if (p.has("print-region")) {
+    const RedubModel model = loadRedubModel(c.model);
+    if (c.printRegion) {
         std::printf("%s\n", model.mouthRegion.c_str());
         return 0;
     }
-    if (p.has("check")) {
+    if (c.check) {
         int bad = 0;
         for (const PairRow& r : rows) {
             if (r.job.background.empty()) continue;
@@ -222,13 +218,13 @@ int runRedub(int argc, char** argv)
         }
         return bad ? 1 : 0;
     }
-    if (!p.has("pairs")) {
+    if (c.pairs.empty()) {
         printResult(rows.front().job, redub(model, rows.front().job, sourcesFor(model, o), o));
         return 0;
     }
     int failed = 0;
     for (const PairRow& r : rows) {
-        const std::string where = p.get("pairs") + ":" + std::to_string(r.line);
+        const std::string where = c.pairs + ":" + std::to_string(r.line);
         if (r.job.out.empty()) {
             std::fprintf(stderr, "hierface redub: %s: expected SPEECH BACKGROUND OUTPUT [LANDMARKS].\n", where.c_str());
             ++failed;

@@ -4,8 +4,8 @@
 // frame is reconstructed (lib/render Reconstructor) and either laid over a
 // neutral grey or, with --background CLIP, put into the clip's frames with
 // the Compositor (its landmarks from the cache), with the clip's audio.
-#include "cli.hpp"
 #include "commands.hpp"
+#include "common_options.hpp"
 #include "model_input.hpp"
 #include "video_output.hpp"
 
@@ -56,68 +56,71 @@ void overNeutral(const cv::Mat& rgba, cv::Size size, cv::Mat& scaled, cv::Mat& o
     }
 }
 
+struct RenderOptions {
+    std::string model, keyframes, out, size, background;
+    bool blink = false, noParent = false, unsharp = false;
+    int seed = 0, fps = 25, quality = kDefaultVideoQuantizer, feather = render::CompositorOptions{}.feather;
+    std::optional<double> duration;
+    LandmarkInput landmarks;
+};
+
+void declare(CLI::App& app, RenderOptions& o)
+{
+    option(app, "--model", o.model, "MODEL", "speaker model with an appearance part (hierface build)")->required();
+    option(app, "--keyframes", o.keyframes, "FILE", "keyframe file (docs/file-formats.md, 'Keyframe files')");
+    flag(app, "--blink", o.blink, "blink automatically (eye_l and eye_r), on top of the keyframes");
+    option(app, "--seed", o.seed, "N", "seed of the automatic blink schedule")->check(atLeast(0));
+    option(app, "--duration", o.duration, "S", "seconds to render (default: the last key + 1 s, or the background clip's length)")
+        ->check(CLI::Validator(
+            [](std::string& v) {
+                const double s = std::strtod(v.c_str(), nullptr);
+                return s > 0 && std::isfinite(s) ? "" : "must be a positive number of seconds";
+            }, ""));
+    option(app, "--fps", o.fps, "N", "output frame rate (the background clip's rate with --background)")->check(between(1, 120));
+    option(app, "--size", o.size, "WxH", "output size (even sides); default the reconstructor's canvas, rounded up to even");
+    option(app, "--background", o.background, "CLIP", "composite onto this clip's frames (and take its audio)");
+    addLandmarkInput(app, o.landmarks, "DIR",
+                     "--background's landmarks from DIR/<id>.landmarks (default: the track cache, else dlib)",
+                     "dlib 68-point shape predictor for a background without landmarks");
+    addQuality(app, o.quality);
+    addFeather(app, o.feather, "--background: blend width at the face border, pixels");
+    flag(app, "--no-parent", o.noParent, "skip the parent approximation (docs/method.md §11)");
+    flag(app, "--unsharp", o.unsharp, "apply the unsharp mask of thesis eq 9.7");
+    addOut(app, o.out, "FILE", "MP4 to write (atomically)")->required();
+}
+
 }  // namespace
 
 int runRender(int argc, char** argv)
 {
-    ArgParser p("render", "--model MODEL [--keyframes FILE] [--blink] -o OUT.mp4 [--duration S] [--fps N] "
-                          "[--size WxH | --background CLIP]",
-                "Renders a keyframed expression video: the keyframe file's keys and presets (and --blink's\n"
-                "automatic blinking) are played at 50 Hz, sampled at the output frame times with linear\n"
-                "interpolation, reconstructed from the model and laid over neutral grey at the canvas size\n"
-                "(or --size, scaled to fit). With --background CLIP the face is put into the clip's frames\n"
-                "instead (fitted to its landmarks, background warped, feathered) and the clip's audio is muxed.\n"
-                "The MP4 is H.264 at constant quantiser --quality (default 18, at least as good as x264 crf 18)\n"
-                "with AAC audio.");
-    p.option("model", "MODEL", "speaker model with an appearance part (hierface build)");
-    p.option("keyframes", "FILE", "keyframe file (docs/file-formats.md, 'Keyframe files')");
-    p.flag("blink", "blink automatically (eye_l and eye_r), on top of the keyframes");
-    p.option("seed", "N", "seed of the automatic blink schedule", "0");
-    p.option("duration", "S", "seconds to render (default: the last key + 1 s, or the background clip's length)");
-    p.option("fps", "N", "output frame rate (the background clip's rate with --background)", "25");
-    p.option("size", "WxH", "output size (even sides); default the reconstructor's canvas, rounded up to even");
-    p.option("background", "CLIP", "composite onto this clip's frames (and take its audio)");
-    p.option("landmarks", "DIR", "--background's landmarks from DIR/<id>.landmarks (default: the track cache, else dlib)");
-    p.option("predictor", "FILE", "dlib 68-point shape predictor for a background without landmarks",
-             track::kDefaultPredictorPath);
-    p.option("quality", "Q", "x264 constant quantiser, 0-50, lower = better", std::to_string(kDefaultVideoQuantizer));
-    p.option("feather", "N", "--background: blend width at the face border, pixels",
-             std::to_string(render::CompositorOptions{}.feather));
-    p.flag("no-parent", "skip the parent approximation (docs/method.md §11)");
-    p.flag("unsharp", "apply the unsharp mask of thesis eq 9.7");
-    p.option("out", "FILE", "MP4 to write (atomically)");
-    p.positionals(0, 0);
-    if (!p.parse(argc, argv)) return 0;
-    if (!p.has("model")) throw UsageError("--model MODEL is required");
-    if (!p.has("out")) throw UsageError("-o OUT.mp4 is required");
-    if (!p.has("keyframes") && !p.has("blink")) throw UsageError("give --keyframes FILE, --blink or both");
-    if (p.has("size") && p.has("background")) throw UsageError("--size does not apply with --background (the clip's size is used)");
-    const int quality = p.getInt("quality");
-    if (quality < 0 || quality > 50) throw UsageError("--quality must be between 0 and 50");
-    const int feather = p.getInt("feather");
-    if (feather < 0) throw UsageError("--feather must be >= 0");
-    const int seed = p.getInt("seed");
-    if (seed < 0) throw UsageError("--seed must be >= 0");
-    double duration = -1;
-    if (p.has("duration")) {
-        duration = p.getDouble("duration");
-        if (!(duration > 0) || !std::isfinite(duration)) throw UsageError("--duration must be a positive number of seconds");
-    }
-    const int fpsOption = p.getInt("fps");
-    if (fpsOption < 1 || fpsOption > 120) throw UsageError("--fps must be between 1 and 120");
+    RenderOptions o;
+    Parser p("render", "--model MODEL [--keyframes FILE] [--blink] -o OUT.mp4 [--duration S] [--fps N] "
+             "[--size WxH | --background CLIP]",
+             "Renders a keyframed expression video: the keyframe file's keys and presets (and --blink's\n"
+             "automatic blinking) are played at 50 Hz, sampled at the output frame times with linear\n"
+             "interpolation, reconstructed from the model and laid over neutral grey at the canvas size\n"
+             "(or --size, scaled to fit). With --background CLIP the face is put into the clip's frames\n"
+             "instead (fitted to its landmarks, background warped, feathered) and the clip's audio is muxed.\n"
+             "The MP4 is H.264 at constant quantiser --quality (default 18, at least as good as x264 crf 18)\n"
+             "with AAC audio.");
+    if (!p.parse(argc, argv, o)) return 0;
+    if (o.keyframes.empty() && !o.blink) throw UsageError("give --keyframes FILE, --blink or both");
+    if (!o.size.empty() && !o.background.empty())
+        throw UsageError("--size does not apply with --background (the clip's size is used)");
+    const int quality = o.quality, feather = o.feather, seed = o.seed, fpsOption = o.fps;
+    double duration = o.duration.value_or(-1.0);
     FrameRate rateOut{fpsOption, 1};
-    const std::string out = p.get("out");
+    const std::string& out = o.out;
 
     const auto t0 = std::chrono::steady_clock::now();
-    const auto model = loadAppearanceModel(p.get("model"));
+    const auto model = loadAppearanceModel(o.model);
     render::ReconstructOptions ro;
-    ro.parentApproximation = !p.has("no-parent");
-    ro.unsharp = p.has("unsharp");
+    ro.parentApproximation = !o.noParent;
+    ro.unsharp = o.unsharp;
     render::Reconstructor recon(model, ro);
 
     const std::vector<animation::KeyframeTarget> targets = animation::targetsFromModel(*model);
-    animation::Keyframes kf = animation::openKeyframes(p.has("keyframes") ? p.get("keyframes") : "", targets, {}, p.has("blink"),
-                                               p.has("blink") ? seed : -1, "--blink");
+    animation::Keyframes kf = animation::openKeyframes(o.keyframes, targets, {}, o.blink, o.blink ? seed : -1, "--blink");
     for (const auto& w : kf.warnings()) std::fprintf(stderr, "warning: %s\n", w.c_str());
 
     // Background clip: its frames, landmarks, rate and audio.
@@ -126,17 +129,17 @@ int runRender(int argc, char** argv)
     std::vector<float> audio;
     int sampleRate = 0;
     cv::Size size;
-    if (p.has("background")) {
-        const std::vector<ClipEntry> clips = resolveClips({p.get("background")});
+    if (!o.background.empty()) {
+        const std::vector<ClipEntry> clips = resolveClips({o.background});
         const ClipEntry& clip = clips.front();
         const gst::ClipInfo info = gst::probeClip(clip.videoPath);
         if (!info.hasVideo) throw FormatError(withPath(clip.videoPath, "has no video stream to composite onto."));
         if (info.fps > 0) {
             rateOut = frameRateOf(info.fps);
-            if (p.has("fps") && std::lround(info.fps) != fpsOption)
+            if (p.app.count("--fps") > 0 && std::lround(info.fps) != fpsOption)
                 throw UsageError("--fps " + std::to_string(fpsOption) + " differs from the background clip's rate");
         }
-        bgLandmarks = clipLandmarks(clip, p.get("landmarks"), p.get("predictor"));
+        bgLandmarks = clipLandmarks(clip, o.landmarks.landmarks, o.landmarks.predictor);
         bgReader = std::make_unique<gst::VideoReader>(clip.videoPath);
         size = cv::Size(info.width, info.height);
         if (info.hasAudio) {
@@ -150,7 +153,7 @@ int runRender(int argc, char** argv)
             duration = static_cast<double>(n) / rateOut.value();
         }
     } else {
-        size = p.has("size") ? parseFrameSize(p.get("size"), "size")
+        size = !o.size.empty() ? parseFrameSize(o.size, "size")
                              : cv::Size(recon.canvasSize().width + recon.canvasSize().width % 2,
                                         recon.canvasSize().height + recon.canvasSize().height % 2);
     }
@@ -202,7 +205,7 @@ int runRender(int argc, char** argv)
         if (bgReader) {
             // A background shorter than the animation holds its last frame.
             if (!bgReader->next(bg, pts) && bg.empty())
-                throw FormatError(withPath(p.get("background"), "has no frames to composite onto."));
+                throw FormatError(withPath(o.background, "has no frames to composite onto."));
             const long f = std::min<long>(bgReader->framesRead() - 1, static_cast<long>(bgLandmarks.size()) - 1);
             if (f >= 0 && bgLandmarks[static_cast<size_t>(f)].allFinite() && !bgReader->lastFrameCorrupted()) {
                 // Drawn at the footage's size, so the paste is about 1:1.
@@ -229,7 +232,7 @@ int runRender(int argc, char** argv)
                 fps, size.width, size.height, outTargets.size());
     if (bgReader)
         std::printf(", background %s (%ld frames without a face copied, %lld warps skipped as folding)",
-                    p.get("background").c_str(), noFace, static_cast<long long>(compositor.foldedFrames()));
+                    o.background.c_str(), noFace, static_cast<long long>(compositor.foldedFrames()));
     std::printf("; %.1f s (%.1f ms/frame) -> %s\n", wall, 1e3 * wall / frames, out.c_str());
     return 0;
 }

@@ -11,7 +11,7 @@
 //   2. per frame: compose, Compositor onto the frame at its own landmarks,
 //      face-region PSNR against the original, encode (with the clip's audio).
 #include "before_after_strip.hpp"
-#include "cli.hpp"
+#include "report_options.hpp"
 #include "commands.hpp"
 #include "plot.hpp"
 #include "model_input.hpp"
@@ -73,60 +73,20 @@ std::string figure(double v)
 
 int runResynth(int argc, char** argv)
 {
-    ArgParser p("resynth", "--model MODEL CLIP -o OUT.mp4 [--psnr FILE] [--strip FILE.png] [--no-parent] [--no-filter]",
-                "Re-renders a clip from its own appearance parameters: every frame is analysed at its landmarks\n"
-                "into every node's c, the colours (LUT row I/Q coefficients and alpha, beta per node) are chosen\n"
-                "per frame and smoothed over time with the inverse-s.d. filter (docs/method.md section 9), the face\n"
-                "is reconstructed and composited onto the same frame at its own landmarks: the upper bound of\n"
-                "re-dubbing quality with this model. Frames without a face are copied through. The MP4 is H.264\n"
-                "at constant quantiser --quality (default 18, at least as good as x264 crf 18) with the clip's\n"
-                "audio. Face PSNR: over the pixels the face replaced (render alpha >= 50 % after the fit), the\n"
-                "original frame against the composited one before encoding.");
-    p.option("model", "MODEL", "speaker model with an appearance part (hierface build)");
-    p.option("out", "FILE", "MP4 to write (atomically)");
-    p.option("landmarks", "DIR", "landmarks from DIR/<id>.landmarks (default: the track cache, else dlib)");
-    p.option("predictor", "FILE", "dlib 68-point shape predictor for a clip without landmarks", track::kDefaultPredictorPath);
-    p.option("quality", "Q", "x264 constant quantiser, 0-50, lower = better", std::to_string(kDefaultVideoQuantizer));
-    p.option("feather", "N", "blend width at the face border, pixels", std::to_string(render::CompositorOptions{}.feather));
-    p.option("photometric", "P",
-             "luminance de-normalisation: lut (the chosen LUT row's alpha, beta), mean (training means) or own "
-             "(the frame's own alpha, beta from the analysis)",
-             "lut");
-    p.flag("no-parent", "skip the parent approximation (docs/method.md section 11)");
-    p.option("parent-detail", "SIGMA",
-             "keep the fine luminance the parent approximation drops (its high-pass of this sigma, px), away from the "
-             "children's borders; 0 = the thesis's plain projection",
-             shortNumber(render::ReconstructOptions{}.parentDetailSigma));
-    p.flag("no-filter", "do not smooth the colour trajectories");
-    p.flag("no-colour-match", "keep the LUT's colour: do not fit the face's light to the footage's skin at the border");
-    p.flag("no-scale-fit", "fit the face by rotation and translation only (the thesis's fit), at the model's size");
-    p.flag("unsharp", "apply the unsharp mask of thesis eq 9.7");
-    p.flag("no-detail", "leave out the model's detail layers (hierface detail)");
-    p.flag("bilinear", "warp the textures bilinearly (before issue 12) instead of with cubic interpolation");
-    p.flag("bilinear-paste", "paste the face into the frame with a bilinear read (before issue 12) instead of a cubic one");
-    const render::ReconstructOptions defaults;
-    p.option("detail-gain", "G", "scale of every detail layer's own gain", shortNumber(defaults.detailGain));
-    p.option("detail-near", "D", "c distance (RMS, s.d.) up to which detail has full weight", shortNumber(defaults.detailNear));
-    p.option("detail-far", "D", "c distance from which detail has none", shortNumber(defaults.detailFar));
-    p.option("detail-hysteresis", "F", "keep the last frame's stored detail while within this factor of the nearest",
-             shortNumber(defaults.detailHysteresis));
-    p.flag("mean-face", "render every node's mean (c = 0) instead of the analysed parameters: the baseline to beat");
-    p.option("psnr", "FILE", "append one JSON line for the clip (frames, face PSNR mean/min in dB) to FILE");
-    p.option("compare", "V[,V...]",
-             "also measure these videos of the same clip (e.g. a re-encode) against it over the same face masks");
-    p.option("strip", "FILE.png", "before/after strip: 6 evenly spaced frames, original row over resynthesised row");
-    p.positionals(1, 1);
-    if (!p.parse(argc, argv)) return 0;
-    if (!p.has("model")) throw UsageError("--model MODEL is required");
-    if (!p.has("out")) throw UsageError("-o OUT.mp4 is required");
-    const int quality = p.getInt("quality");
-    if (quality < 0 || quality > 50) throw UsageError("--quality must be between 0 and 50");
-    const int feather = p.getInt("feather");
-    if (feather < 0) throw UsageError("--feather must be >= 0");
-    const std::string photometric = p.get("photometric");
-    if (photometric != "lut" && photometric != "mean" && photometric != "own")
-        throw UsageError("--photometric must be lut, mean or own, not '" + photometric + "'");
-    const std::string out = p.get("out");
+    ResynthOptions o;
+    Parser parser("resynth", "--model MODEL CLIP -o OUT.mp4 [--psnr FILE] [--strip FILE.png] [--no-parent] [--no-filter]",
+                  "Re-renders a clip from its own appearance parameters: every frame is analysed at its landmarks\n"
+                  "into every node's c, the colours (LUT row I/Q coefficients and alpha, beta per node) are chosen\n"
+                  "per frame and smoothed over time with the inverse-s.d. filter (docs/method.md section 9), the face\n"
+                  "is reconstructed and composited onto the same frame at its own landmarks: the upper bound of\n"
+                  "re-dubbing quality with this model. Frames without a face are copied through. The MP4 is H.264\n"
+                  "at constant quantiser --quality (default 18, at least as good as x264 crf 18) with the clip's\n"
+                  "audio. Face PSNR: over the pixels the face replaced (render alpha >= 50 % after the fit), the\n"
+                  "original frame against the composited one before encoding.");
+    if (!parser.parse(argc, argv, o)) return 0;
+    const ParsedArgs p(parser.app, {o.clip});
+    const int quality = o.quality, feather = o.compositor.feather;
+    const std::string &photometric = o.photometric, &out = o.out;
 
     const auto t0 = std::chrono::steady_clock::now();
     const std::vector<ClipEntry> clips = resolveClips(p.args());

@@ -3,7 +3,7 @@
 // frames — NLL over states / clusters and retained appearance energy,
 // restarts per fit, scored on sentences held out of the fit — written as
 // select.csv, select.md and select.png.
-#include "cli.hpp"
+#include "report_options.hpp"
 #include "commands.hpp"
 #include "model_input.hpp"
 #include "plot.hpp"
@@ -117,38 +117,27 @@ cv::Mat plotOf(const std::vector<SelectionRow>& rows)
 
 int runSelect(int argc, char** argv)
 {
-    ArgParser p("select", "MODEL -o DIR [--states LIST] [--energies LIST] [options]",
-                "The thesis's model selection for the speech-driven part: fits the HMCM's HMM and the SAM's GMM\n"
-                "on the model's own training frames (its speech-driven nodes' c at 50 Hz, truncated to each\n"
-                "retained energy) for every k, with restarts, and reports the negative log-likelihood per frame\n"
-                "of the best restart on the fit sentences and on held-out ones: every Nth of the model's training\n"
-                "clips (--holdout-every N, in the model's clip order) is left out of the fits and only scored,\n"
-                "so the held-out figure is sentence-disjoint. Needs no audio. Writes DIR/select.csv, select.md\n"
-                "(with the best and plateau k per energy) and select.png. Progress: one line per restart and fit.");
-    p.option("out", "DIR", "folder for select.csv, select.md and select.png");
-    p.option("states", "LIST", "k values (HMM states and GMM clusters)", "10,20,40,80,120,160");
-    p.option("energies", "LIST", "retained appearance energies", "0.5,0.65,0.8,0.95");
-    p.option("models", "LIST", "which to fit: hmm, gmm or both", "hmm,gmm");
-    p.option("restarts", "N", "EM / Baum-Welch restarts per fit (thesis: 20)", "3");
-    p.option("iterations", "N", "EM / Baum-Welch iterations per restart", "30");
-    p.option("holdout-every", "N", "hold out every Nth training clip for the held-out NLL (>= 2)", "5");
-    p.positionals(1, 1);
-    if (!p.parse(argc, argv)) return 0;
-    if (!p.has("out")) throw UsageError("-o DIR is required");
-    speech2face::SelectionGrid grid;
+    SelectOptions o;
+    Parser parser("select", "MODEL -o DIR [--states LIST] [--energies LIST] [options]",
+                  "The thesis's model selection for the speech-driven part: fits the HMCM's HMM and the SAM's GMM\n"
+                  "on the model's own training frames (its speech-driven nodes' c at 50 Hz, truncated to each\n"
+                  "retained energy) for every k, with restarts, and reports the negative log-likelihood per frame\n"
+                  "of the best restart on the fit sentences and on held-out ones: every Nth of the model's training\n"
+                  "clips (--holdout-every N, in the model's clip order) is left out of the fits and only scored,\n"
+                  "so the held-out figure is sentence-disjoint. Needs no audio. Writes DIR/select.csv, select.md\n"
+                  "(with the best and plateau k per energy) and select.png. Progress: one line per restart and fit.");
+    if (!parser.parse(argc, argv, o)) return 0;
+    const ParsedArgs p(parser.app, {o.model});
+    speech2face::SelectionGrid grid = o.grid;
     grid.ks = parseList<int>(p, "states", 1, 100000);
     grid.energies = parseList<double>(p, "energies", 1e-6, 1.0);
-    const auto models = splitCommas(p.get("models"), EmptyFields::Skip);
+    const auto models = splitCommas(o.models, EmptyFields::Skip);
     grid.hmm = std::find(models.begin(), models.end(), "hmm") != models.end();
     grid.gmm = std::find(models.begin(), models.end(), "gmm") != models.end();
     for (const auto& m : models)
         if (m != "hmm" && m != "gmm") throw UsageError("--models takes hmm, gmm or both, not '" + m + "'");
     if (!grid.hmm && !grid.gmm) throw UsageError("--models is empty");
-    grid.restarts = p.getInt("restarts");
-    grid.iterations = p.getInt("iterations");
-    const int every = p.getInt("holdout-every");
-    if (grid.restarts < 1 || grid.iterations < 1) throw UsageError("--restarts and --iterations must be at least 1");
-    if (every < 2) throw UsageError("--holdout-every must be at least 2");
+    const int every = o.holdoutEvery;
 
     const std::string path = p.args().front(), dir = p.get("out");
     const auto model = loadAppearanceModel(path);

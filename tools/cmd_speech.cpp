@@ -2,52 +2,62 @@
 // §7 (one model for the whole hierarchy) and stores it as /speech of a
 // speaker model, creating the model or updating the group in place.
 #include "audio_input.hpp"
-#include "cli.hpp"
 #include "commands.hpp"
+#include "common_options.hpp"
 
 #include "hierface/audio/speech_pca.hpp"
 #include "hierface/core/corpus.hpp"
 #include "hierface/core/error.hpp"
 #include "hierface/core/progress.hpp"
 #include "hierface/io/model_file.hpp"
+#include "hierface/stats/pca.hpp"
 
 #include <cstdio>
 #include <filesystem>
 
 namespace hf::cli {
 
+namespace {
+
+struct SpeechOptions {
+    ClipSelection clips;
+    std::string out;
+    double energy = stats::PcaOptions{}.energy;
+    SpeechNormalisationArgs norm;
+    audio::MfccOptions mfcc;
+    bool standardise = false;
+};
+
+void declare(CLI::App& app, SpeechOptions& o)
+{
+    addClipSelection(app, o.clips);
+    addOut(app, o.out, "MODEL", "speaker model to create or update (.hface)")->required();
+    option(app, "--energy", o.energy, "FRACTION", "variance the PCA keeps")->check(fraction());
+    addSpeechNormalisation(app, o.norm, true);
+    option(app, "--n-ceps", o.mfcc.numCeps, "N", "cepstra kept, c0 included");
+    flag(app, "--deltas", o.mfcc.deltas, "append delta coefficients");
+    flag(app, "--standardise", o.standardise,
+         "divide each coefficient by its s.d. before the PCA (else c0, the log energy, dominates)");
+}
+
+}  // namespace
+
 int runSpeech(int argc, char** argv)
 {
-    ArgParser p("speech", "CORPUS_DIR|CLIP... -o MODEL [options]",
-                "Fits the speech model (MFCC analysis + speech PCA) of the clips and writes it as the\n"
-                "/speech group of MODEL. An existing model keeps all its other groups.");
-    p.option("out", "MODEL", "speaker model to create or update (.hface)");
-    p.option("clips", "LIST", "id list selecting clips of a corpus folder (e.g. splits/train.txt)");
-    p.option("energy", "FRACTION", "variance the PCA keeps", "0.98");
-    p.option("cmn", "MODE", "cepstral mean normalisation: none, utterance or running", "utterance");
-    p.option("cmn-window", "FRAMES", "window of running CMN and CVN", std::to_string(audio::RunningCmn::kDefaultWindowFrames));
-    p.option("cvn", "MODE", "variance normalisation per coefficient: auto (the kind of --cmn), none, utterance or running",
-             "auto");
-    p.option("n-ceps", "N", "cepstra kept, c0 included", "13");
-    p.flag("deltas", "append delta coefficients");
-    p.flag("standardise", "divide each coefficient by its s.d. before the PCA (else c0, the log energy, dominates)");
-    p.positionals(1, -1);
-    if (!p.parse(argc, argv)) return 0;
-    if (!p.has("out")) throw UsageError("-o MODEL is required");
-    const std::string out = p.get("out");
-
-    audio::MfccOptions opt;
-    opt.numCeps = p.getInt("n-ceps");
-    opt.deltas = p.has("deltas");
+    SpeechOptions o;
+    Parser p("speech", "CORPUS_DIR|CLIP... -o MODEL [options]",
+             "Fits the speech model (MFCC analysis + speech PCA) of the clips and writes it as the\n"
+             "/speech group of MODEL. An existing model keeps all its other groups.");
+    if (!p.parse(argc, argv, o)) return 0;
+    const std::string& out = o.out;
+    audio::MfccOptions opt = o.mfcc;
     opt.validate();
-    const auto cmn = audio::parseCmnMode(p.get("cmn"));
-    const auto cvn = audio::resolveCvnMode(p.get("cvn"), cmn);
-    const int window = p.getInt("cmn-window");
-    if (window < 1) throw UsageError("--cmn-window must be at least 1");
-    const double energy = p.getDouble("energy");
-    if (!(energy > 0.0 && energy <= 1.0)) throw UsageError("--energy must be within (0, 1]");
-
-    const auto clips = resolveClips(p.args(), p.get("clips"));
+    const auto norm = o.norm.resolve();
+    const auto cmn = norm.cmn;
+    const auto cvn = norm.cvn;
+    const int window = o.norm.window;
+    const double energy = o.energy;
+    const auto clips = resolveClips(o.clips.inputs, o.clips.clips);
     std::vector<Eigen::MatrixXf> features;
     features.reserve(clips.size());
     ProgressBar bar("speech features", static_cast<long>(clips.size()), "clips");
@@ -60,7 +70,7 @@ int runSpeech(int argc, char** argv)
     }
     bar.finish(std::to_string(frames) + " frames");
 
-    const auto model = audio::SpeechModel::fit(features, opt, cmn, energy, window, p.has("standardise"), cvn);
+    const auto model = audio::SpeechModel::fit(features, opt, cmn, energy, window, o.standardise, cvn);
     const bool exists = std::filesystem::exists(out);
     auto writer = exists ? io::ModelWriter::update(out) : io::ModelWriter::create(out);
     model.save(writer);

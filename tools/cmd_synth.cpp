@@ -11,20 +11,34 @@
 
 namespace hf::cli {
 
+namespace {
+
+struct SynthOptions {
+    std::string model;
+    std::vector<std::string> clips;
+    SynthTrainingArgs synth;
+};
+
+void declare(CLI::App& app, SynthOptions& o)
+{
+    app.add_option("MODEL", o.model)->required();
+    app.add_option("CORPUS_DIR|CLIP", o.clips)->required();
+    addSynthOptions(app, o.synth);
+}
+
+}  // namespace
+
 int runSynth(int argc, char** argv)
 {
-    ArgParser p("synth", "MODEL CORPUS_DIR|CLIP... [options]",
-                "Trains the speech-driven synthesis models (SAM and HMCM) of MODEL from its training clips,\n"
-                "which must be among the clips given, and writes them as /synth (replacing any). When MODEL\n"
-                "has no /speech, a standardised speech PCA of the same clips is fitted first.");
-    addSynthOptions(p);
-    p.positionals(2, -1);
-    if (!p.parse(argc, argv)) return 0;
-    const std::string path = p.args().front();
-    const auto options = synthOptionsFrom(p);
-    const auto model = loadAppearanceModel(path);
-    const std::vector<std::string> rest(p.args().begin() + 1, p.args().end());
-    trainSynthInto(path, *model, resolveClips(rest), options);
+    SynthOptions o;
+    Parser p("synth", "MODEL CORPUS_DIR|CLIP... [options]",
+             "Trains the speech-driven synthesis models (SAM and HMCM) of MODEL from its training clips,\n"
+             "which must be among the clips given, and writes them as /synth (replacing any). When MODEL\n"
+             "has no /speech, a standardised speech PCA of the same clips is fitted first.");
+    if (!p.parse(argc, argv, o)) return 0;
+    const auto options = o.synth.resolve();
+    const auto model = loadAppearanceModel(o.model);
+    trainSynthInto(o.model, *model, resolveClips(o.clips), options);
     return 0;
 }
 

@@ -54,22 +54,35 @@ void encodeClip(const std::string& path, synthetic::SyntheticSpeaker& speaker, c
 
 }  // namespace
 
+namespace {
+
+struct SyntheticOptions {
+    std::string out;
+    synthetic::CorpusOptions corpus;
+    bool framesOnly = false;
+};
+
+void declare(CLI::App& app, SyntheticOptions& o)
+{
+    app.add_option("OUT_DIR", o.out)->required();
+    option(app, "--clips", o.corpus.clips, "N", "number of clips")->check(atLeast(1));
+    option(app, "--seed", o.corpus.seed, "S", "random seed; the same seed gives the same corpus")->check(atLeast(0));
+    flag(app, "--frames-only", o.framesOnly, "write PNG frames (frames/<id>/NNN.png) and WAV audio instead of encoded video");
+}
+
+}  // namespace
+
 int runSynthetic(int argc, char** argv)
 {
-    ArgParser p("synthetic", "hierface synthetic OUT_DIR [--clips N] [--seed S] [--frames-only]",
-                "Generates a GRID-like corpus of a synthetic speaker (espeak-ng speech, a drawn face driven by it)\n"
-                "with exact ground truth: video/<id>.mpg, align/<id>.align, truth/<id>.landmarks and\n"
-                "truth/<id>.params.csv, splits/train.txt and test.txt, README.md.");
-    p.option("clips", "N", "number of clips", "20");
-    p.option("seed", "S", "random seed; the same seed gives the same corpus", "1");
-    p.flag("frames-only", "write PNG frames (frames/<id>/NNN.png) and WAV audio instead of encoded video");
-    p.positionals(1, 1);
-    if (!p.parse(argc, argv)) return 0;
-    const std::string out = p.args()[0];
-    const int clips = p.getInt("clips");
-    if (clips < 1) throw UsageError("--clips must be at least 1");
-    const long long seed = std::stoll(p.get("seed"));
-    if (seed < 0) throw UsageError("--seed must be a non-negative integer");
+    SyntheticOptions so;
+    Parser p("synthetic", "OUT_DIR [--clips N] [--seed S] [--frames-only]",
+             "Generates a GRID-like corpus of a synthetic speaker (espeak-ng speech, a drawn face driven by it)\n"
+             "with exact ground truth: video/<id>.mpg, align/<id>.align, truth/<id>.landmarks and\n"
+             "truth/<id>.params.csv, splits/train.txt and test.txt, README.md.");
+    if (!p.parse(argc, argv, so)) return 0;
+    const std::string& out = so.out;
+    const int clips = so.corpus.clips;
+    const long long seed = static_cast<long long>(so.corpus.seed);
 
     if (synthetic::Espeak::findExecutable().empty())
         throw IoError("espeak-ng was not found on PATH; install it (Debian package espeak-ng, see "
@@ -79,14 +92,12 @@ int runSynthetic(int argc, char** argv)
     if (ec || !isWritableDir(out))
         throw IoError(out + ": cannot create or write the output folder" + (ec ? " (" + ec.message() + ")" : "") + ".");
 
-    synthetic::CorpusOptions o;
-    o.clips = clips;
-    o.seed = static_cast<std::uint64_t>(seed);
+    synthetic::CorpusOptions o = so.corpus;
     o.generator = "`hierface synthetic " + out + " --clips " + std::to_string(clips) + " --seed " + std::to_string(seed) +
-                  (p.has("frames-only") ? " --frames-only`" : "`");
+                  (so.framesOnly ? " --frames-only`" : "`");
     ProgressBar bar("synthetic", clips, "clips");
     synthetic::ClipEncoder enc;
-    if (!p.has("frames-only")) enc = encodeClip;
+    if (!so.framesOnly) enc = encodeClip;
     const synthetic::CorpusSummary s = synthetic::writeCorpus(out, o, enc, bar.callback());
     bar.finish();
     std::printf("wrote %zu clips (%ld frames, %.1f s of audio) to %s in %.1f s (%.2f clips/s)\n", s.ids.size(), s.frames,

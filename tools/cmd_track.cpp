@@ -1,8 +1,8 @@
 // `hierface track CLIP|DIR...`: landmark files for clips (lib/track's
 // LandmarkTracker over hf::gst::VideoReader frames), cached and skipped when
 // up to date, with a progress bar, a summary and an optional overlay video.
-#include "cli.hpp"
 #include "commands.hpp"
+#include "common_options.hpp"
 #include "clip_tracking.hpp"
 
 #include "hierface/core/corpus.hpp"
@@ -117,49 +117,65 @@ track::DsmModel bootstrapModel(const std::vector<ClipEntry>& clips, int n, const
 
 }  // namespace
 
+namespace {
+
+struct TrackOptions {
+    std::vector<std::string> inputs;
+    std::string method, out, ids;
+    bool besideClips = false, overlay = false, force = false;
+    track::TrackerOptions tracker;
+    std::optional<int> bootstrap;
+};
+
+void declare(CLI::App& app, TrackOptions& o)
+{
+    app.add_option("CLIP|DIR", o.inputs)->required();
+    o.method = track::methodName(o.tracker.method);
+    option(app, "--method", o.method, "METHOD", "dlib (bootstrap), dsm (thesis tracker) or hybrid")
+        ->check(parsedBy(track::parseTrackMethod));
+    addOut(app, o.out, "DIR", "folder for the landmark files (and overlays)");
+    flag(app, "--beside-clips", o.besideClips, "write each landmark file beside its clip (<clip folder>/<id>.landmarks)");
+    option(app, "--model", o.tracker.modelPath, "M", "speaker model with a /tracker group (dsm, hybrid; written by --bootstrap)");
+    addPredictor(app, o.tracker.dlib.predictorPath);
+    option(app, "--detect-interval", o.tracker.dlib.detectInterval, "N", "run the face detector every N frames")
+        ->check(atLeast(1));
+    option(app, "--bootstrap", o.bootstrap, "N", "dsm/hybrid: label N frames with dlib, train the tracker into --model, then track")
+        ->check(atLeast(1));
+    option(app, "--ids", o.ids, "LIST", "id list selecting the clips of corpus folders");
+    flag(app, "--overlay", o.overlay, "also write overlay/<id>.mp4 beside the landmark files, with the landmarks drawn");
+    flag(app, "--force", o.force, "track again even when the landmark file is up to date");
+}
+
+}  // namespace
+
 int runTrack(int argc, char** argv)
 {
-    ArgParser p("track",
-                "CLIP|DIR... [--method dlib|dsm|hybrid] [--out DIR | --beside-clips] [--model M] [--overlay] "
-                "[--detect-interval N] [--bootstrap N]",
-                "Finds the 68 iBUG landmarks in every frame of the clips and writes one landmark file per clip\n"
-                "(docs/file-formats.md): into --out DIR when given, beside each clip with --beside-clips, else\n"
-                "into the user cache folder (~/.cache/hierface/landmarks or $XDG_CACHE_HOME/hierface/landmarks,\n"
-                "where `hierface build` finds them). Up-to-date files (newer than the clip, same method or corrected by hand) are kept.\n"
-                "Prints a summary with the least confident frames and the folder of the files.");
-    p.option("method", "METHOD", "dlib (bootstrap), dsm (thesis tracker) or hybrid", "dlib");
-    p.option("out", "DIR", "folder for the landmark files (and overlays)");
-    p.flag("beside-clips", "write each landmark file beside its clip (<clip folder>/<id>.landmarks)");
-    p.option("model", "M", "speaker model with a /tracker group (dsm, hybrid; written by --bootstrap)");
-    p.option("predictor", "FILE", "dlib 68-point shape predictor", track::kDefaultPredictorPath);
-    p.option("detect-interval", "N", "run the face detector every N frames", std::to_string(track::DlibOptions{}.detectInterval));
-    p.option("bootstrap", "N", "dsm/hybrid: label N frames with dlib, train the tracker into --model, then track");
-    p.option("ids", "LIST", "id list selecting the clips of corpus folders");
-    p.flag("overlay", "also write overlay/<id>.mp4 beside the landmark files, with the landmarks drawn");
-    p.flag("force", "track again even when the landmark file is up to date");
-    p.positionals(1, -1);
-    if (!p.parse(argc, argv)) return 0;
+    TrackOptions o;
+    Parser p("track",
+             "CLIP|DIR... [--method dlib|dsm|hybrid] [--out DIR | --beside-clips] [--model M] [--overlay] "
+             "[--detect-interval N] [--bootstrap N]",
+             "Finds the 68 iBUG landmarks in every frame of the clips and writes one landmark file per clip\n"
+             "(docs/file-formats.md): into --out DIR when given, beside each clip with --beside-clips, else\n"
+             "into the user cache folder (~/.cache/hierface/landmarks or $XDG_CACHE_HOME/hierface/landmarks,\n"
+             "where `hierface build` finds them). Up-to-date files (newer than the clip, same method or corrected by hand) are kept.\n"
+             "Prints a summary with the least confident frames and the folder of the files.");
+    if (!p.parse(argc, argv, o)) return 0;
 
-    track::TrackerOptions opt;
-    opt.method = track::parseTrackMethod(p.get("method"));
-    opt.dlib.predictorPath = p.get("predictor");
-    opt.dlib.detectInterval = p.getInt("detect-interval");
-    opt.modelPath = p.get("model");
+    track::TrackerOptions opt = o.tracker;
+    opt.method = track::parseTrackMethod(o.method);
     const std::string method = track::methodName(opt.method);
     if (opt.method != track::TrackMethod::Dlib && opt.modelPath.empty())
         throw UsageError("--method " + method + " needs --model (a model with a /tracker group, or --bootstrap N)");
-    if (p.has("bootstrap") && opt.method == track::TrackMethod::Dlib)
+    if (o.bootstrap && opt.method == track::TrackMethod::Dlib)
         throw UsageError("--bootstrap trains the dsm tracker; use it with --method dsm or hybrid");
 
-    const LandmarkPlace place{p.get("out"), p.has("beside-clips")};
+    const LandmarkPlace place{o.out, o.besideClips};
     if (!place.outDir.empty() && place.besideClips) throw UsageError("--out and --beside-clips exclude each other");
 
-    const std::vector<ClipEntry> clips = resolveClips(p.args(), p.get("ids"));
+    const std::vector<ClipEntry> clips = resolveClips(o.inputs, o.ids);
     std::optional<track::LandmarkTracker> tracker;
-    if (p.has("bootstrap")) {
-        const int n = p.getInt("bootstrap");
-        if (n < 1) throw UsageError("--bootstrap needs a positive frame count");
-        tracker.emplace(opt, bootstrapModel(clips, n, opt, opt.modelPath));
+    if (o.bootstrap) {
+        tracker.emplace(opt, bootstrapModel(clips, *o.bootstrap, opt, opt.modelPath));
     } else {
         tracker.emplace(opt);
     }
@@ -173,10 +189,10 @@ int runTrack(int argc, char** argv)
     };
     std::vector<Job> jobs;
     long total = 0, known = 0;
-    const bool force = p.has("force"), overlay = p.has("overlay");
+    const bool force = o.force, overlay = o.overlay;
     for (const auto& c : clips) {
         Job j{&c, landmarkPathFor(c, place), std::nullopt, 0};
-        if (!force && !p.has("bootstrap")) j.cached = cachedTrack(j.lmPath, c, method);
+        if (!force && !o.bootstrap) j.cached = cachedTrack(j.lmPath, c, method);
         if (!j.cached || overlay) {
             // MPEG-PS durations are often unknown before decoding: those
             // clips count as the mean of the known ones, corrected as each

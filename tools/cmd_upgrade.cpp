@@ -5,8 +5,8 @@
 // (/speech, /tracker, /synth, the model id) is copied as it is. Older files load
 // without it, more slowly: their unaligned tables are read into memory
 // when first used (docs/file-formats.md).
-#include "cli.hpp"
 #include "commands.hpp"
+#include "common_options.hpp"
 #include "model_input.hpp"
 
 #include "hierface/core/error.hpp"
@@ -16,21 +16,34 @@
 
 namespace hf::cli {
 
+namespace {
+
+struct UpgradeOptions {
+    std::string model, out, lut;
+};
+
+void declare(CLI::App& app, UpgradeOptions& o)
+{
+    app.add_option("MODEL", o.model)->required();
+    addOut(app, o.out, "FILE", "model to write (default: MODEL)");
+    option(app, "--lut", o.lut, "PRECISION",
+           "store the colour look-up tables as float32 or float16 (half the bytes; default: as stored)")
+        ->check(oneOf({"float32", "float16"}));
+}
+
+}  // namespace
+
 int runUpgrade(int argc, char** argv)
 {
-    ArgParser p("upgrade", "MODEL [-o OUT.hface] [--lut float32|float16]",
-                "Rewrites the appearance part of MODEL (/layout, /corpus, /nodes) in the current layout: aligned\n"
-                "datasets, mapped from the file rather than read into memory when used. Other groups and the\n"
-                "model id are kept. Writes MODEL itself unless -o is given (atomically either way).");
-    p.option("out", "FILE", "model to write (default: MODEL)");
-    p.option("lut", "PRECISION", "store the colour look-up tables as float32 or float16 (half the bytes; default: as stored)");
-    p.positionals(1, 1);
-    if (!p.parse(argc, argv)) return 0;
-    const std::string in = p.args()[0];
-    const std::string out = p.has("out") ? p.get("out") : in;
-    const std::string lut = p.has("lut") ? p.get("lut") : "";
-    if (!lut.empty() && lut != "float32" && lut != "float16")
-        throw UsageError("--lut must be float32 or float16, not '" + lut + "'");
+    UpgradeOptions o;
+    Parser p("upgrade", "MODEL [-o OUT.hface] [--lut float32|float16]",
+             "Rewrites the appearance part of MODEL (/layout, /corpus, /nodes) in the current layout: aligned\n"
+             "datasets, mapped from the file rather than read into memory when used. Other groups and the\n"
+             "model id are kept. Writes MODEL itself unless -o is given (atomically either way).");
+    if (!p.parse(argc, argv, o)) return 0;
+    const std::string& in = o.model;
+    const std::string& out = o.out.empty() ? in : o.out;
+    const std::string& lut = o.lut;
     model::SpeakerModel model = *loadAppearanceModel(in);  // copies share the file's tables
     if (!lut.empty())
         for (auto& n : model.nodes)

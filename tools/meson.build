@@ -3,6 +3,10 @@
 tool_sources = files('main.cpp', 'cli.cpp', 'audio_input.cpp', 'feature_output.cpp', 'clip_tracking.cpp', 'model_input.cpp', 'plot.cpp',
   'synth_training.cpp', 'eval_report.cpp', 'video_output.cpp', 'detail_stage.cpp',
   'mcgurk_clips.cpp', 'report_runner.cpp', 'resources.cpp', 'subprocess.cpp')
+# The options of the commands (one struct each, on CLI11) and the groups they share.
+tool_sources += files('common_options.cpp', 'report_options.cpp')
+# CLI11 (Debian libcli11-dev, header-only): the subcommands' argument parser.
+cli11_dep = dependency('CLI11')
 # hierface resynth's before/after strip.
 tool_sources += files('before_after_strip.cpp')
 foreach c : ['features', 'speech', 'synthetic', 'track', 'build', 'inspect', 'modes', 'analyse',
@@ -13,7 +17,7 @@ endforeach
 # Figures go through lib/png (libpng); the tool links no OpenCV module
 # beyond libhierface's core + imgproc (tests/tools/test_linking.cpp).
 hierface_tool = executable('hierface', tool_sources,
-  dependencies: [hierface_gst_dep, hierface_synthetic_dep, hierface_png_dep],
+  dependencies: [hierface_gst_dep, hierface_synthetic_dep, hierface_png_dep, cli11_dep],
   # Where resources.cpp finds reports/, web/ and data/: the source tree (a
   # build tree runs uninstalled), else the installed share/hierface.
   cpp_args: ['-DHIERFACE_SOURCE_DIR="' + meson.project_source_root() + '"',

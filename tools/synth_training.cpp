@@ -73,51 +73,41 @@ audio::SpeechModel speechModelFor(const std::string& modelPath, const std::vecto
     return std::move(choice.speech);
 }
 
-void addSynthOptions(ArgParser& p)
+void addSynthOptions(CLI::App& app, SynthTrainingArgs& a)
 {
-    const speech2face::SynthTrainingOptions d;
-    p.option("states", "K", "HMCM states", std::to_string(d.hmcm.states));
-    p.option("synth-energy", "E", "appearance variance the HMCM and SAM cluster on", std::to_string(d.hmcm.energy));
-    p.option("restarts", "N", "EM / Baum-Welch restarts", std::to_string(d.hmcm.restarts));
-    p.option("iterations", "N", "EM / Baum-Welch iterations per restart", std::to_string(d.hmcm.iterations));
-    p.option("clusters", "K", "SAM clusters", std::to_string(d.sam.clusters));
-    p.option("context", "N", "speech context: neighbour frames on each side", std::to_string(d.context.frames));
-    p.option("context-step", "N", "speech context: frames between neighbours", std::to_string(d.context.step));
-    p.option("neighbours", "K", "method nn: training frames averaged", std::to_string(d.defaults.neighbours));
-    p.option("mlp-context", "N", "method mlp: neighbour frames on each side", std::to_string(d.mlp.context.frames));
-    p.option("mlp-hidden", "H", "method mlp: units in each of its two hidden layers", std::to_string(d.mlp.net.hidden.front()));
-    p.option("mlp-epochs", "N", "method mlp: training epochs at most", std::to_string(d.mlp.net.maxEpochs));
-    p.option("mlp-ensemble", "N", "method mlp: networks averaged", std::to_string(d.mlp.ensemble));
-    p.flag("no-mlp", "do not train the MLP");
-    p.option("default-method", "M", "method synthesis uses by default: hmcm, sam, nn or mlp",
-             speech2face::methodName(d.defaults.method));
-    p.option("default-search", "S", "HMCM search used by default: thesis or viterbi",
-             speech2face::searchName(d.defaults.hmcm.search));
-    p.option("join-weight", "W", "Viterbi search: join cost weight", std::to_string(d.defaults.hmcm.viterbi.joinWeight));
-    p.flag("no-sam", "train the HMCM only");
+    speech2face::SynthTrainingOptions& o = a.options;
+    option(app, "--states", o.hmcm.states, "K", "HMCM states");
+    option(app, "--synth-energy", o.hmcm.energy, "E", "appearance variance the HMCM and SAM cluster on");
+    option(app, "--restarts", o.hmcm.restarts, "N", "EM / Baum-Welch restarts");
+    option(app, "--iterations", o.hmcm.iterations, "N", "EM / Baum-Welch iterations per restart");
+    option(app, "--clusters", o.sam.clusters, "K", "SAM clusters");
+    option(app, "--context", o.context.frames, "N", "speech context: neighbour frames on each side");
+    option(app, "--context-step", o.context.step, "N", "speech context: frames between neighbours");
+    option(app, "--neighbours", o.defaults.neighbours, "K", "method nn: training frames averaged")->check(atLeast(1));
+    option(app, "--mlp-context", o.mlp.context.frames, "N", "method mlp: neighbour frames on each side");
+    option(app, "--mlp-hidden", a.mlpHidden, "H", "method mlp: units in each of its two hidden layers");
+    option(app, "--mlp-epochs", o.mlp.net.maxEpochs, "N", "method mlp: training epochs at most");
+    option(app, "--mlp-ensemble", o.mlp.ensemble, "N", "method mlp: networks averaged");
+    flag(app, "--no-mlp", a.noMlp, "do not train the MLP");
+    option(app, "--default-method", a.method, "M", "method synthesis uses by default: hmcm, sam, nn or mlp")
+        ->check(parsedBy(speech2face::parseMethod));
+    option(app, "--default-search", a.search, "S", "HMCM search used by default: thesis or viterbi")
+        ->check(parsedBy(speech2face::parseSearch));
+    option(app, "--join-weight", o.defaults.hmcm.viterbi.joinWeight, "W", "Viterbi search: join cost weight");
+    flag(app, "--no-sam", a.noSam, "train the HMCM only");
 }
 
-speech2face::SynthTrainingOptions synthOptionsFrom(const ArgParser& p)
+speech2face::SynthTrainingOptions SynthTrainingArgs::resolve() const
 {
-    speech2face::SynthTrainingOptions o;
-    o.hmcm.states = p.getInt("states");
-    o.hmcm.energy = o.sam.energy = p.getDouble("synth-energy");
-    o.hmcm.restarts = o.sam.restarts = p.getInt("restarts");
-    o.hmcm.iterations = o.sam.iterations = p.getInt("iterations");
-    o.sam.clusters = p.getInt("clusters");
-    o.context.frames = p.getInt("context");
-    o.context.step = p.getInt("context-step");
-    o.defaults.method = speech2face::parseMethod(p.get("default-method"));
-    o.defaults.hmcm.search = speech2face::parseSearch(p.get("default-search"));
-    o.defaults.hmcm.viterbi.joinWeight = p.getDouble("join-weight");
-    o.defaults.neighbours = p.getInt("neighbours");
-    if (o.defaults.neighbours < 1) throw UsageError("--neighbours must be at least 1");
-    o.trainSam = !p.has("no-sam");
-    o.trainMlp = !p.has("no-mlp");
-    o.mlp.context.frames = p.getInt("mlp-context");
-    o.mlp.net.hidden.assign(2, p.getInt("mlp-hidden"));
-    o.mlp.net.maxEpochs = p.getInt("mlp-epochs");
-    o.mlp.ensemble = p.getInt("mlp-ensemble");
+    speech2face::SynthTrainingOptions o = options;
+    o.sam.energy = o.hmcm.energy;
+    o.sam.restarts = o.hmcm.restarts;
+    o.sam.iterations = o.hmcm.iterations;
+    o.defaults.method = speech2face::parseMethod(method);
+    o.defaults.hmcm.search = speech2face::parseSearch(search);
+    o.trainSam = !noSam;
+    o.trainMlp = !noMlp;
+    o.mlp.net.hidden.assign(2, mlpHidden);
     if (o.defaults.method == speech2face::Method::Mlp && !o.trainMlp)
         throw UsageError("--default-method mlp needs the MLP: drop --no-mlp");
     o.mlp.validate();

@@ -5,6 +5,8 @@
 // (hierface/speech2face/clip_training.hpp).
 #pragma once
 
+#include "cli.hpp"
+
 #include "hierface/audio/speech_pca.hpp"
 #include "hierface/core/corpus.hpp"
 #include "hierface/model/speaker_model.hpp"
@@ -36,9 +38,19 @@ std::vector<speech2face::Utterance> trainingUtterances(const model::SpeakerModel
 audio::SpeechModel speechModelFor(const std::string& modelPath, const std::vector<ClipEntry>& clips, bool* fitted,
                                   const speech2face::SpeechNormalisation* norm = nullptr);
 
-// Options of the synthesis training shared by build and synth.
-void addSynthOptions(class ArgParser& p);
-speech2face::SynthTrainingOptions synthOptionsFrom(const class ArgParser& p);
+// The synthesis training options build, synth and eval share: bound to
+// the lib's SynthTrainingOptions (its defaults), resolved after parsing.
+struct SynthTrainingArgs {
+    speech2face::SynthTrainingOptions options;
+    int mlpHidden = options.mlp.net.hidden.front();
+    std::string method = speech2face::methodName(options.defaults.method);
+    std::string search = speech2face::searchName(options.defaults.hmcm.search);
+    bool noSam = false, noMlp = false;
+    // The options (one --restarts, --iterations, --synth-energy for HMCM
+    // and SAM), validated; throws UsageError or hf::InvalidArgument.
+    speech2face::SynthTrainingOptions resolve() const;
+};
+void addSynthOptions(CLI::App& app, SynthTrainingArgs& a);
 
 // speech2face::trainSynthModelFor with progress lines on stderr.
 speech2face::SynthModel trainSynthModelFor(const model::SpeakerModel& model, const std::vector<ClipEntry>& trainingClips,
