@@ -603,10 +603,13 @@ TEST(ModelElement, OneModelPerFileIsSharedAndReloadedWhenTheFileChanges)
     gst_element_set_bus(k, bus);
     ASSERT_NE(gst_element_set_state(r, GST_STATE_PAUSED), GST_STATE_CHANGE_FAILURE);
     const bool started = gst_element_set_state(k, GST_STATE_PAUSED) != GST_STATE_CHANGE_FAILURE;
-    if (GstMessage* m = gst_bus_pop_filtered(bus, GST_MESSAGE_ERROR)) {
+    // Only a model error counts: keyframesrc's streaming thread may already
+    // have stopped on its unlinked pad (a "not-linked" stream error) when the
+    // bus is read, which says nothing about the model.
+    while (GstMessage* m = gst_bus_pop_filtered(bus, GST_MESSAGE_ERROR)) {
         GError* err = nullptr;
         gst_message_parse_error(m, &err, nullptr);
-        ADD_FAILURE() << err->message;
+        if (err->domain == GST_RESOURCE_ERROR) ADD_FAILURE() << err->message;
         g_error_free(err);
         gst_message_unref(m);
     }
