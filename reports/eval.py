@@ -33,14 +33,23 @@ def mean_sd(c, m):
     return "%.3f \u00b1 %s" % (mean, "\u2013" if sd is None else "%.3f" % sd)
 
 
+def counted(a, num, den):
+    """'k/n' of an articulation count (bilabial closures and the like), '–' without one."""
+    return "\u2013" if not a or a.get(den, 0) == 0 else "%d/%d" % (a[num], a[den])
+
+
 def score_table(s, metrics):
-    header = ["configuration"] + [label for _, label in metrics] + ["silence s.d. ratio", "silence offset (s.d.)"]
+    header = (["configuration"] + [label for _, label in metrics] + ["silence s.d. ratio", "silence offset (s.d.)"] +
+              ["b/p/m closures", "false closures", "wide openings"])
     rows = []
     for name in s["order"]:
         c = s["configs"][name]
         sil = c.get("silence", {})
+        a = c.get("articulation", {})
         rows.append([name] + [mean_sd(c, m) for m, _ in metrics] +
-                    [hr.fixed(sil.get("sd_ratio"), 2), hr.fixed(sil.get("mean_offset_sd"), 2)])
+                    [hr.fixed(sil.get("sd_ratio"), 2), hr.fixed(sil.get("mean_offset_sd"), 2)] +
+                    [counted(a, "reproduced_closures", "real_closures"), counted(a, "false_closures", "open_onsets"),
+                     counted(a, "openings_reached", "wide_openings")])
     return hr.table(header, rows, numeric=set(range(1, len(header))))
 
 

@@ -95,10 +95,13 @@ eval::EvalSentence readSentence(const ClipEntry& clip, const model::SpeakerModel
     s.features = featuresOfClip(clip, speech, "eval");
     s.speech = speech.apply(s.features);
     s.truth = analyseClip(clip, node, model.sampling, landmarksOf(clip, landmarks));
-    // Still stretches: GRID `sil`, 2 frames in from each edge.
-    if (!clip.alignPath.empty())
-        s.stillFrames = eval::stillFrames(readWordAlignment(clip.alignPath), model.corpus.fps,
-                                          static_cast<int>(s.truth.size()), 2);
+    // Still stretches: GRID `sil`, 2 frames in from each edge; the words
+    // for the closure and opening counts.
+    s.fps = model.corpus.fps;
+    if (!clip.alignPath.empty()) {
+        s.words = readWordAlignment(clip.alignPath);
+        s.stillFrames = eval::stillFrames(s.words, s.fps, static_cast<int>(s.truth.size()), 2);
+    }
     s.truthC = eval::truthParameters(s.truth, node.appearance.modes());
     return s;
 }

@@ -65,6 +65,11 @@ EvalReport::Config& EvalReport::config(const std::string& name)
 
 void EvalReport::addSilence(const std::string& name, const eval::SilenceScores& silence) { config(name).silence = silence; }
 
+void EvalReport::addArticulation(const std::string& name, const eval::ArticulationScores& articulation)
+{
+    config(name).articulation = articulation;
+}
+
 std::string EvalReport::summaryLine(const std::string& name) const
 {
     for (const auto& c : configs_) {
@@ -76,6 +81,10 @@ std::string EvalReport::summaryLine(const std::string& name) const
         }
         if (c.silence.frames > 0)
             s << "silence sd_ratio " << fmt(c.silence.sdRatio(), 2) << " offset_sd " << fmt(c.silence.meanOffset(), 2);
+        const eval::ArticulationScores& a = c.articulation;
+        if (a.realClosures + a.openOnsets + a.widePeaks > 0)
+            s << "  closures " << a.reproducedClosures << "/" << a.realClosures << " false " << a.falseClosures << "/"
+              << a.openOnsets << " peaks " << a.peaksReached << "/" << a.widePeaks;
         return s.str();
     }
     return {};
@@ -103,6 +112,13 @@ void EvalReport::write(const std::vector<std::string>& ids, const std::vector<Ei
                             {"truth_mean_px", sl.truthMean}, {"truth_sd_px", sl.truthSd},    {"sd_ratio", sl.sdRatio()},
                             {"mean_offset_sd", sl.meanOffset()}, {"calm", sl.calm()}};
         }
+        const eval::ArticulationScores& a = c.articulation;
+        if (a.realClosures + a.openOnsets + a.widePeaks > 0)
+            o["articulation"] = {{"real_closures", a.realClosures},       {"reproduced_closures", a.reproducedClosures},
+                                 {"closure_rate", jsonNumber(a.closureRate())}, {"open_onsets", a.openOnsets},
+                                 {"false_closures", a.falseClosures},     {"false_closure_rate", jsonNumber(a.falseClosureRate())},
+                                 {"wide_openings", a.widePeaks},          {"openings_reached", a.peaksReached},
+                                 {"opening_rate", jsonNumber(a.peakRate())}};
     }
     writeTextAtomically(dir_ + "/summary.json", j.dump(1) + "\n");
     writeTextAtomically(dir_ + "/trajectories.json", trajectoriesJson(ids, truth).dump() + "\n");
@@ -147,6 +163,7 @@ void writeEvalReport(const eval::EvalResult& result, const std::string& dir)
     for (const auto& c : result.configs) {
         report.addConfig(c.name, c.description, c.scores, c.trajectories);
         report.addSilence(c.name, c.silence.result());
+        report.addArticulation(c.name, c.articulation);
     }
     report.write(result.ids, result.truths);
 }
@@ -156,6 +173,7 @@ std::string summaryLine(const eval::ConfigResult& config)
     EvalReport report("");
     report.addConfig(config.name, config.description, config.scores, config.trajectories);
     report.addSilence(config.name, config.silence.result());
+    report.addArticulation(config.name, config.articulation);
     return report.summaryLine(config.name);
 }
 

@@ -27,6 +27,8 @@ public:
                    const std::vector<eval::TrajectoryScores>& scores, const std::vector<Eigen::MatrixXd>& trajectories);
     // The mouth in silence (GRID `sil`), pooled over sentences, for one configuration.
     void addSilence(const std::string& name, const eval::SilenceScores& silence);
+    // Bilabial closures and wide openings (articulation.hpp), summed over sentences.
+    void addArticulation(const std::string& name, const eval::ArticulationScores& articulation);
     std::string summaryLine(const std::string& name) const;
 
     // Writes summary.json and trajectories.json (the data of the page and
@@ -39,6 +41,7 @@ private:
         std::vector<eval::TrajectoryScores> scores;
         std::vector<Eigen::MatrixXd> trajectories;
         eval::SilenceScores silence;
+        eval::ArticulationScores articulation;
     };
     Config& config(const std::string& name);
     nlohmann::json trajectoriesJson(const std::vector<std::string>& ids, const std::vector<Eigen::MatrixXd>& truth) const;

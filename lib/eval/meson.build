@@ -7,6 +7,7 @@
 # cross_validation.hpp) and the figures of a resynthesised clip (resynth_figures.hpp).
 hf_lib_incdirs += include_directories('include')
 hf_lib_sources += files(
+  'src/articulation.cpp',
   'src/binomial_test.cpp',
   'src/blinks.cpp',
   'src/cross_validation.cpp',

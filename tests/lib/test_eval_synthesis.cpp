@@ -5,6 +5,7 @@
 // baselines, the list of configurations (through a fake synthesiser), the
 // protocol, cross-validation folds and pooling, and the resynthesis line.
 #include "hierface/core/error.hpp"
+#include "hierface/eval/articulation.hpp"
 #include "hierface/eval/cross_validation.hpp"
 #include "hierface/eval/judge.hpp"
 #include "hierface/eval/loudness_baseline.hpp"
@@ -485,6 +486,50 @@ TEST(Evaluate, ScoresEveryConfigurationOnEverySentenceAndPoolsSilence)
     EXPECT_EQ(silence.frames, 10) << "5 still frames per sentence";
     EXPECT_NEAR(silence.sdRatio(), 1.0, 1e-12);
     EXPECT_NEAR(silence.meanOffset(), 0.0, 1e-12);
+}
+
+// With a word alignment every configuration counts the bilabial closures
+// and wide openings of each sentence (articulation.hpp) and sums them; a
+// sentence without words adds nothing, and pooling folds adds the counts.
+TEST(Evaluate, CountsClosuresAndOpeningsOfSentencesWithWords)
+{
+    const NodeTruth& n = nodeTruth();
+    std::vector<EvalSentence> sentences;
+    for (int i = 0; i < 3; ++i) {
+        EvalSentence s;
+        s.id = "w" + std::to_string(i);
+        s.truth = n.truth(n.trajectory(30));
+        s.truthC = truthParameters(s.truth, n.d);
+        s.fps = 25.0;
+        if (i < 2)  // the third sentence has no alignment
+            for (int w = 0; w < 7; ++w)
+                s.words.push_back({0.16 * w, 0.16 * w + 0.12, w % 2 ? "bin" : "green"});
+        sentences.push_back(s);
+    }
+    const std::vector<Configuration> configs = {
+        {"truth", "the real trajectory", [](const std::vector<EvalSentence>& all, size_t i) { return all[i].truthC; }},
+        {"mean", "a still mouth",
+         [&](const std::vector<EvalSentence>& all, size_t i) { return Eigen::MatrixXd(Eigen::MatrixXd::Zero(all[i].truthC.rows(), n.d)); }},
+    };
+    const EvalResult r = evaluate(n.node, configs, sentences);
+    for (const ConfigResult& c : r.configs) {
+        ArticulationScores expected;
+        for (size_t i = 0; i < 2; ++i)
+            expected += scoreArticulation(sentences[i].words, 25.0, c.scores[i], static_cast<int>(sentences[i].truth.size()));
+        EXPECT_EQ(c.articulation.realClosures, expected.realClosures) << c.name;
+        EXPECT_EQ(c.articulation.reproducedClosures, expected.reproducedClosures) << c.name;
+        EXPECT_EQ(c.articulation.falseClosures, expected.falseClosures) << c.name;
+        EXPECT_EQ(c.articulation.peaksReached, expected.peaksReached) << c.name;
+        EXPECT_EQ(c.articulation.widePeaks, expected.widePeaks) << c.name;
+    }
+    const ConfigResult& truth = r.configs[0];
+    EXPECT_GT(truth.articulation.realClosures + truth.articulation.widePeaks, 0) << "the words were scored";
+    EXPECT_EQ(truth.articulation.reproducedClosures, truth.articulation.realClosures) << "the truth closes where it closes";
+    EXPECT_EQ(truth.articulation.peaksReached, truth.articulation.widePeaks);
+    EvalResult pooled = r;
+    pooled.pool(r);
+    EXPECT_EQ(pooled.configs[0].articulation.realClosures, 2 * truth.articulation.realClosures);
+    EXPECT_EQ(pooled.configs[0].articulation.widePeaks, 2 * truth.articulation.widePeaks);
 }
 
 // ---- the resynthesis line ----

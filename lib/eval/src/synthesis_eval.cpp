@@ -31,12 +31,13 @@ void EvalResult::pool(const EvalResult& other)
     for (const auto& c : other.configs) {
         auto it = std::find_if(configs.begin(), configs.end(), [&](const ConfigResult& x) { return x.name == c.name; });
         if (it == configs.end()) {
-            configs.push_back({c.name, c.description, {}, {}, {}});
+            configs.push_back({c.name, c.description, {}, {}, {}, {}});
             it = configs.end() - 1;
         }
         it->scores.insert(it->scores.end(), c.scores.begin(), c.scores.end());
         it->trajectories.insert(it->trajectories.end(), c.trajectories.begin(), c.trajectories.end());
         it->silence.merge(c.silence);
+        it->articulation += c.articulation;
     }
     ids.insert(ids.end(), other.ids.begin(), other.ids.end());
     truths.insert(truths.end(), other.truths.begin(), other.truths.end());
@@ -47,12 +48,15 @@ EvalResult evaluate(const model::NodeModel& node, const std::vector<Configuratio
 {
     EvalResult result;
     for (const auto& cfg : configurations) {
-        ConfigResult r{cfg.name, cfg.description, {}, {}, {}};
+        ConfigResult r{cfg.name, cfg.description, {}, {}, {}, {}};
         for (size_t i = 0; i < sentences.size(); ++i) {
             r.trajectories.push_back(cfg.run(sentences, i));
             r.scores.push_back(scoreTrajectory(node, sentences[i].truth, r.trajectories.back()));
             const auto& sc = r.scores.back();
             r.silence.add(sc.openingSynth, sc.openingTruth, sc.openingFrames, sentences[i].stillFrames);
+            if (!sentences[i].words.empty())
+                r.articulation += scoreArticulation(sentences[i].words, sentences[i].fps, sc,
+                                                    static_cast<int>(sentences[i].truth.size()));
         }
         result.configs.push_back(std::move(r));
         if (done) done(result.configs.back());

@@ -69,6 +69,7 @@ TrajectoryScores scoreTrajectory(const model::NodeModel& node, const std::vector
         allTruth[k] = mouthOpening(f.landmarks);
         s.openingSynth.push_back(allSynth[k]);
         s.openingTruth.push_back(allTruth[k]);
+        s.openingSynthImage.push_back(allSynth[k] * a.pose.scale);
         s.openingFrames.push_back(static_cast<int>(k));
         ++s.frames;
     }

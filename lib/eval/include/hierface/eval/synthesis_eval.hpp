@@ -3,7 +3,8 @@
 // synthesised from its own speech by every configuration (the methods and
 // the baselines, synthesis_configs.hpp), each trajectory is scored against
 // the sentence's real frames (trajectory.hpp) and the mouth in silence is
-// pooled over the sentences (silence.hpp).
+// pooled over the sentences (silence.hpp), and with a word alignment the
+// bilabial closures and wide openings are counted (articulation.hpp).
 //
 // Reading clips is the caller's: a sentence arrives as data (its speech
 // features, its real frames analysed by the node, its still frames), so the
@@ -13,6 +14,8 @@
 // configurations' `run` functions are.
 #pragma once
 
+#include "hierface/core/word_alignment.hpp"
+#include "hierface/eval/articulation.hpp"
 #include "hierface/eval/silence.hpp"
 #include "hierface/eval/trajectory.hpp"
 
@@ -32,6 +35,8 @@ struct EvalSentence {
     std::vector<TruthFrame> truth;   // per video frame: the real frame analysed by the node
     std::vector<bool> stillFrames;   // per video frame: in silence (stillFrames of detail_meter.hpp); empty without an alignment
     Eigen::MatrixXd truthC;          // video frames × d: truth's c, NaN rows without a face (truthParameters)
+    std::vector<WordSegment> words;  // the word alignment; empty without one (no articulation scores)
+    double fps = 25.0;               // video frames per second (the words' times → frames)
 };
 
 // Rows of every truth frame's c (dims columns), NaN rows where the frame is
@@ -52,6 +57,7 @@ struct ConfigResult {
     std::vector<TrajectoryScores> scores;       // per sentence
     std::vector<Eigen::MatrixXd> trajectories;  // per sentence, video frames × d
     SilenceAccumulator silence;                 // the mouth in silence, pooled over sentences
+    ArticulationScores articulation;            // bilabial closures and wide openings, summed over sentences
 };
 
 struct EvalResult {

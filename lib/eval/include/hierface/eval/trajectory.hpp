@@ -39,6 +39,9 @@ struct TrajectoryScores {
     int openingLag = 0;
     double openingRLag = 0.0;
     std::vector<double> openingSynth, openingTruth;  // per scored frame, px
+    // The synthesised gap in image px (× the real frame's pose scale), as a
+    // re-dub shows it: comparable with openingTruth in absolute terms.
+    std::vector<double> openingSynthImage;
     std::vector<int> openingFrames;                  // the video frame of each
 };
 
