@@ -39,18 +39,27 @@ def counted(a, num, den):
 
 
 def score_table(s, metrics):
-    header = (["configuration"] + [label for _, label in metrics] + ["silence s.d. ratio", "silence offset (s.d.)"] +
-              ["b/p/m closures", "false closures", "wide openings"])
+    header = ["configuration"] + [label for _, label in metrics] + ["silence s.d. ratio", "silence offset (s.d.)"]
     rows = []
     for name in s["order"]:
         c = s["configs"][name]
         sil = c.get("silence", {})
-        a = c.get("articulation", {})
         rows.append([name] + [mean_sd(c, m) for m, _ in metrics] +
-                    [hr.fixed(sil.get("sd_ratio"), 2), hr.fixed(sil.get("mean_offset_sd"), 2)] +
-                    [counted(a, "reproduced_closures", "real_closures"), counted(a, "false_closures", "open_onsets"),
-                     counted(a, "openings_reached", "wide_openings")])
+                    [hr.fixed(sil.get("sd_ratio"), 2), hr.fixed(sil.get("mean_offset_sd"), 2)])
     return hr.table(header, rows, numeric=set(range(1, len(header))))
+
+
+def articulation_table(s):
+    """Counts over the sentences with a word alignment, or None without any."""
+    if not any(s["configs"][n].get("articulation") for n in s["order"]):
+        return None
+    header = ["configuration", "b/p/m closures reproduced", "false closures at open onsets", "wide openings reached"]
+    rows = []
+    for name in s["order"]:
+        a = s["configs"][name].get("articulation", {})
+        rows.append([name, counted(a, "reproduced_closures", "real_closures"),
+                     counted(a, "false_closures", "open_onsets"), counted(a, "openings_reached", "wide_openings")])
+    return hr.table(header, rows, numeric={1, 2, 3})
 
 
 def scores_figure(s, out):
@@ -126,6 +135,16 @@ def build(out):
             hr.heading("Trajectories"),
             hr.para("Truth in black; the configurations " + ", ".join(SHOWN) + " in colour. The opening is drawn "
                     "over the scored frames (frames without a face are left out).", "note")]
+    articulation = articulation_table(s)
+    if articulation is not None:
+        at = body.index(next(b for b in body if b == hr.heading("Configurations")))
+        body[at:at] = [hr.heading("Lip closures and openings"),
+                       hr.para("At the onsets of words that begin with /b/, /p/ or /m/ (the letter m at its end): the "
+                               "real closures the synthetic lips reproduce; at onsets where the real mouth stays open, "
+                               "the synthetic closures; and the real mouth's widest openings the synthetic one reaches "
+                               "within 80 %. Levels relative to each real clip's own 2nd-98th percentile gap "
+                               "(docs/method.md, synthesis evaluation)."),
+                       articulation]
     (out / "plots").mkdir(exist_ok=True)
     body += [sentence_figure(sentence, out) for sentence in t["sentences"]]
     hr.write_page(out, "Speech-driven synthesis: evaluation", body)
